@@ -1,0 +1,80 @@
+#include "app/cli/cli_util.h"
+
+#include <QJsonDocument>
+#include <cstdio>
+#include <limits>
+
+namespace roombots::cli {
+
+QTextStream& out() {
+    static QTextStream stream(stdout);
+    return stream;
+}
+
+QTextStream& err() {
+    static QTextStream stream(stderr);
+    return stream;
+}
+
+int parseOrExit(QCommandLineParser& parser, const QStringList& args, const QString& description) {
+    parser.setApplicationDescription(description);
+    const QCommandLineOption help({QStringLiteral("h"), QStringLiteral("help")},
+                                  QStringLiteral("Show this help."));
+    parser.addOption(help);
+    if (!parser.parse(args)) {
+        err() << args.value(0) << ": " << parser.errorText() << "\n"
+              << "Run '" << args.value(0) << " --help' for usage.\n";
+        err().flush();
+        return 2;
+    }
+    if (parser.isSet(help)) {
+        QString text = parser.helpText();
+        // QCommandLineParser names the executable; show the subcommand instead
+        const int firstNewline = text.indexOf(QLatin1Char('\n'));
+        QString positional;
+        const QString firstLine = text.left(firstNewline);
+        const int optionsAt = firstLine.indexOf(QStringLiteral("[options]"));
+        if (optionsAt >= 0)
+            positional = firstLine.mid(optionsAt);
+        text = QStringLiteral("Usage: ") + args.value(0) + QLatin1Char(' ') + positional +
+               text.mid(firstNewline);
+        out() << text;
+        out().flush();
+        return 0;
+    }
+    return -1;
+}
+
+void printJson(const QJsonObject& obj) {
+    out() << QJsonDocument(obj).toJson(QJsonDocument::Indented);
+    out().flush();
+}
+
+double numberOption(const QCommandLineParser& parser, const QString& name, double min, double max,
+                    bool* ok) {
+    const QString text = parser.value(name);
+    bool parsed = false;
+    const double v = text.toDouble(&parsed);
+    if (!parsed || !(v >= min && v <= max)) {
+        err() << "--" << name << ": expected a number in [" << min << ", " << max << "], got '"
+              << text << "'\n";
+        *ok = false;
+        return 0.0;
+    }
+    return v;
+}
+
+int intOption(const QCommandLineParser& parser, const QString& name, int min, int max, bool* ok) {
+    const QString text = parser.value(name);
+    bool parsed = false;
+    const qlonglong v = text.toLongLong(&parsed);
+    if (!parsed || v < min || v > max) {
+        err() << "--" << name << ": expected an integer in [" << min << ", " << max << "], got '"
+              << text << "'\n";
+        *ok = false;
+        return 0;
+    }
+    return static_cast<int>(v);
+}
+
+}  // namespace roombots::cli

@@ -1,0 +1,27 @@
+#pragma once
+// Small helpers shared by the subcommands: streams, argument parsing and JSON output.
+
+#include <QCommandLineParser>
+#include <QJsonObject>
+#include <QTextStream>
+
+namespace roombots::cli {
+
+/// Standard output / error as text streams (flushed on every line written with endl or "\n").
+QTextStream& out();
+QTextStream& err();
+
+/// Parses args with parser (which already has the command's options); handles --help.
+/// Returns -1 to go on, otherwise the exit code to return (0 after --help, 2 after an error).
+int parseOrExit(QCommandLineParser& parser, const QStringList& args, const QString& description);
+
+/// Prints obj as indented JSON on standard output.
+void printJson(const QJsonObject& obj);
+
+/// Parses an option value as a number in [min, max]; on failure prints "<command>: ..." and
+/// sets ok to false.
+double numberOption(const QCommandLineParser& parser, const QString& name, double min, double max,
+                    bool* ok);
+int intOption(const QCommandLineParser& parser, const QString& name, int min, int max, bool* ok);
+
+}  // namespace roombots::cli

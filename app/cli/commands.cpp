@@ -1,0 +1,64 @@
+#include "app/cli/commands.h"
+
+#include "app/cli/cli_util.h"
+
+#include <QCoreApplication>
+
+namespace roombots::cli {
+
+const std::vector<Command>& commands() {
+    static const std::vector<Command> all = {
+    };
+    return all;
+}
+
+namespace {
+
+QString usage() {
+    QString text = QStringLiteral(
+        "Usage: roombots <command> [options] [arguments]\n"
+        "\n"
+        "Design, simulate and optimize Roombots modular robots from the command line.\n"
+        "\n"
+        "Commands:\n");
+    for (const Command& c : commands())
+        text += QStringLiteral("  %1  %2\n").arg(QString::fromLatin1(c.name), -12).arg(QString::fromLatin1(c.summary));
+    text += QStringLiteral(
+        "\n"
+        "Options:\n"
+        "  -h, --help     show this help\n"
+        "  -v, --version  show the version\n"
+        "\n"
+        "Run 'roombots <command> --help' for the options of a command.\n");
+    return text;
+}
+
+}  // namespace
+
+int run(const QStringList& arguments) {
+    if (arguments.size() < 2) {
+        err() << usage();
+        return 2;
+    }
+    const QString name = arguments.at(1);
+    if (name == QLatin1String("-h") || name == QLatin1String("--help") || name == QLatin1String("help")) {
+        out() << usage();
+        return 0;
+    }
+    if (name == QLatin1String("-v") || name == QLatin1String("--version")) {
+        out() << "roombots " << QCoreApplication::applicationVersion() << "\n";
+        return 0;
+    }
+    for (const Command& c : commands()) {
+        if (name == QLatin1String(c.name)) {
+            QStringList rest = arguments.mid(1);
+            rest[0] = QStringLiteral("roombots ") + rest[0];
+            return c.run(rest);
+        }
+    }
+    err() << "roombots: unknown command '" << name << "'\n"
+          << "Run 'roombots --help' for the list of commands.\n";
+    return 2;
+}
+
+}  // namespace roombots::cli

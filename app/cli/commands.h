@@ -1,0 +1,25 @@
+#pragma once
+// The subcommands of the `roombots` command-line tool. Each takes the arguments after the
+// command name (args[0] is "roombots <command>") and returns the process exit code.
+
+#include <QStringList>
+#include <vector>
+
+namespace roombots::cli {
+
+/// One subcommand: its name, a one-line summary for `roombots --help`, and its entry point.
+struct Command {
+    const char* name;
+    const char* summary;
+    int (*run)(const QStringList& args);
+};
+
+/// All subcommands, in the order `roombots --help` lists them.
+const std::vector<Command>& commands();
+
+/// Dispatches `roombots <command> ...`; handles --help, --version and unknown commands.
+int run(const QStringList& arguments);
+
+// subcommands (one file each: cmd_<name>.cpp)
+
+}  // namespace roombots::cli

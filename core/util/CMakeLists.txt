@@ -1,0 +1,3 @@
+target_sources(roombots_core PRIVATE
+  error.h error.cpp
+)
