@@ -8,6 +8,7 @@ namespace roombots::cli {
 
 const std::vector<Command>& commands() {
     static const std::vector<Command> all = {
+        {"optimize", "optimize a gait (or a standard test function) with PSO, CMA-ES, Powell, random", runOptimize},
     };
     return all;
 }

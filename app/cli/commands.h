@@ -21,5 +21,6 @@ const std::vector<Command>& commands();
 int run(const QStringList& arguments);
 
 // subcommands (one file each: cmd_<name>.cpp)
+int runOptimize(const QStringList& args);
 
 }  // namespace roombots::cli

@@ -1,1 +1,3 @@
-# tests of core
+add_subdirectory(model)
+add_subdirectory(cpg)
+add_subdirectory(optim)
