@@ -1,0 +1,96 @@
+#pragma once
+// RobotConfig: everything one configuration file holds (DESIGN.md section 8): the robot
+// design with its CPG, the simulation and servo settings, and the optimizer to use.
+
+#include "core/model/robot_design.h"
+
+#include <QString>
+#include <QStringList>
+#include <map>
+
+namespace roombots::model {
+
+/// Simulation settings. SI units: seconds, metres per second squared.
+struct SimulationSettings {
+    double duration = 30.0;     ///< simulated time of one evaluation [s]
+    double timeStep = 0.002;    ///< physics step [s]
+    double controlStep = 0.01;  ///< CPG and servo-command period [s]; a multiple of timeStep
+    double settleTime = 0.0;    ///< time before the distance is measured [s]
+    double gravity = 9.81;      ///< magnitude of gravity, pointing down [m/s^2]
+    double friction = 1.0;      ///< Coulomb friction coefficient with the ground and between parts
+    int solverIterations = 50;  ///< iterations of ODE's QuickStep solver
+
+    friend bool operator==(const SimulationSettings& a, const SimulationSettings& b) {
+        return a.duration == b.duration && a.timeStep == b.timeStep &&
+               a.controlStep == b.controlStep && a.settleTime == b.settleTime &&
+               a.gravity == b.gravity && a.friction == b.friction &&
+               a.solverIterations == b.solverIterations;
+    }
+};
+
+/// Servo settings, the same for every joint.
+struct ServoSettings {
+    QString controller = QStringLiteral("p");  ///< "p" (like Webots) or "pid"
+    double kp = 10.0;          ///< proportional gain [1/s]: velocity command = kp * error
+    double ki = 0.0;           ///< integral gain [1/s^2] (pid only)
+    double kd = 0.0;           ///< derivative gain [1] (pid only)
+    double maxSpeed = kServoMaxSpeed;  ///< speed limit [rad/s]
+    double maxTorque = 5.0;    ///< torque limit [N m]; not published for Roombots
+    double feedbackGain = 0.0; ///< servo-angle feedback into the CPG (0 = open loop)
+
+    friend bool operator==(const ServoSettings& a, const ServoSettings& b) {
+        return a.controller == b.controller && a.kp == b.kp && a.ki == b.ki && a.kd == b.kd &&
+               a.maxSpeed == b.maxSpeed && a.maxTorque == b.maxTorque &&
+               a.feedbackGain == b.feedbackGain;
+    }
+};
+
+/// The optimizer a configuration asks for; the settings are interpreted by the algorithm.
+struct OptimizerSpec {
+    QString algorithm = QStringLiteral("pso");  ///< "pso", "cmaes", "powell" or "random"
+    quint64 seed = 1;
+    int iterations = 50;
+    std::map<QString, QString> settings;  ///< algorithm settings by name (e.g. "particles")
+
+    friend bool operator==(const OptimizerSpec& a, const OptimizerSpec& b) {
+        return a.algorithm == b.algorithm && a.seed == b.seed && a.iterations == b.iterations &&
+               a.settings == b.settings;
+    }
+};
+
+/// A whole configuration file.
+struct RobotConfig {
+    QString name;         ///< short name of the robot
+    QString description;  ///< the comment at the top of the file: what it is
+    RobotDesign design;
+    SimulationSettings simulation;
+    ServoSettings servo;
+    OptimizerSpec optimizer;
+
+    friend bool operator==(const RobotConfig& a, const RobotConfig& b) {
+        return a.name == b.name && a.description == b.description && a.design == b.design &&
+               a.simulation == b.simulation && a.servo == b.servo && a.optimizer == b.optimizer;
+    }
+};
+
+/// One dimension of the search space a configuration opens: an open CPG parameter, or a
+/// group of them sharing one value.
+struct OpenParameter {
+    QString name;     ///< the share name, or "<neuron>.<param>" / "<neuron>.<from>.<param>"
+    double min = 0, max = 0;
+    QString share;    ///< share group (empty when not shared)
+    QStringList targets;  ///< the parameters it drives, as keys for applyParameters()
+};
+
+/// The open parameters of a configuration, in file order of their first occurrence.
+std::vector<OpenParameter> openParameters(const RobotDesign& design);
+
+/// Sets the parameters named by targets keys ("neuron:<id>:<param>",
+/// "link:<child>:<from>:<param>" or "global:<param>") to values. Throws roombots::Error on
+/// an unknown key.
+void applyParameter(cpg::NetworkSpec& network, const QString& key, double value);
+
+/// Number of Roombots joints of a design (3 per module).
+inline int jointCount(const RobotDesign& d) { return d.moduleCount() * kJointCount; }
+
+}  // namespace roombots::model

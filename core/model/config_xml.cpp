@@ -1,0 +1,849 @@
+#include "core/model/config_xml.h"
+
+#include <QFile>
+#include <QFileInfo>
+#include <QLocale>
+#include <QSaveFile>
+#include <QSet>
+#include <QXmlStreamReader>
+#include <QXmlStreamWriter>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+
+namespace roombots::model {
+
+const char* const kConfigPublicId = "-//Roombots Studio//DTD Roombot Config 1//EN";
+
+namespace {
+
+// limits that keep hostile files from exhausting the machine
+constexpr int kMaxDepth = 256;          // element nesting
+constexpr int kMaxModules = 1000;       // modules in one robot
+constexpr qint64 kMaxFileSize = 64 << 20;
+constexpr int kMaxErrors = 50;
+
+// a parsed element: name, attributes in file order, children, where it starts
+struct Node {
+    QString name;
+    std::vector<std::pair<QString, QString>> attributes;
+    std::vector<Node> children;
+    int line = 0;
+    int column = 0;
+};
+
+// collects diagnostics for one file
+struct Context {
+    QString file;
+    std::vector<Diagnostic> errors;
+
+    void error(int line, int column, const QString& message) {
+        if (static_cast<int>(errors.size()) < kMaxErrors)
+            errors.push_back({file, line, column, message});
+    }
+    void error(const Node& n, const QString& message) { error(n.line, n.column, message); }
+    bool failed() const { return !errors.empty(); }
+};
+
+// builds the element tree with QXmlStreamReader; refuses entity declarations and deep nesting
+bool buildTree(const QByteArray& data, Context& ctx, Node& root, QString& description) {
+    QXmlStreamReader xml(data);
+    std::vector<Node*> stack;
+    bool haveRoot = false;
+    auto where = [&xml] {
+        return std::make_pair(static_cast<int>(xml.lineNumber()), static_cast<int>(xml.columnNumber()));
+    };
+    while (!xml.atEnd()) {
+        const QXmlStreamReader::TokenType token = xml.readNext();
+        const auto [line, column] = where();
+        switch (token) {
+            case QXmlStreamReader::DTD:
+                if (xml.dtdName() != QLatin1String("roombot_config")) {
+                    ctx.error(line, column, QStringLiteral("the document type must be roombot_config, not '%1'")
+                                                .arg(xml.dtdName().toString()));
+                    return false;
+                }
+                if (xml.text().contains(QLatin1Char('['))) {
+                    ctx.error(line, column,
+                              QStringLiteral("internal DTD subsets (entity declarations) are not allowed"));
+                    return false;
+                }
+                break;
+            case QXmlStreamReader::StartElement: {
+                if (static_cast<int>(stack.size()) >= kMaxDepth) {
+                    ctx.error(line, column, QStringLiteral("elements nested deeper than %1 levels").arg(kMaxDepth));
+                    return false;
+                }
+                Node* node = nullptr;
+                if (stack.empty()) {
+                    if (haveRoot) {
+                        ctx.error(line, column, QStringLiteral("more than one root element"));
+                        return false;
+                    }
+                    haveRoot = true;
+                    node = &root;
+                } else {
+                    stack.back()->children.emplace_back();
+                    node = &stack.back()->children.back();
+                }
+                node->name = xml.name().toString();
+                node->line = line;
+                node->column = column;
+                for (const QXmlStreamAttribute& a : xml.attributes())
+                    node->attributes.emplace_back(a.qualifiedName().toString(), a.value().toString());
+                stack.push_back(node);
+                break;
+            }
+            case QXmlStreamReader::EndElement:
+                stack.pop_back();
+                break;
+            case QXmlStreamReader::Characters:
+                if (!xml.isWhitespace()) {
+                    const QString where = stack.empty() ? QStringLiteral("outside the root element")
+                                                        : QStringLiteral("in <%1>").arg(stack.back()->name);
+                    ctx.error(line, column, QStringLiteral("unexpected text '%1' %2")
+                                                .arg(xml.text().toString().trimmed().left(40), where));
+                    return false;
+                }
+                break;
+            case QXmlStreamReader::Comment:
+                if (!haveRoot && description.isEmpty())
+                    description = xml.text().toString().trimmed();
+                break;
+            case QXmlStreamReader::EntityReference:
+                ctx.error(line, column, QStringLiteral("entity references are not allowed ('&%1;')")
+                                            .arg(xml.name().toString()));
+                return false;
+            case QXmlStreamReader::Invalid:
+                break;
+            default:
+                break;
+        }
+    }
+    if (xml.hasError()) {
+        const auto [line, column] = where();
+        ctx.error(line, column, QStringLiteral("malformed XML: %1").arg(xml.errorString()));
+        return false;
+    }
+    if (!haveRoot) {
+        ctx.error(1, 1, QStringLiteral("the file has no root element"));
+        return false;
+    }
+    return true;
+}
+
+// reads the attributes of one element, reporting unknown, missing and malformed ones
+class Attributes {
+public:
+    Attributes(Context& ctx, const Node& node, std::initializer_list<const char*> allowed)
+        : ctx_(ctx), node_(node) {
+        for (const auto& [name, value] : node.attributes) {
+            bool known = false;
+            for (const char* a : allowed)
+                known = known || name == QLatin1String(a);
+            if (!known)
+                ctx_.error(node_, QStringLiteral("<%1>: unknown attribute '%2'").arg(node_.name, name));
+        }
+    }
+
+    bool has(const char* name) const { return find(name) != nullptr; }
+
+    QString text(const char* name, const QString& fallback = QString()) const {
+        const QString* v = find(name);
+        return v ? *v : fallback;
+    }
+
+    QString required(const char* name) const {
+        const QString* v = find(name);
+        if (!v) {
+            ctx_.error(node_, QStringLiteral("<%1>: missing attribute '%2'").arg(node_.name, QLatin1String(name)));
+            return QString();
+        }
+        return *v;
+    }
+
+    double number(const char* name, double fallback, double min, double max) const {
+        const QString* v = find(name);
+        return v ? parseNumber(name, *v, min, max) : fallback;
+    }
+
+    double requiredNumber(const char* name, double min, double max) const {
+        const QString* v = find(name);
+        if (!v) {
+            ctx_.error(node_, QStringLiteral("<%1>: missing attribute '%2'").arg(node_.name, QLatin1String(name)));
+            return 0.0;
+        }
+        return parseNumber(name, *v, min, max);
+    }
+
+    qint64 integer(const char* name, qint64 fallback, qint64 min, qint64 max) const {
+        const QString* v = find(name);
+        if (!v)
+            return fallback;
+        bool ok = false;
+        const qint64 n = v->trimmed().toLongLong(&ok);
+        if (!ok || n < min || n > max) {
+            ctx_.error(node_, QStringLiteral("<%1>: attribute '%2' must be an integer in [%3, %4], got '%5'")
+                                  .arg(node_.name, QLatin1String(name))
+                                  .arg(min)
+                                  .arg(max)
+                                  .arg(v->left(40)));
+            return fallback;
+        }
+        return n;
+    }
+
+    /// One of the given words.
+    QString choice(const char* name, const QString& fallback, const QStringList& choices) const {
+        const QString* v = find(name);
+        if (!v)
+            return fallback;
+        if (!choices.contains(*v)) {
+            ctx_.error(node_, QStringLiteral("<%1>: attribute '%2' must be one of %3, got '%4'")
+                                  .arg(node_.name, QLatin1String(name), choices.join(QStringLiteral(", ")),
+                                       v->left(40)));
+            return fallback;
+        }
+        return *v;
+    }
+
+private:
+    const QString* find(const char* name) const {
+        for (const auto& [n, v] : node_.attributes)
+            if (n == QLatin1String(name))
+                return &v;
+        return nullptr;
+    }
+
+    double parseNumber(const char* name, const QString& text, double min, double max) const {
+        bool ok = false;
+        const double v = text.trimmed().toDouble(&ok);
+        if (!ok || !std::isfinite(v)) {
+            ctx_.error(node_, QStringLiteral("<%1>: attribute '%2' must be a finite number, got '%3'")
+                                  .arg(node_.name, QLatin1String(name), text.left(40)));
+            return 0.0;
+        }
+        if (v < min || v > max) {
+            ctx_.error(node_, QStringLiteral("<%1>: attribute '%2' = %3 is out of range [%4, %5]")
+                                  .arg(node_.name, QLatin1String(name), text.left(40))
+                                  .arg(min)
+                                  .arg(max));
+            return 0.0;
+        }
+        return v;
+    }
+
+    Context& ctx_;
+    const Node& node_;
+};
+
+// reports children whose names are not allowed or that appear too often
+void checkChildren(Context& ctx, const Node& node, const std::vector<std::pair<const char*, int>>& allowed) {
+    std::map<QString, int> counts;
+    for (const Node& c : node.children) {
+        int max = -1;
+        for (const auto& [name, m] : allowed)
+            if (c.name == QLatin1String(name))
+                max = m;
+        if (max < 0) {
+            ctx.error(c, QStringLiteral("unknown element <%1> in <%2>").arg(c.name, node.name));
+            continue;
+        }
+        if (++counts[c.name] > max && max > 0)
+            ctx.error(c, QStringLiteral("<%1> may appear only once in <%2>").arg(c.name, node.name));
+    }
+}
+
+const Node* firstChild(const Node& node, const char* name) {
+    for (const Node& c : node.children)
+        if (c.name == QLatin1String(name))
+            return &c;
+    return nullptr;
+}
+
+constexpr double kHuge = 1e9;      // bound for free-valued numbers
+constexpr double kAngleMax = 1e5;  // bound for angles in degrees
+
+bool isValidId(const QString& id) {
+    if (id.isEmpty() || id.size() > 200)
+        return false;
+    const QChar first = id.front();
+    if (!(first.isLetter() || first == QLatin1Char('_')))
+        return false;
+    for (QChar c : id)
+        if (!(c.isLetterOrNumber() || c == QLatin1Char('_') || c == QLatin1Char('-') || c == QLatin1Char('.')))
+            return false;
+    return true;
+}
+
+// where each id was defined, for messages about it
+struct Locations {
+    std::map<QString, const Node*> modules;
+    std::map<QString, const Node*> neurons;
+    std::map<QString, const Node*> connections;  // by child module id
+};
+
+struct Reader {
+    Context& ctx;
+    Locations where;
+    std::vector<Module> modules;
+    cpg::NetworkSpec network;
+    RootPose rootPose;
+    std::vector<std::pair<const Node*, QString>> links;  // link node, its child neuron id
+    const Node* cpgNode = nullptr;
+
+    cpg::ParamSpec readParam(const Node& n, QString* name) {
+        checkChildren(ctx, n, {});
+        Attributes a(ctx, n, {"name", "value", "open", "min", "max", "share"});
+        *name = a.required("name");
+        if (name->isEmpty() && a.has("name"))
+            ctx.error(n, QStringLiteral("<param>: attribute 'name' must not be empty"));
+        cpg::ParamSpec p;
+        p.value = a.requiredNumber("value", -kHuge, kHuge);
+        p.open = a.choice("open", QStringLiteral("false"), {QStringLiteral("true"), QStringLiteral("false")}) ==
+                 QLatin1String("true");
+        p.share = a.text("share");
+        if (p.open) {
+            if (!a.has("min") || !a.has("max")) {
+                ctx.error(n, QStringLiteral("<param> '%1': an open parameter needs 'min' and 'max'").arg(*name));
+                return p;
+            }
+            p.min = a.number("min", 0, -kHuge, kHuge);
+            p.max = a.number("max", 0, -kHuge, kHuge);
+            if (!(p.min < p.max))
+                ctx.error(n, QStringLiteral("<param> '%1': min must be less than max").arg(*name));
+            else if (p.value < p.min || p.value > p.max)
+                ctx.error(n, QStringLiteral("<param> '%1': value %2 is outside [min, max] = [%3, %4]")
+                                 .arg(*name)
+                                 .arg(p.value)
+                                 .arg(p.min)
+                                 .arg(p.max));
+        } else if (a.has("min") || a.has("max") || a.has("share")) {
+            ctx.error(n, QStringLiteral("<param> '%1': min, max and share need open=\"true\"").arg(*name));
+        }
+        return p;
+    }
+
+    cpg::ParamMap readParams(const Node& owner) {
+        cpg::ParamMap params;
+        for (const Node& c : owner.children) {
+            if (c.name != QLatin1String("param"))
+                continue;
+            QString name;
+            const cpg::ParamSpec p = readParam(c, &name);
+            if (params.count(name))
+                ctx.error(c, QStringLiteral("parameter '%1' is given twice in <%2>").arg(name, owner.name));
+            params[name] = p;
+        }
+        return params;
+    }
+
+    void readNeuron(const Node& n, const QString& moduleId) {
+        checkChildren(ctx, n, {{"param", 0}, {"link", 0}});
+        Attributes a(ctx, n, {"id", "joint", "sign", "servo_offset"});
+        cpg::NeuronSpec spec;
+        spec.id = a.required("id");
+        spec.module = moduleId;
+        spec.joint = static_cast<int>(a.integer("joint", 0, 0, kJointCount - 1));
+        if (!a.has("joint"))
+            ctx.error(n, QStringLiteral("<neuron>: missing attribute 'joint'"));
+        spec.sign = a.choice("sign", QStringLiteral("1"), {QStringLiteral("1"), QStringLiteral("-1")}).toDouble();
+        spec.servoOffset = a.number("servo_offset", 0, -kAngleMax, kAngleMax);
+        spec.params = readParams(n);
+        for (const Node& c : n.children) {
+            if (c.name != QLatin1String("link"))
+                continue;
+            checkChildren(ctx, c, {{"param", 0}});
+            Attributes la(ctx, c, {"from"});
+            cpg::LinkSpec link;
+            link.from = la.required("from");
+            link.params = readParams(c);
+            for (const cpg::LinkSpec& other : spec.links)
+                if (other.from == link.from)
+                    ctx.error(c, QStringLiteral("neuron '%1' has two links from '%2'").arg(spec.id, link.from));
+            spec.links.push_back(link);
+            links.emplace_back(&c, spec.id);
+        }
+        if (!spec.id.isEmpty() && !isValidId(spec.id))
+            ctx.error(n, QStringLiteral("neuron id '%1' must start with a letter and hold only letters, "
+                                        "digits, '_', '-' and '.'")
+                             .arg(spec.id.left(40)));
+        else if (where.neurons.count(spec.id) || where.modules.count(spec.id))
+            ctx.error(n, QStringLiteral("id '%1' is already used").arg(spec.id));
+        where.neurons[spec.id] = &n;
+        network.neurons.push_back(spec);
+    }
+
+    void readModule(const Node& n, const QString& parentId) {
+        checkChildren(ctx, n, {{"pose", 1}, {"connection", 1}, {"joints", 1}, {"neuron_list", 1}, {"module", 0}});
+        Attributes a(ctx, n, {"id", "name"});
+        Module m;
+        m.id = a.required("id");
+        m.name = a.text("name");
+        if (!m.id.isEmpty() && !isValidId(m.id))
+            ctx.error(n, QStringLiteral("module id '%1' must start with a letter and hold only letters, "
+                                        "digits, '_', '-' and '.'")
+                             .arg(m.id.left(40)));
+        else if (where.modules.count(m.id))
+            ctx.error(n, QStringLiteral("module id '%1' is already used").arg(m.id));
+        where.modules[m.id] = &n;
+        if (static_cast<int>(modules.size()) >= kMaxModules) {
+            ctx.error(n, QStringLiteral("a robot may have at most %1 modules").arg(kMaxModules));
+            return;
+        }
+
+        const Node* pose = firstChild(n, "pose");
+        const Node* connection = firstChild(n, "connection");
+        if (parentId.isEmpty()) {
+            if (connection)
+                ctx.error(*connection, QStringLiteral("the root module has no parent to connect to"));
+            if (pose) {
+                checkChildren(ctx, *pose, {});
+                Attributes pa(ctx, *pose, {"x", "y", "z", "roll", "pitch", "yaw"});
+                rootPose.x = pa.number("x", 0, -kHuge, kHuge);
+                rootPose.y = pa.number("y", 0, -kHuge, kHuge);
+                rootPose.z = pa.number("z", 0, -kHuge, kHuge);
+                rootPose.roll = pa.number("roll", 0, -kAngleMax, kAngleMax);
+                rootPose.pitch = pa.number("pitch", 0, -kAngleMax, kAngleMax);
+                rootPose.yaw = pa.number("yaw", 0, -kAngleMax, kAngleMax);
+            }
+        } else {
+            if (pose)
+                ctx.error(*pose, QStringLiteral("only the root module has a <pose>; module '%1' is placed by its "
+                                                "connection")
+                                     .arg(m.id));
+            if (!connection) {
+                ctx.error(n, QStringLiteral("module '%1' needs a <connection> to its parent '%2'").arg(m.id, parentId));
+            } else {
+                checkChildren(ctx, *connection, {});
+                Attributes ca(ctx, *connection, {"parent_face", "face", "rotation"});
+                Connection c;
+                c.parent = parentId;
+                const QString pf = ca.required("parent_face");
+                const QString cf = ca.required("face");
+                const auto parentFace = faceFromName(pf);
+                const auto childFace = faceFromName(cf);
+                const QString faces = QStringLiteral("A-x, A-y, A-z, A+y, A+z, B-y, B+z, B+x, B+y, B-z");
+                if (!pf.isEmpty() && !parentFace)
+                    ctx.error(*connection, QStringLiteral("<connection>: unknown parent_face '%1' (faces: %2)")
+                                               .arg(pf.left(20), faces));
+                if (!cf.isEmpty() && !childFace)
+                    ctx.error(*connection,
+                              QStringLiteral("<connection>: unknown face '%1' (faces: %2)").arg(cf.left(20), faces));
+                c.parentFace = parentFace.value_or(Face::AmX);
+                c.childFace = childFace.value_or(Face::AmX);
+                const QString rot = ca.choice("rotation", QStringLiteral("0"),
+                                              {QStringLiteral("0"), QStringLiteral("90"), QStringLiteral("180"),
+                                               QStringLiteral("270")});
+                c.rotation = rot.toInt() / 90;
+                m.connection = c;
+                where.connections[m.id] = connection;
+            }
+        }
+        if (const Node* joints = firstChild(n, "joints")) {
+            checkChildren(ctx, *joints, {});
+            Attributes ja(ctx, *joints, {"j0", "j1", "j2"});
+            m.joints = {ja.number("j0", 0, -kAngleMax, kAngleMax), ja.number("j1", 0, -kAngleMax, kAngleMax),
+                        ja.number("j2", 0, -kAngleMax, kAngleMax)};
+        }
+        modules.push_back(m);
+        if (const Node* neurons = firstChild(n, "neuron_list")) {
+            checkChildren(ctx, *neurons, {{"neuron", 0}});
+            Attributes(ctx, *neurons, {});
+            for (const Node& c : neurons->children)
+                if (c.name == QLatin1String("neuron"))
+                    readNeuron(c, m.id);
+        }
+        for (const Node& c : n.children)
+            if (c.name == QLatin1String("module"))
+                readModule(c, m.id);
+    }
+
+    void readCpg(const Node& n) {
+        cpgNode = &n;
+        checkChildren(ctx, n, {{"param", 0}});
+        Attributes a(ctx, n, {"model", "gait"});
+        network.model = a.required("model");
+        network.gait = a.text("gait");
+        network.globals = readParams(n);
+    }
+
+    // references and faces across the tree, located where they were written
+    void checkReferences() {
+        std::map<QString, std::set<int>> usedFaces;
+        for (const Module& m : modules) {
+            if (!m.connection)
+                continue;
+            const Connection& c = *m.connection;
+            const Node* at = where.connections[m.id];
+            auto& parentFaces = usedFaces[c.parent];
+            if (!parentFaces.insert(static_cast<int>(c.parentFace)).second)
+                ctx.error(*at, QStringLiteral("face %1 of module '%2' is already used").arg(faceName(c.parentFace), c.parent));
+            usedFaces[m.id].insert(static_cast<int>(c.childFace));
+        }
+        std::set<std::pair<QString, int>> drivenJoints;
+        for (const cpg::NeuronSpec& n : network.neurons)
+            if (!drivenJoints.insert({n.module, n.joint}).second)
+                ctx.error(*where.neurons[n.id], QStringLiteral("joint %1 of module '%2' already has a neuron")
+                                                    .arg(n.joint)
+                                                    .arg(n.module));
+        for (const auto& [node, child] : links) {
+            Attributes la(ctx, *node, {"from"});
+            const QString from = la.text("from");
+            if (!from.isEmpty() && !where.neurons.count(from))
+                ctx.error(*node, QStringLiteral("neuron '%1' has a link from unknown neuron '%2'").arg(child, from.left(40)));
+        }
+    }
+
+    // open parameters with one share name must agree on their bounds
+    void checkShares() {
+        std::map<QString, std::pair<double, double>> bounds;
+        auto check = [&](const cpg::ParamSpec& p, const Node& at, const QString& what) {
+            if (!p.open || p.share.isEmpty())
+                return;
+            const auto it = bounds.find(p.share);
+            if (it == bounds.end())
+                bounds[p.share] = {p.min, p.max};
+            else if (it->second.first != p.min || it->second.second != p.max)
+                ctx.error(at, QStringLiteral("%1: share group '%2' has bounds [%3, %4] elsewhere, not [%5, %6]")
+                                  .arg(what, p.share)
+                                  .arg(it->second.first)
+                                  .arg(it->second.second)
+                                  .arg(p.min)
+                                  .arg(p.max));
+        };
+        for (const auto& [name, p] : network.globals)
+            check(p, *cpgNode, QStringLiteral("cpg parameter '%1'").arg(name));
+        for (const cpg::NeuronSpec& n : network.neurons) {
+            for (const auto& [name, p] : n.params)
+                check(p, *where.neurons[n.id], QStringLiteral("neuron '%1' parameter '%2'").arg(n.id, name));
+            for (const cpg::LinkSpec& l : n.links)
+                for (const auto& [name, p] : l.params)
+                    check(p, *where.neurons[n.id],
+                          QStringLiteral("link '%1' -> '%2' parameter '%3'").arg(l.from, n.id, name));
+        }
+    }
+};
+
+void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
+    checkChildren(ctx, n, {});
+    Attributes a(ctx, n, {"duration", "time_step", "control_step", "settle_time", "gravity", "friction",
+                          "solver_iterations"});
+    s.duration = a.number("duration", s.duration, 1e-3, 1e5);
+    s.timeStep = a.number("time_step", s.timeStep, 1e-5, 0.1);
+    s.controlStep = a.number("control_step", s.controlStep, 1e-5, 1.0);
+    s.settleTime = a.number("settle_time", s.settleTime, 0, 1e5);
+    s.gravity = a.number("gravity", s.gravity, 0, 100);
+    s.friction = a.number("friction", s.friction, 0, 100);
+    s.solverIterations = static_cast<int>(a.integer("solver_iterations", s.solverIterations, 1, 10000));
+    if (s.settleTime >= s.duration)
+        ctx.error(n, QStringLiteral("<simulation>: settle_time must be less than duration"));
+    const double ratio = s.controlStep / s.timeStep;
+    if (ratio < 1 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-6)
+        ctx.error(n, QStringLiteral("<simulation>: control_step must be a whole multiple of time_step"));
+}
+
+void readServo(Context& ctx, const Node& n, ServoSettings& s) {
+    checkChildren(ctx, n, {});
+    Attributes a(ctx, n, {"controller", "kp", "ki", "kd", "max_speed", "max_torque", "feedback_gain"});
+    s.controller = a.choice("controller", s.controller, {QStringLiteral("p"), QStringLiteral("pid")});
+    s.kp = a.number("kp", s.kp, 0, 1e6);
+    s.ki = a.number("ki", s.ki, 0, 1e6);
+    s.kd = a.number("kd", s.kd, 0, 1e6);
+    s.maxSpeed = a.number("max_speed", s.maxSpeed, 1e-3, 1e3);
+    s.maxTorque = a.number("max_torque", s.maxTorque, 1e-3, 1e4);
+    s.feedbackGain = a.number("feedback_gain", s.feedbackGain, 0, 1e3);
+}
+
+void readOptimizer(Context& ctx, const Node& n, OptimizerSpec& o) {
+    checkChildren(ctx, n, {{"setting", 0}});
+    Attributes a(ctx, n, {"algorithm", "seed", "iterations"});
+    o.algorithm = a.choice("algorithm", o.algorithm,
+                           {QStringLiteral("pso"), QStringLiteral("cmaes"), QStringLiteral("powell"),
+                            QStringLiteral("random")});
+    o.seed = static_cast<quint64>(a.integer("seed", static_cast<qint64>(o.seed), 0,
+                                            std::numeric_limits<qint64>::max()));
+    o.iterations = static_cast<int>(a.integer("iterations", o.iterations, 1, 1000000));
+    for (const Node& c : n.children) {
+        if (c.name != QLatin1String("setting"))
+            continue;
+        checkChildren(ctx, c, {});
+        Attributes sa(ctx, c, {"name", "value"});
+        const QString name = sa.required("name");
+        const QString value = sa.required("value");
+        if (o.settings.count(name))
+            ctx.error(c, QStringLiteral("optimizer setting '%1' is given twice").arg(name));
+        o.settings[name] = value;
+    }
+}
+
+}  // namespace
+
+QString ConfigReadResult::errorText() const {
+    QStringList lines;
+    for (const Diagnostic& d : errors)
+        lines << d.toString();
+    return lines.join(QLatin1Char('\n'));
+}
+
+ConfigReadResult parseConfig(const QByteArray& data, const QString& fileName) {
+    Context ctx{fileName, {}};
+    ConfigReadResult result;
+    Node root;
+    QString description;
+    if (data.size() > kMaxFileSize) {
+        ctx.error(1, 1, QStringLiteral("the file is larger than %1 MiB").arg(kMaxFileSize >> 20));
+        result.errors = ctx.errors;
+        return result;
+    }
+    if (!buildTree(data, ctx, root, description)) {
+        result.errors = ctx.errors;
+        return result;
+    }
+    if (root.name != QLatin1String("roombot_config")) {
+        ctx.error(root, QStringLiteral("the root element must be <roombot_config>, not <%1>").arg(root.name));
+        result.errors = ctx.errors;
+        return result;
+    }
+
+    RobotConfig config;
+    config.description = description;
+    checkChildren(ctx, root, {{"module_tree", 1}, {"parameter", 1}, {"optimizer", 1}});
+    {
+        Attributes a(ctx, root, {"version", "name"});
+        const QString version = a.required("version");
+        if (!version.isEmpty() && version != QString::number(kConfigVersion))
+            ctx.error(root, QStringLiteral("unsupported format version '%1' (this program reads version %2)")
+                                .arg(version.left(20))
+                                .arg(kConfigVersion));
+        config.name = a.text("name");
+    }
+
+    Reader reader{ctx, {}, {}, {}, {}, {}, nullptr};
+    const Node* tree = firstChild(root, "module_tree");
+    if (!tree) {
+        ctx.error(root, QStringLiteral("<roombot_config> needs a <module_tree>"));
+    } else {
+        checkChildren(ctx, *tree, {{"cpg", 1}, {"module", 1}});
+        Attributes(ctx, *tree, {});
+        if (const Node* cpg = firstChild(*tree, "cpg"))
+            reader.readCpg(*cpg);
+        if (const Node* rootModule = firstChild(*tree, "module"))
+            reader.readModule(*rootModule, QString());
+        else
+            ctx.error(*tree, QStringLiteral("<module_tree> needs a root <module>"));
+    }
+    if (const Node* parameter = firstChild(root, "parameter")) {
+        checkChildren(ctx, *parameter, {{"simulation", 1}, {"servo", 1}});
+        Attributes(ctx, *parameter, {});
+        if (const Node* s = firstChild(*parameter, "simulation"))
+            readSimulation(ctx, *s, config.simulation);
+        if (const Node* s = firstChild(*parameter, "servo"))
+            readServo(ctx, *s, config.servo);
+    }
+    if (const Node* optimizer = firstChild(root, "optimizer"))
+        readOptimizer(ctx, *optimizer, config.optimizer);
+
+    if (!ctx.failed()) {
+        reader.checkReferences();
+        reader.checkShares();
+    }
+    if (!ctx.failed()) {
+        QString why;
+        auto built = RobotDesign::fromModules(reader.modules, reader.rootPose, reader.network, &why);
+        if (!built) {
+            // locate the problem: overlapping modules at the later one, anything else at the tree
+            const Node* at = tree;
+            for (const auto& [id, node] : reader.where.modules)
+                if (why.contains(QStringLiteral("'%1'").arg(id)) && node->line >= at->line)
+                    at = node;
+            ctx.error(*at, why);
+        } else {
+            config.design = *built;
+        }
+    }
+    if (ctx.failed()) {
+        result.errors = ctx.errors;
+        return result;
+    }
+    result.config = std::move(config);
+    return result;
+}
+
+ConfigReadResult readConfigFile(const QString& path) {
+    QFile file(path);
+    ConfigReadResult result;
+    if (!file.open(QIODevice::ReadOnly)) {
+        result.errors.push_back({path, 0, 0, QStringLiteral("cannot open: %1").arg(file.errorString())});
+        return result;
+    }
+    if (file.size() > kMaxFileSize) {
+        result.errors.push_back({path, 1, 1, QStringLiteral("the file is larger than %1 MiB").arg(kMaxFileSize >> 20)});
+        return result;
+    }
+    return parseConfig(file.readAll(), path);
+}
+
+namespace {
+
+QString num(double v) { return QString::number(v, 'g', QLocale::FloatingPointShortest); }
+
+void writeParams(QXmlStreamWriter& w, const cpg::ParamMap& params) {
+    for (const auto& [name, p] : params) {
+        w.writeEmptyElement(QStringLiteral("param"));
+        w.writeAttribute(QStringLiteral("name"), name);
+        w.writeAttribute(QStringLiteral("value"), num(p.value));
+        if (p.open) {
+            w.writeAttribute(QStringLiteral("open"), QStringLiteral("true"));
+            w.writeAttribute(QStringLiteral("min"), num(p.min));
+            w.writeAttribute(QStringLiteral("max"), num(p.max));
+            if (!p.share.isEmpty())
+                w.writeAttribute(QStringLiteral("share"), p.share);
+        }
+    }
+}
+
+void writeModule(QXmlStreamWriter& w, const RobotDesign& d, int index) {
+    const Module& m = d.modules()[static_cast<size_t>(index)];
+    w.writeStartElement(QStringLiteral("module"));
+    w.writeAttribute(QStringLiteral("id"), m.id);
+    if (!m.name.isEmpty())
+        w.writeAttribute(QStringLiteral("name"), m.name);
+    if (!m.connection) {
+        const RootPose& p = d.rootPose();
+        w.writeEmptyElement(QStringLiteral("pose"));
+        w.writeAttribute(QStringLiteral("x"), num(p.x));
+        w.writeAttribute(QStringLiteral("y"), num(p.y));
+        w.writeAttribute(QStringLiteral("z"), num(p.z));
+        w.writeAttribute(QStringLiteral("roll"), num(p.roll));
+        w.writeAttribute(QStringLiteral("pitch"), num(p.pitch));
+        w.writeAttribute(QStringLiteral("yaw"), num(p.yaw));
+    } else {
+        w.writeEmptyElement(QStringLiteral("connection"));
+        w.writeAttribute(QStringLiteral("parent_face"), faceName(m.connection->parentFace));
+        w.writeAttribute(QStringLiteral("face"), faceName(m.connection->childFace));
+        w.writeAttribute(QStringLiteral("rotation"), QString::number(m.connection->rotation * 90));
+    }
+    w.writeEmptyElement(QStringLiteral("joints"));
+    w.writeAttribute(QStringLiteral("j0"), num(m.joints[0]));
+    w.writeAttribute(QStringLiteral("j1"), num(m.joints[1]));
+    w.writeAttribute(QStringLiteral("j2"), num(m.joints[2]));
+
+    bool hasNeurons = false;
+    for (const cpg::NeuronSpec& n : d.network().neurons)
+        hasNeurons = hasNeurons || n.module == m.id;
+    if (hasNeurons) {
+        w.writeStartElement(QStringLiteral("neuron_list"));
+        for (const cpg::NeuronSpec& n : d.network().neurons) {
+            if (n.module != m.id)
+                continue;
+            w.writeStartElement(QStringLiteral("neuron"));
+            w.writeAttribute(QStringLiteral("id"), n.id);
+            w.writeAttribute(QStringLiteral("joint"), QString::number(n.joint));
+            w.writeAttribute(QStringLiteral("sign"), n.sign < 0 ? QStringLiteral("-1") : QStringLiteral("1"));
+            w.writeAttribute(QStringLiteral("servo_offset"), num(n.servoOffset));
+            writeParams(w, n.params);
+            for (const cpg::LinkSpec& l : n.links) {
+                w.writeStartElement(QStringLiteral("link"));
+                w.writeAttribute(QStringLiteral("from"), l.from);
+                writeParams(w, l.params);
+                w.writeEndElement();
+            }
+            w.writeEndElement();
+        }
+        w.writeEndElement();
+    }
+    for (int c : d.children(index))
+        writeModule(w, d, c);
+    w.writeEndElement();
+}
+
+}  // namespace
+
+QByteArray writeConfig(const RobotConfig& config) {
+    QByteArray out;
+    QXmlStreamWriter w(&out);
+    w.setAutoFormatting(true);
+    w.setAutoFormattingIndent(2);
+    w.writeStartDocument();
+    w.writeDTD(QStringLiteral("<!DOCTYPE roombot_config PUBLIC \"%1\" \"roombot_config.dtd\">")
+                   .arg(QLatin1String(kConfigPublicId)));
+    if (!config.description.isEmpty()) {
+        // a comment cannot hold "--"
+        QString text = config.description;
+        text.replace(QStringLiteral("--"), QStringLiteral("- -"));
+        w.writeComment(QLatin1Char(' ') + text + QLatin1Char(' '));
+    }
+    w.writeStartElement(QStringLiteral("roombot_config"));
+    w.writeAttribute(QStringLiteral("version"), QString::number(kConfigVersion));
+    if (!config.name.isEmpty())
+        w.writeAttribute(QStringLiteral("name"), config.name);
+
+    w.writeStartElement(QStringLiteral("module_tree"));
+    const cpg::NetworkSpec& net = config.design.network();
+    w.writeStartElement(QStringLiteral("cpg"));
+    w.writeAttribute(QStringLiteral("model"), net.model);
+    if (!net.gait.isEmpty())
+        w.writeAttribute(QStringLiteral("gait"), net.gait);
+    writeParams(w, net.globals);
+    w.writeEndElement();
+    writeModule(w, config.design, 0);
+    w.writeEndElement();
+
+    w.writeStartElement(QStringLiteral("parameter"));
+    const SimulationSettings& s = config.simulation;
+    w.writeEmptyElement(QStringLiteral("simulation"));
+    w.writeAttribute(QStringLiteral("duration"), num(s.duration));
+    w.writeAttribute(QStringLiteral("time_step"), num(s.timeStep));
+    w.writeAttribute(QStringLiteral("control_step"), num(s.controlStep));
+    w.writeAttribute(QStringLiteral("settle_time"), num(s.settleTime));
+    w.writeAttribute(QStringLiteral("gravity"), num(s.gravity));
+    w.writeAttribute(QStringLiteral("friction"), num(s.friction));
+    w.writeAttribute(QStringLiteral("solver_iterations"), QString::number(s.solverIterations));
+    const ServoSettings& v = config.servo;
+    w.writeEmptyElement(QStringLiteral("servo"));
+    w.writeAttribute(QStringLiteral("controller"), v.controller);
+    w.writeAttribute(QStringLiteral("kp"), num(v.kp));
+    w.writeAttribute(QStringLiteral("ki"), num(v.ki));
+    w.writeAttribute(QStringLiteral("kd"), num(v.kd));
+    w.writeAttribute(QStringLiteral("max_speed"), num(v.maxSpeed));
+    w.writeAttribute(QStringLiteral("max_torque"), num(v.maxTorque));
+    w.writeAttribute(QStringLiteral("feedback_gain"), num(v.feedbackGain));
+    w.writeEndElement();
+
+    const OptimizerSpec& o = config.optimizer;
+    w.writeStartElement(QStringLiteral("optimizer"));
+    w.writeAttribute(QStringLiteral("algorithm"), o.algorithm);
+    w.writeAttribute(QStringLiteral("seed"), QString::number(o.seed));
+    w.writeAttribute(QStringLiteral("iterations"), QString::number(o.iterations));
+    for (const auto& [name, value] : o.settings) {
+        w.writeEmptyElement(QStringLiteral("setting"));
+        w.writeAttribute(QStringLiteral("name"), name);
+        w.writeAttribute(QStringLiteral("value"), value);
+    }
+    w.writeEndElement();
+
+    w.writeEndElement();
+    w.writeEndDocument();
+    return out;
+}
+
+bool saveConfigFile(const RobotConfig& config, const QString& path, QString* error) {
+    const QByteArray bytes = writeConfig(config);
+    QSaveFile file(path);
+    if (!file.open(QIODevice::WriteOnly)) {
+        if (error)
+            *error = QStringLiteral("%1: cannot write: %2").arg(path, file.errorString());
+        return false;
+    }
+    if (file.write(bytes) != bytes.size() || !file.commit()) {
+        if (error)
+            *error = QStringLiteral("%1: cannot write: %2").arg(path, file.errorString());
+        file.cancelWriting();
+        return false;
+    }
+    return true;
+}
+
+}  // namespace roombots::model

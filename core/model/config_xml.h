@@ -1,0 +1,40 @@
+#pragma once
+// Reading and writing configuration files (DESIGN.md section 8, resources/roombot_config.dtd).
+// Reading is strict: unknown elements and attributes, bad numbers, out-of-range values and
+// dangling references are errors, each reported as file:line:column: message. A file with
+// any error gives no configuration at all (never a half-loaded one). Saving is atomic.
+
+#include "core/model/config.h"
+#include "core/util/error.h"
+
+#include <QByteArray>
+#include <optional>
+#include <vector>
+
+namespace roombots::model {
+
+/// The public identifier every written file names in its DOCTYPE.
+extern const char* const kConfigPublicId;
+/// The file format version this program reads and writes.
+constexpr int kConfigVersion = 1;
+
+/// The outcome of reading a configuration: a config, or the problems found (never both).
+struct ConfigReadResult {
+    std::optional<RobotConfig> config;
+    std::vector<Diagnostic> errors;
+    /// All errors, one "file:line:column: message" per line.
+    QString errorText() const;
+};
+
+/// Reads and checks a configuration from bytes; fileName is used in messages only.
+ConfigReadResult parseConfig(const QByteArray& data, const QString& fileName);
+/// Reads and checks the configuration file at path.
+ConfigReadResult readConfigFile(const QString& path);
+
+/// The configuration as the text of a file (UTF-8, naming the DTD).
+QByteArray writeConfig(const RobotConfig& config);
+/// Writes the configuration atomically: on failure the old file is left as it was and
+/// error says why.
+bool saveConfigFile(const RobotConfig& config, const QString& path, QString* error);
+
+}  // namespace roombots::model
