@@ -1,0 +1,26 @@
+#pragma once
+// Builds an optimizer from text, as a config file or the command line gives it.
+
+#include "core/optim/optimizer.h"
+#include "core/optim/settings.h"
+
+#include <QStringList>
+#include <memory>
+
+namespace roombots::optim {
+
+/// The algorithm names makeOptimizer() accepts: "pso", "cmaes", "powell", "random".
+QStringList algorithmNames();
+
+/// A new optimizer of algorithm over space, seeded with seed. settings holds the algorithm's
+/// settings and the common ones (max_evaluations, max_iterations, target, penalty) by name;
+/// missing ones take their defaults. Throws roombots::Error for an unknown algorithm, an
+/// unknown setting name or an invalid value, naming it.
+std::unique_ptr<Optimizer> makeOptimizer(const QString& algorithm, const ParameterSpace& space,
+                                         const SettingsMap& settings, quint64 seed);
+
+/// Every setting of algorithm with its default value (common ones included), for help texts.
+/// Throws roombots::Error for an unknown algorithm.
+SettingsMap defaultSettings(const QString& algorithm);
+
+}  // namespace roombots::optim
