@@ -5,6 +5,8 @@ target_link_libraries(roombots_cli PUBLIC roombots_core roombots_sim)
 target_sources(roombots_cli PRIVATE
   cli/commands.h cli/commands.cpp
   cli/cli_util.h cli/cli_util.cpp
+  cli/cmd_validate.cpp
+  cli/cmd_info.cpp
   cli/cmd_optimize.cpp
 )
 add_executable(roombots cli/main.cpp)

@@ -41,8 +41,8 @@ void OdeWorld::nearCallback(void* data, dGeomID a, dGeomID b) {
     if (ba && bb && dAreConnectedExcluding(ba, bb, dJointTypeContact))
         return;
     std::vector<dContactGeom> geoms(static_cast<size_t>(self->settings_.maxContactsPerPair));
-    const int n = dCollide(a, b, self->settings_.maxContactsPerPair, geoms.data(),
-                           sizeof(dContactGeom));
+    const int n =
+        dCollide(a, b, self->settings_.maxContactsPerPair, geoms.data(), sizeof(dContactGeom));
     for (int i = 0; i < n; ++i) {
         dContact contact{};
         contact.surface.mode = dContactApprox1;

@@ -14,10 +14,10 @@ namespace roombots::sim {
 
 /// Physical settings of a world. SI units.
 struct WorldSettings {
-    double gravity = -9.81;     ///< m/s^2 along z
-    double friction = 1.0;      ///< Coulomb coefficient between any two surfaces
-    double erp = 0.2;           ///< error reduction parameter
-    double cfm = 1e-5;          ///< constraint force mixing
+    double gravity = -9.81;  ///< m/s^2 along z
+    double friction = 1.0;   ///< Coulomb coefficient between any two surfaces
+    double erp = 0.2;        ///< error reduction parameter
+    double cfm = 1e-5;       ///< constraint force mixing
     int maxContactsPerPair = 8;
 };
 

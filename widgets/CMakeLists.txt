@@ -5,4 +5,5 @@ target_link_libraries(roombots_widgets PUBLIC roombots_core roombots_sim
   Qt5::Widgets Qt5::3DCore Qt5::3DRender Qt5::3DExtras Qt5::3DInput Qt5::Charts)
 target_sources(roombots_widgets PRIVATE
   main_window.h main_window.cpp
+  module_tree_model.h module_tree_model.cpp
 )

@@ -8,7 +8,11 @@ namespace roombots::cli {
 
 const std::vector<Command>& commands() {
     static const std::vector<Command> all = {
-        {"optimize", "optimize a gait (or a standard test function) with PSO, CMA-ES, Powell, random", runOptimize},
+        {"validate", "check configuration files (exit 1 if any is invalid)", runValidate},
+        {"info", "summarize a configuration: modules, joints, neurons, open parameters", runInfo},
+        {"optimize",
+         "optimize a gait (or a standard test function) with PSO, CMA-ES, Powell, random",
+         runOptimize},
     };
     return all;
 }
@@ -23,7 +27,9 @@ QString usage() {
         "\n"
         "Commands:\n");
     for (const Command& c : commands())
-        text += QStringLiteral("  %1  %2\n").arg(QString::fromLatin1(c.name), -12).arg(QString::fromLatin1(c.summary));
+        text += QStringLiteral("  %1  %2\n")
+                    .arg(QString::fromLatin1(c.name), -12)
+                    .arg(QString::fromLatin1(c.summary));
     text += QStringLiteral(
         "\n"
         "Options:\n"
@@ -42,7 +48,8 @@ int run(const QStringList& arguments) {
         return 2;
     }
     const QString name = arguments.at(1);
-    if (name == QLatin1String("-h") || name == QLatin1String("--help") || name == QLatin1String("help")) {
+    if (name == QLatin1String("-h") || name == QLatin1String("--help") ||
+        name == QLatin1String("help")) {
         out() << usage();
         return 0;
     }

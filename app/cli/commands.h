@@ -21,6 +21,8 @@ const std::vector<Command>& commands();
 int run(const QStringList& arguments);
 
 // subcommands (one file each: cmd_<name>.cpp)
+int runValidate(const QStringList& args);
+int runInfo(const QStringList& args);
 int runOptimize(const QStringList& args);
 
 }  // namespace roombots::cli

@@ -36,7 +36,8 @@ std::vector<OpenParameter> openParameters(const RobotDesign& design) {
         collect(out, p, name, QStringLiteral("global:") + name);
     for (const cpg::NeuronSpec& n : net.neurons) {
         for (const auto& [name, p] : n.params)
-            collect(out, p, n.id + QLatin1Char('.') + name, QStringLiteral("neuron:%1:%2").arg(n.id, name));
+            collect(out, p, n.id + QLatin1Char('.') + name,
+                    QStringLiteral("neuron:%1:%2").arg(n.id, name));
         for (const cpg::LinkSpec& l : n.links)
             for (const auto& [name, p] : l.params)
                 collect(out, p, QStringLiteral("%1.%2.%3").arg(n.id, l.from, name),

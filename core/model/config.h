@@ -31,12 +31,12 @@ struct SimulationSettings {
 /// Servo settings, the same for every joint.
 struct ServoSettings {
     QString controller = QStringLiteral("p");  ///< "p" (like Webots) or "pid"
-    double kp = 10.0;          ///< proportional gain [1/s]: velocity command = kp * error
-    double ki = 0.0;           ///< integral gain [1/s^2] (pid only)
-    double kd = 0.0;           ///< derivative gain [1] (pid only)
+    double kp = 10.0;                  ///< proportional gain [1/s]: velocity command = kp * error
+    double ki = 0.0;                   ///< integral gain [1/s^2] (pid only)
+    double kd = 0.0;                   ///< derivative gain [1] (pid only)
     double maxSpeed = kServoMaxSpeed;  ///< speed limit [rad/s]
-    double maxTorque = 5.0;    ///< torque limit [N m]; not published for Roombots
-    double feedbackGain = 0.0; ///< servo-angle feedback into the CPG (0 = open loop)
+    double maxTorque = 5.0;            ///< torque limit [N m]; not published for Roombots
+    double feedbackGain = 0.0;         ///< servo-angle feedback into the CPG (0 = open loop)
 
     friend bool operator==(const ServoSettings& a, const ServoSettings& b) {
         return a.controller == b.controller && a.kp == b.kp && a.ki == b.ki && a.kd == b.kd &&
@@ -60,8 +60,9 @@ struct OptimizerSpec {
 
 /// A whole configuration file.
 struct RobotConfig {
-    QString name;         ///< short name of the robot
-    QString description;  ///< the comment at the top of the file: what it is
+    QString name;  ///< short name of the robot
+    QString
+        description;  ///< the comment at the top of the file: what it is (whitespace-normalized)
     RobotDesign design;
     SimulationSettings simulation;
     ServoSettings servo;
@@ -76,9 +77,9 @@ struct RobotConfig {
 /// One dimension of the search space a configuration opens: an open CPG parameter, or a
 /// group of them sharing one value.
 struct OpenParameter {
-    QString name;     ///< the share name, or "<neuron>.<param>" / "<neuron>.<from>.<param>"
+    QString name;  ///< the share name, or "<neuron>.<param>" / "<neuron>.<from>.<param>"
     double min = 0, max = 0;
-    QString share;    ///< share group (empty when not shared)
+    QString share;        ///< share group (empty when not shared)
     QStringList targets;  ///< the parameters it drives, as keys for applyParameters()
 };
 
@@ -91,6 +92,8 @@ std::vector<OpenParameter> openParameters(const RobotDesign& design);
 void applyParameter(cpg::NetworkSpec& network, const QString& key, double value);
 
 /// Number of Roombots joints of a design (3 per module).
-inline int jointCount(const RobotDesign& d) { return d.moduleCount() * kJointCount; }
+inline int jointCount(const RobotDesign& d) {
+    return d.moduleCount() * kJointCount;
+}
 
 }  // namespace roombots::model

@@ -1,9 +1,10 @@
 #include "core/model/config_xml.h"
 
+#include "core/util/atomic_file.h"
+
 #include <QFile>
 #include <QFileInfo>
 #include <QLocale>
-#include <QSaveFile>
 #include <QSet>
 #include <QXmlStreamReader>
 #include <QXmlStreamWriter>
@@ -19,8 +20,8 @@ const char* const kConfigPublicId = "-//Roombots Studio//DTD Roombot Config 1//E
 namespace {
 
 // limits that keep hostile files from exhausting the machine
-constexpr int kMaxDepth = 256;          // element nesting
-constexpr int kMaxModules = 1000;       // modules in one robot
+constexpr int kMaxDepth = 256;     // element nesting
+constexpr int kMaxModules = 1000;  // modules in one robot
 constexpr qint64 kMaxFileSize = 64 << 20;
 constexpr int kMaxErrors = 50;
 
@@ -52,7 +53,8 @@ bool buildTree(const QByteArray& data, Context& ctx, Node& root, QString& descri
     std::vector<Node*> stack;
     bool haveRoot = false;
     auto where = [&xml] {
-        return std::make_pair(static_cast<int>(xml.lineNumber()), static_cast<int>(xml.columnNumber()));
+        return std::make_pair(static_cast<int>(xml.lineNumber()),
+                              static_cast<int>(xml.columnNumber()));
     };
     while (!xml.atEnd()) {
         const QXmlStreamReader::TokenType token = xml.readNext();
@@ -60,19 +62,23 @@ bool buildTree(const QByteArray& data, Context& ctx, Node& root, QString& descri
         switch (token) {
             case QXmlStreamReader::DTD:
                 if (xml.dtdName() != QLatin1String("roombot_config")) {
-                    ctx.error(line, column, QStringLiteral("the document type must be roombot_config, not '%1'")
-                                                .arg(xml.dtdName().toString()));
+                    ctx.error(line, column,
+                              QStringLiteral("the document type must be roombot_config, not '%1'")
+                                  .arg(xml.dtdName().toString()));
                     return false;
                 }
                 if (xml.text().contains(QLatin1Char('['))) {
                     ctx.error(line, column,
-                              QStringLiteral("internal DTD subsets (entity declarations) are not allowed"));
+                              QStringLiteral(
+                                  "internal DTD subsets (entity declarations) are not allowed"));
                     return false;
                 }
                 break;
             case QXmlStreamReader::StartElement: {
                 if (static_cast<int>(stack.size()) >= kMaxDepth) {
-                    ctx.error(line, column, QStringLiteral("elements nested deeper than %1 levels").arg(kMaxDepth));
+                    ctx.error(
+                        line, column,
+                        QStringLiteral("elements nested deeper than %1 levels").arg(kMaxDepth));
                     return false;
                 }
                 Node* node = nullptr;
@@ -91,7 +97,8 @@ bool buildTree(const QByteArray& data, Context& ctx, Node& root, QString& descri
                 node->line = line;
                 node->column = column;
                 for (const QXmlStreamAttribute& a : xml.attributes())
-                    node->attributes.emplace_back(a.qualifiedName().toString(), a.value().toString());
+                    node->attributes.emplace_back(a.qualifiedName().toString(),
+                                                  a.value().toString());
                 stack.push_back(node);
                 break;
             }
@@ -100,20 +107,23 @@ bool buildTree(const QByteArray& data, Context& ctx, Node& root, QString& descri
                 break;
             case QXmlStreamReader::Characters:
                 if (!xml.isWhitespace()) {
-                    const QString where = stack.empty() ? QStringLiteral("outside the root element")
-                                                        : QStringLiteral("in <%1>").arg(stack.back()->name);
-                    ctx.error(line, column, QStringLiteral("unexpected text '%1' %2")
-                                                .arg(xml.text().toString().trimmed().left(40), where));
+                    const QString where = stack.empty()
+                                              ? QStringLiteral("outside the root element")
+                                              : QStringLiteral("in <%1>").arg(stack.back()->name);
+                    ctx.error(line, column,
+                              QStringLiteral("unexpected text '%1' %2")
+                                  .arg(xml.text().toString().trimmed().left(40), where));
                     return false;
                 }
                 break;
             case QXmlStreamReader::Comment:
                 if (!haveRoot && description.isEmpty())
-                    description = xml.text().toString().trimmed();
+                    description = xml.text().toString().simplified();
                 break;
             case QXmlStreamReader::EntityReference:
-                ctx.error(line, column, QStringLiteral("entity references are not allowed ('&%1;')")
-                                            .arg(xml.name().toString()));
+                ctx.error(line, column,
+                          QStringLiteral("entity references are not allowed ('&%1;')")
+                              .arg(xml.name().toString()));
                 return false;
             case QXmlStreamReader::Invalid:
                 break;
@@ -143,7 +153,8 @@ public:
             for (const char* a : allowed)
                 known = known || name == QLatin1String(a);
             if (!known)
-                ctx_.error(node_, QStringLiteral("<%1>: unknown attribute '%2'").arg(node_.name, name));
+                ctx_.error(node_,
+                           QStringLiteral("<%1>: unknown attribute '%2'").arg(node_.name, name));
         }
     }
 
@@ -157,7 +168,8 @@ public:
     QString required(const char* name) const {
         const QString* v = find(name);
         if (!v) {
-            ctx_.error(node_, QStringLiteral("<%1>: missing attribute '%2'").arg(node_.name, QLatin1String(name)));
+            ctx_.error(node_, QStringLiteral("<%1>: missing attribute '%2'")
+                                  .arg(node_.name, QLatin1String(name)));
             return QString();
         }
         return *v;
@@ -171,7 +183,8 @@ public:
     double requiredNumber(const char* name, double min, double max) const {
         const QString* v = find(name);
         if (!v) {
-            ctx_.error(node_, QStringLiteral("<%1>: missing attribute '%2'").arg(node_.name, QLatin1String(name)));
+            ctx_.error(node_, QStringLiteral("<%1>: missing attribute '%2'")
+                                  .arg(node_.name, QLatin1String(name)));
             return 0.0;
         }
         return parseNumber(name, *v, min, max);
@@ -184,7 +197,8 @@ public:
         bool ok = false;
         const qint64 n = v->trimmed().toLongLong(&ok);
         if (!ok || n < min || n > max) {
-            ctx_.error(node_, QStringLiteral("<%1>: attribute '%2' must be an integer in [%3, %4], got '%5'")
+            ctx_.error(node_, QStringLiteral(
+                                  "<%1>: attribute '%2' must be an integer in [%3, %4], got '%5'")
                                   .arg(node_.name, QLatin1String(name))
                                   .arg(min)
                                   .arg(max)
@@ -201,8 +215,8 @@ public:
             return fallback;
         if (!choices.contains(*v)) {
             ctx_.error(node_, QStringLiteral("<%1>: attribute '%2' must be one of %3, got '%4'")
-                                  .arg(node_.name, QLatin1String(name), choices.join(QStringLiteral(", ")),
-                                       v->left(40)));
+                                  .arg(node_.name, QLatin1String(name),
+                                       choices.join(QStringLiteral(", ")), v->left(40)));
             return fallback;
         }
         return *v;
@@ -220,8 +234,9 @@ private:
         bool ok = false;
         const double v = text.trimmed().toDouble(&ok);
         if (!ok || !std::isfinite(v)) {
-            ctx_.error(node_, QStringLiteral("<%1>: attribute '%2' must be a finite number, got '%3'")
-                                  .arg(node_.name, QLatin1String(name), text.left(40)));
+            ctx_.error(node_,
+                       QStringLiteral("<%1>: attribute '%2' must be a finite number, got '%3'")
+                           .arg(node_.name, QLatin1String(name), text.left(40)));
             return 0.0;
         }
         if (v < min || v > max) {
@@ -239,7 +254,8 @@ private:
 };
 
 // reports children whose names are not allowed or that appear too often
-void checkChildren(Context& ctx, const Node& node, const std::vector<std::pair<const char*, int>>& allowed) {
+void checkChildren(Context& ctx, const Node& node,
+                   const std::vector<std::pair<const char*, int>>& allowed) {
     std::map<QString, int> counts;
     for (const Node& c : node.children) {
         int max = -1;
@@ -251,7 +267,8 @@ void checkChildren(Context& ctx, const Node& node, const std::vector<std::pair<c
             continue;
         }
         if (++counts[c.name] > max && max > 0)
-            ctx.error(c, QStringLiteral("<%1> may appear only once in <%2>").arg(c.name, node.name));
+            ctx.error(c,
+                      QStringLiteral("<%1> may appear only once in <%2>").arg(c.name, node.name));
     }
 }
 
@@ -272,7 +289,8 @@ bool isValidId(const QString& id) {
     if (!(first.isLetter() || first == QLatin1Char('_')))
         return false;
     for (QChar c : id)
-        if (!(c.isLetterOrNumber() || c == QLatin1Char('_') || c == QLatin1Char('-') || c == QLatin1Char('.')))
+        if (!(c.isLetterOrNumber() || c == QLatin1Char('_') || c == QLatin1Char('-') ||
+              c == QLatin1Char('.')))
             return false;
     return true;
 }
@@ -301,12 +319,14 @@ struct Reader {
             ctx.error(n, QStringLiteral("<param>: attribute 'name' must not be empty"));
         cpg::ParamSpec p;
         p.value = a.requiredNumber("value", -kHuge, kHuge);
-        p.open = a.choice("open", QStringLiteral("false"), {QStringLiteral("true"), QStringLiteral("false")}) ==
-                 QLatin1String("true");
+        p.open =
+            a.choice("open", QStringLiteral("false"),
+                     {QStringLiteral("true"), QStringLiteral("false")}) == QLatin1String("true");
         p.share = a.text("share");
         if (p.open) {
             if (!a.has("min") || !a.has("max")) {
-                ctx.error(n, QStringLiteral("<param> '%1': an open parameter needs 'min' and 'max'").arg(*name));
+                ctx.error(n, QStringLiteral("<param> '%1': an open parameter needs 'min' and 'max'")
+                                 .arg(*name));
                 return p;
             }
             p.min = a.number("min", 0, -kHuge, kHuge);
@@ -314,13 +334,16 @@ struct Reader {
             if (!(p.min < p.max))
                 ctx.error(n, QStringLiteral("<param> '%1': min must be less than max").arg(*name));
             else if (p.value < p.min || p.value > p.max)
-                ctx.error(n, QStringLiteral("<param> '%1': value %2 is outside [min, max] = [%3, %4]")
-                                 .arg(*name)
-                                 .arg(p.value)
-                                 .arg(p.min)
-                                 .arg(p.max));
+                ctx.error(n,
+                          QStringLiteral("<param> '%1': value %2 is outside [min, max] = [%3, %4]")
+                              .arg(*name)
+                              .arg(p.value)
+                              .arg(p.min)
+                              .arg(p.max));
         } else if (a.has("min") || a.has("max") || a.has("share")) {
-            ctx.error(n, QStringLiteral("<param> '%1': min, max and share need open=\"true\"").arg(*name));
+            ctx.error(
+                n,
+                QStringLiteral("<param> '%1': min, max and share need open=\"true\"").arg(*name));
         }
         return p;
     }
@@ -333,7 +356,9 @@ struct Reader {
             QString name;
             const cpg::ParamSpec p = readParam(c, &name);
             if (params.count(name))
-                ctx.error(c, QStringLiteral("parameter '%1' is given twice in <%2>").arg(name, owner.name));
+                ctx.error(
+                    c,
+                    QStringLiteral("parameter '%1' is given twice in <%2>").arg(name, owner.name));
             params[name] = p;
         }
         return params;
@@ -348,7 +373,9 @@ struct Reader {
         spec.joint = static_cast<int>(a.integer("joint", 0, 0, kJointCount - 1));
         if (!a.has("joint"))
             ctx.error(n, QStringLiteral("<neuron>: missing attribute 'joint'"));
-        spec.sign = a.choice("sign", QStringLiteral("1"), {QStringLiteral("1"), QStringLiteral("-1")}).toDouble();
+        spec.sign =
+            a.choice("sign", QStringLiteral("1"), {QStringLiteral("1"), QStringLiteral("-1")})
+                .toDouble();
         spec.servoOffset = a.number("servo_offset", 0, -kAngleMax, kAngleMax);
         spec.params = readParams(n);
         for (const Node& c : n.children) {
@@ -361,14 +388,16 @@ struct Reader {
             link.params = readParams(c);
             for (const cpg::LinkSpec& other : spec.links)
                 if (other.from == link.from)
-                    ctx.error(c, QStringLiteral("neuron '%1' has two links from '%2'").arg(spec.id, link.from));
+                    ctx.error(c, QStringLiteral("neuron '%1' has two links from '%2'")
+                                     .arg(spec.id, link.from));
             spec.links.push_back(link);
             links.emplace_back(&c, spec.id);
         }
         if (!spec.id.isEmpty() && !isValidId(spec.id))
-            ctx.error(n, QStringLiteral("neuron id '%1' must start with a letter and hold only letters, "
-                                        "digits, '_', '-' and '.'")
-                             .arg(spec.id.left(40)));
+            ctx.error(
+                n, QStringLiteral("neuron id '%1' must start with a letter and hold only letters, "
+                                  "digits, '_', '-' and '.'")
+                       .arg(spec.id.left(40)));
         else if (where.neurons.count(spec.id) || where.modules.count(spec.id))
             ctx.error(n, QStringLiteral("id '%1' is already used").arg(spec.id));
         where.neurons[spec.id] = &n;
@@ -376,15 +405,18 @@ struct Reader {
     }
 
     void readModule(const Node& n, const QString& parentId) {
-        checkChildren(ctx, n, {{"pose", 1}, {"connection", 1}, {"joints", 1}, {"neuron_list", 1}, {"module", 0}});
+        checkChildren(
+            ctx, n,
+            {{"pose", 1}, {"connection", 1}, {"joints", 1}, {"neuron_list", 1}, {"module", 0}});
         Attributes a(ctx, n, {"id", "name"});
         Module m;
         m.id = a.required("id");
         m.name = a.text("name");
         if (!m.id.isEmpty() && !isValidId(m.id))
-            ctx.error(n, QStringLiteral("module id '%1' must start with a letter and hold only letters, "
-                                        "digits, '_', '-' and '.'")
-                             .arg(m.id.left(40)));
+            ctx.error(
+                n, QStringLiteral("module id '%1' must start with a letter and hold only letters, "
+                                  "digits, '_', '-' and '.'")
+                       .arg(m.id.left(40)));
         else if (where.modules.count(m.id))
             ctx.error(n, QStringLiteral("module id '%1' is already used").arg(m.id));
         where.modules[m.id] = &n;
@@ -397,7 +429,8 @@ struct Reader {
         const Node* connection = firstChild(n, "connection");
         if (parentId.isEmpty()) {
             if (connection)
-                ctx.error(*connection, QStringLiteral("the root module has no parent to connect to"));
+                ctx.error(*connection,
+                          QStringLiteral("the root module has no parent to connect to"));
             if (pose) {
                 checkChildren(ctx, *pose, {});
                 Attributes pa(ctx, *pose, {"x", "y", "z", "roll", "pitch", "yaw"});
@@ -410,11 +443,14 @@ struct Reader {
             }
         } else {
             if (pose)
-                ctx.error(*pose, QStringLiteral("only the root module has a <pose>; module '%1' is placed by its "
-                                                "connection")
-                                     .arg(m.id));
+                ctx.error(*pose,
+                          QStringLiteral(
+                              "only the root module has a <pose>; module '%1' is placed by its "
+                              "connection")
+                              .arg(m.id));
             if (!connection) {
-                ctx.error(n, QStringLiteral("module '%1' needs a <connection> to its parent '%2'").arg(m.id, parentId));
+                ctx.error(n, QStringLiteral("module '%1' needs a <connection> to its parent '%2'")
+                                 .arg(m.id, parentId));
             } else {
                 checkChildren(ctx, *connection, {});
                 Attributes ca(ctx, *connection, {"parent_face", "face", "rotation"});
@@ -424,18 +460,21 @@ struct Reader {
                 const QString cf = ca.required("face");
                 const auto parentFace = faceFromName(pf);
                 const auto childFace = faceFromName(cf);
-                const QString faces = QStringLiteral("A-x, A-y, A-z, A+y, A+z, B-y, B+z, B+x, B+y, B-z");
+                const QString faces =
+                    QStringLiteral("A-x, A-y, A-z, A+y, A+z, B-y, B+z, B+x, B+y, B-z");
                 if (!pf.isEmpty() && !parentFace)
-                    ctx.error(*connection, QStringLiteral("<connection>: unknown parent_face '%1' (faces: %2)")
-                                               .arg(pf.left(20), faces));
+                    ctx.error(*connection,
+                              QStringLiteral("<connection>: unknown parent_face '%1' (faces: %2)")
+                                  .arg(pf.left(20), faces));
                 if (!cf.isEmpty() && !childFace)
                     ctx.error(*connection,
-                              QStringLiteral("<connection>: unknown face '%1' (faces: %2)").arg(cf.left(20), faces));
+                              QStringLiteral("<connection>: unknown face '%1' (faces: %2)")
+                                  .arg(cf.left(20), faces));
                 c.parentFace = parentFace.value_or(Face::AmX);
                 c.childFace = childFace.value_or(Face::AmX);
                 const QString rot = ca.choice("rotation", QStringLiteral("0"),
-                                              {QStringLiteral("0"), QStringLiteral("90"), QStringLiteral("180"),
-                                               QStringLiteral("270")});
+                                              {QStringLiteral("0"), QStringLiteral("90"),
+                                               QStringLiteral("180"), QStringLiteral("270")});
                 c.rotation = rot.toInt() / 90;
                 m.connection = c;
                 where.connections[m.id] = connection;
@@ -444,7 +483,8 @@ struct Reader {
         if (const Node* joints = firstChild(n, "joints")) {
             checkChildren(ctx, *joints, {});
             Attributes ja(ctx, *joints, {"j0", "j1", "j2"});
-            m.joints = {ja.number("j0", 0, -kAngleMax, kAngleMax), ja.number("j1", 0, -kAngleMax, kAngleMax),
+            m.joints = {ja.number("j0", 0, -kAngleMax, kAngleMax),
+                        ja.number("j1", 0, -kAngleMax, kAngleMax),
                         ja.number("j2", 0, -kAngleMax, kAngleMax)};
         }
         modules.push_back(m);
@@ -479,20 +519,23 @@ struct Reader {
             const Node* at = where.connections[m.id];
             auto& parentFaces = usedFaces[c.parent];
             if (!parentFaces.insert(static_cast<int>(c.parentFace)).second)
-                ctx.error(*at, QStringLiteral("face %1 of module '%2' is already used").arg(faceName(c.parentFace), c.parent));
+                ctx.error(*at, QStringLiteral("face %1 of module '%2' is already used")
+                                   .arg(faceName(c.parentFace), c.parent));
             usedFaces[m.id].insert(static_cast<int>(c.childFace));
         }
         std::set<std::pair<QString, int>> drivenJoints;
         for (const cpg::NeuronSpec& n : network.neurons)
             if (!drivenJoints.insert({n.module, n.joint}).second)
-                ctx.error(*where.neurons[n.id], QStringLiteral("joint %1 of module '%2' already has a neuron")
-                                                    .arg(n.joint)
-                                                    .arg(n.module));
+                ctx.error(*where.neurons[n.id],
+                          QStringLiteral("joint %1 of module '%2' already has a neuron")
+                              .arg(n.joint)
+                              .arg(n.module));
         for (const auto& [node, child] : links) {
             Attributes la(ctx, *node, {"from"});
             const QString from = la.text("from");
             if (!from.isEmpty() && !where.neurons.count(from))
-                ctx.error(*node, QStringLiteral("neuron '%1' has a link from unknown neuron '%2'").arg(child, from.left(40)));
+                ctx.error(*node, QStringLiteral("neuron '%1' has a link from unknown neuron '%2'")
+                                     .arg(child, from.left(40)));
         }
     }
 
@@ -506,48 +549,57 @@ struct Reader {
             if (it == bounds.end())
                 bounds[p.share] = {p.min, p.max};
             else if (it->second.first != p.min || it->second.second != p.max)
-                ctx.error(at, QStringLiteral("%1: share group '%2' has bounds [%3, %4] elsewhere, not [%5, %6]")
-                                  .arg(what, p.share)
-                                  .arg(it->second.first)
-                                  .arg(it->second.second)
-                                  .arg(p.min)
-                                  .arg(p.max));
+                ctx.error(at,
+                          QStringLiteral(
+                              "%1: share group '%2' has bounds [%3, %4] elsewhere, not [%5, %6]")
+                              .arg(what, p.share)
+                              .arg(it->second.first)
+                              .arg(it->second.second)
+                              .arg(p.min)
+                              .arg(p.max));
         };
         for (const auto& [name, p] : network.globals)
             check(p, *cpgNode, QStringLiteral("cpg parameter '%1'").arg(name));
         for (const cpg::NeuronSpec& n : network.neurons) {
             for (const auto& [name, p] : n.params)
-                check(p, *where.neurons[n.id], QStringLiteral("neuron '%1' parameter '%2'").arg(n.id, name));
+                check(p, *where.neurons[n.id],
+                      QStringLiteral("neuron '%1' parameter '%2'").arg(n.id, name));
             for (const cpg::LinkSpec& l : n.links)
                 for (const auto& [name, p] : l.params)
-                    check(p, *where.neurons[n.id],
-                          QStringLiteral("link '%1' -> '%2' parameter '%3'").arg(l.from, n.id, name));
+                    check(
+                        p, *where.neurons[n.id],
+                        QStringLiteral("link '%1' -> '%2' parameter '%3'").arg(l.from, n.id, name));
         }
     }
 };
 
 void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     checkChildren(ctx, n, {});
-    Attributes a(ctx, n, {"duration", "time_step", "control_step", "settle_time", "gravity", "friction",
-                          "solver_iterations"});
+    Attributes a(ctx, n,
+                 {"duration", "time_step", "control_step", "settle_time", "gravity", "friction",
+                  "solver_iterations"});
     s.duration = a.number("duration", s.duration, 1e-3, 1e5);
     s.timeStep = a.number("time_step", s.timeStep, 1e-5, 0.1);
     s.controlStep = a.number("control_step", s.controlStep, 1e-5, 1.0);
     s.settleTime = a.number("settle_time", s.settleTime, 0, 1e5);
     s.gravity = a.number("gravity", s.gravity, 0, 100);
     s.friction = a.number("friction", s.friction, 0, 100);
-    s.solverIterations = static_cast<int>(a.integer("solver_iterations", s.solverIterations, 1, 10000));
+    s.solverIterations =
+        static_cast<int>(a.integer("solver_iterations", s.solverIterations, 1, 10000));
     if (s.settleTime >= s.duration)
         ctx.error(n, QStringLiteral("<simulation>: settle_time must be less than duration"));
     const double ratio = s.controlStep / s.timeStep;
     if (ratio < 1 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-6)
-        ctx.error(n, QStringLiteral("<simulation>: control_step must be a whole multiple of time_step"));
+        ctx.error(
+            n, QStringLiteral("<simulation>: control_step must be a whole multiple of time_step"));
 }
 
 void readServo(Context& ctx, const Node& n, ServoSettings& s) {
     checkChildren(ctx, n, {});
-    Attributes a(ctx, n, {"controller", "kp", "ki", "kd", "max_speed", "max_torque", "feedback_gain"});
-    s.controller = a.choice("controller", s.controller, {QStringLiteral("p"), QStringLiteral("pid")});
+    Attributes a(ctx, n,
+                 {"controller", "kp", "ki", "kd", "max_speed", "max_torque", "feedback_gain"});
+    s.controller =
+        a.choice("controller", s.controller, {QStringLiteral("p"), QStringLiteral("pid")});
     s.kp = a.number("kp", s.kp, 0, 1e6);
     s.ki = a.number("ki", s.ki, 0, 1e6);
     s.kd = a.number("kd", s.kd, 0, 1e6);
@@ -560,10 +612,10 @@ void readOptimizer(Context& ctx, const Node& n, OptimizerSpec& o) {
     checkChildren(ctx, n, {{"setting", 0}});
     Attributes a(ctx, n, {"algorithm", "seed", "iterations"});
     o.algorithm = a.choice("algorithm", o.algorithm,
-                           {QStringLiteral("pso"), QStringLiteral("cmaes"), QStringLiteral("powell"),
-                            QStringLiteral("random")});
-    o.seed = static_cast<quint64>(a.integer("seed", static_cast<qint64>(o.seed), 0,
-                                            std::numeric_limits<qint64>::max()));
+                           {QStringLiteral("pso"), QStringLiteral("cmaes"),
+                            QStringLiteral("powell"), QStringLiteral("random")});
+    o.seed = static_cast<quint64>(
+        a.integer("seed", static_cast<qint64>(o.seed), 0, std::numeric_limits<qint64>::max()));
     o.iterations = static_cast<int>(a.integer("iterations", o.iterations, 1, 1000000));
     for (const Node& c : n.children) {
         if (c.name != QLatin1String("setting"))
@@ -602,7 +654,9 @@ ConfigReadResult parseConfig(const QByteArray& data, const QString& fileName) {
         return result;
     }
     if (root.name != QLatin1String("roombot_config")) {
-        ctx.error(root, QStringLiteral("the root element must be <roombot_config>, not <%1>").arg(root.name));
+        ctx.error(
+            root,
+            QStringLiteral("the root element must be <roombot_config>, not <%1>").arg(root.name));
         result.errors = ctx.errors;
         return result;
     }
@@ -614,7 +668,8 @@ ConfigReadResult parseConfig(const QByteArray& data, const QString& fileName) {
         Attributes a(ctx, root, {"version", "name"});
         const QString version = a.required("version");
         if (!version.isEmpty() && version != QString::number(kConfigVersion))
-            ctx.error(root, QStringLiteral("unsupported format version '%1' (this program reads version %2)")
+            ctx.error(root, QStringLiteral(
+                                "unsupported format version '%1' (this program reads version %2)")
                                 .arg(version.left(20))
                                 .arg(kConfigVersion));
         config.name = a.text("name");
@@ -651,7 +706,8 @@ ConfigReadResult parseConfig(const QByteArray& data, const QString& fileName) {
     }
     if (!ctx.failed()) {
         QString why;
-        auto built = RobotDesign::fromModules(reader.modules, reader.rootPose, reader.network, &why);
+        auto built =
+            RobotDesign::fromModules(reader.modules, reader.rootPose, reader.network, &why);
         if (!built) {
             // locate the problem: overlapping modules at the later one, anything else at the tree
             const Node* at = tree;
@@ -675,11 +731,13 @@ ConfigReadResult readConfigFile(const QString& path) {
     QFile file(path);
     ConfigReadResult result;
     if (!file.open(QIODevice::ReadOnly)) {
-        result.errors.push_back({path, 0, 0, QStringLiteral("cannot open: %1").arg(file.errorString())});
+        result.errors.push_back(
+            {path, 0, 0, QStringLiteral("cannot open: %1").arg(file.errorString())});
         return result;
     }
     if (file.size() > kMaxFileSize) {
-        result.errors.push_back({path, 1, 1, QStringLiteral("the file is larger than %1 MiB").arg(kMaxFileSize >> 20)});
+        result.errors.push_back(
+            {path, 1, 1, QStringLiteral("the file is larger than %1 MiB").arg(kMaxFileSize >> 20)});
         return result;
     }
     return parseConfig(file.readAll(), path);
@@ -687,7 +745,9 @@ ConfigReadResult readConfigFile(const QString& path) {
 
 namespace {
 
-QString num(double v) { return QString::number(v, 'g', QLocale::FloatingPointShortest); }
+QString num(double v) {
+    return QString::number(v, 'g', QLocale::FloatingPointShortest);
+}
 
 void writeParams(QXmlStreamWriter& w, const cpg::ParamMap& params) {
     for (const auto& [name, p] : params) {
@@ -741,7 +801,8 @@ void writeModule(QXmlStreamWriter& w, const RobotDesign& d, int index) {
             w.writeStartElement(QStringLiteral("neuron"));
             w.writeAttribute(QStringLiteral("id"), n.id);
             w.writeAttribute(QStringLiteral("joint"), QString::number(n.joint));
-            w.writeAttribute(QStringLiteral("sign"), n.sign < 0 ? QStringLiteral("-1") : QStringLiteral("1"));
+            w.writeAttribute(QStringLiteral("sign"),
+                             n.sign < 0 ? QStringLiteral("-1") : QStringLiteral("1"));
             w.writeAttribute(QStringLiteral("servo_offset"), num(n.servoOffset));
             writeParams(w, n.params);
             for (const cpg::LinkSpec& l : n.links) {
@@ -771,9 +832,22 @@ QByteArray writeConfig(const RobotConfig& config) {
                    .arg(QLatin1String(kConfigPublicId)));
     if (!config.description.isEmpty()) {
         // a comment cannot hold "--"
-        QString text = config.description;
+        QString text = config.description.simplified();
         text.replace(QStringLiteral("--"), QStringLiteral("- -"));
-        w.writeComment(QLatin1Char(' ') + text + QLatin1Char(' '));
+        // wrapped at 90 columns; reading joins the lines again
+        QString wrapped;
+        int lineLength = 0;
+        for (const QString& word : text.split(QLatin1Char(' '))) {
+            if (lineLength > 0 && lineLength + word.size() > 90) {
+                wrapped += QStringLiteral("\n     ");
+                lineLength = 0;
+            } else if (!wrapped.isEmpty()) {
+                wrapped += QLatin1Char(' ');
+            }
+            wrapped += word;
+            lineLength += word.size() + 1;
+        }
+        w.writeComment(QLatin1Char(' ') + wrapped + QLatin1Char(' '));
     }
     w.writeStartElement(QStringLiteral("roombot_config"));
     w.writeAttribute(QStringLiteral("version"), QString::number(kConfigVersion));
@@ -830,20 +904,7 @@ QByteArray writeConfig(const RobotConfig& config) {
 }
 
 bool saveConfigFile(const RobotConfig& config, const QString& path, QString* error) {
-    const QByteArray bytes = writeConfig(config);
-    QSaveFile file(path);
-    if (!file.open(QIODevice::WriteOnly)) {
-        if (error)
-            *error = QStringLiteral("%1: cannot write: %2").arg(path, file.errorString());
-        return false;
-    }
-    if (file.write(bytes) != bytes.size() || !file.commit()) {
-        if (error)
-            *error = QStringLiteral("%1: cannot write: %2").arg(path, file.errorString());
-        file.cancelWriting();
-        return false;
-    }
-    return true;
+    return writeFileAtomically(path, writeConfig(config), error);
 }
 
 }  // namespace roombots::model

@@ -12,7 +12,8 @@ JointAngles designJointAngles(const RobotDesign& design) {
     JointAngles angles;
     angles.reserve(design.modules().size());
     for (const Module& m : design.modules())
-        angles.push_back({m.joints[0] * kDegToRad, m.joints[1] * kDegToRad, m.joints[2] * kDegToRad});
+        angles.push_back(
+            {m.joints[0] * kDegToRad, m.joints[1] * kDegToRad, m.joints[2] * kDegToRad});
     return angles;
 }
 
@@ -51,9 +52,10 @@ std::vector<PartPoses> forwardKinematics(const RobotDesign& design, const JointA
         // parents come first, so the parent's poses are known
         const Connection& c = *m.connection;
         const int p = design.indexOf(c.parent);
-        const Eigen::Isometry3d childFace =
-            facePose(result[static_cast<size_t>(p)], c.parentFace) * connectionTransform(c.rotation);
-        const Eigen::Isometry3d partPose = childFace * faceFrame(c.childFace).inverse(Eigen::Isometry);
+        const Eigen::Isometry3d childFace = facePose(result[static_cast<size_t>(p)], c.parentFace) *
+                                            connectionTransform(c.rotation);
+        const Eigen::Isometry3d partPose =
+            childFace * faceFrame(c.childFace).inverse(Eigen::Isometry);
         result[i] = modulePartPoses(partOfFace(c.childFace), partPose, angles[i]);
     }
     return result;

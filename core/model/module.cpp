@@ -31,11 +31,15 @@ const std::array<FaceInfo, kFaceCount>& faceTable() {
     return table;
 }
 
-const FaceInfo& info(Face face) { return faceTable()[static_cast<size_t>(face)]; }
+const FaceInfo& info(Face face) {
+    return faceTable()[static_cast<size_t>(face)];
+}
 
 }  // namespace
 
-double flatDiskRadius() { return std::sqrt(kSphereRadius * kSphereRadius - kHalfEdge * kHalfEdge); }
+double flatDiskRadius() {
+    return std::sqrt(kSphereRadius * kSphereRadius - kHalfEdge * kHalfEdge);
+}
 
 const std::array<Face, kFaceCount>& allFaces() {
     static const std::array<Face, kFaceCount> faces = {Face::AmX, Face::AmY, Face::AmZ, Face::ApY,
@@ -44,7 +48,9 @@ const std::array<Face, kFaceCount>& allFaces() {
     return faces;
 }
 
-QString faceName(Face face) { return QString::fromLatin1(info(face).name); }
+QString faceName(Face face) {
+    return QString::fromLatin1(info(face).name);
+}
 
 std::optional<Face> faceFromName(const QString& name) {
     for (Face f : allFaces())
@@ -53,11 +59,17 @@ std::optional<Face> faceFromName(const QString& name) {
     return std::nullopt;
 }
 
-int partOfFace(Face face) { return info(face).part; }
+int partOfFace(Face face) {
+    return info(face).part;
+}
 
-int halfOfFace(Face face) { return info(face).half; }
+int halfOfFace(Face face) {
+    return info(face).half;
+}
 
-Vector3d halfCentre(int half) { return Vector3d((half == 0 ? -1 : 1) * kHalfEdge, 0, 0); }
+Vector3d halfCentre(int half) {
+    return Vector3d((half == 0 ? -1 : 1) * kHalfEdge, 0, 0);
+}
 
 const Eigen::Isometry3d& faceFrame(Face face) {
     static const std::array<Eigen::Isometry3d, kFaceCount> frames = [] {

@@ -11,18 +11,18 @@
 namespace roombots::model {
 
 // physical constants of one module, in one place
-constexpr double kEdge = 0.110;            ///< cube (half-module) edge a [m]
-constexpr double kHalfEdge = kEdge / 2;    ///< distance from a cube centre to its faces [m]
-constexpr double kSphereRadius = 0.061;    ///< radius of the sphere each part is cut from [m]
-constexpr double kModuleMass = 1.4;        ///< mass of a module [kg]
+constexpr double kEdge = 0.110;                ///< cube (half-module) edge a [m]
+constexpr double kHalfEdge = kEdge / 2;        ///< distance from a cube centre to its faces [m]
+constexpr double kSphereRadius = 0.061;        ///< radius of the sphere each part is cut from [m]
+constexpr double kModuleMass = 1.4;            ///< mass of a module [kg]
 constexpr double kPartMass = kModuleMass / 4;  ///< mass of one of the 4 parts [kg]
-constexpr double kServoMaxSpeed = 2.618;   ///< servo speed limit, 25 rpm [rad/s]
+constexpr double kServoMaxSpeed = 2.618;       ///< servo speed limit, 25 rpm [rad/s]
 /// radius of the flat disk where a cube face plane cuts a part's sphere [m] (about 0.0264)
 double flatDiskRadius();
 
-constexpr int kPartCount = 4;    ///< parts P0..P3 per module, in chain order
-constexpr int kJointCount = 3;   ///< joints J0 (P0-P1), J1 (P1-P2), J2 (P2-P3)
-constexpr int kFaceCount = 10;   ///< connector faces per module
+constexpr int kPartCount = 4;   ///< parts P0..P3 per module, in chain order
+constexpr int kJointCount = 3;  ///< joints J0 (P0-P1), J1 (P1-P2), J2 (P2-P3)
+constexpr int kFaceCount = 10;  ///< connector faces per module
 
 /// The 10 connector faces, named by half-module (A at -x, B at +x) and outward normal.
 /// Ordered by the part that carries them: P0: A-x A-y A-z; P1: A+y A+z; P2: B-y B+z;

@@ -11,7 +11,9 @@ namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 
-QString describe(const Module& m) { return QStringLiteral("module '%1'").arg(m.id); }
+QString describe(const Module& m) {
+    return QStringLiteral("module '%1'").arg(m.id);
+}
 
 }  // namespace
 
@@ -95,13 +97,15 @@ EditResult RobotDesign::addModule(const QString& parent, Face parentFace, const 
     if (indexOf(parent) < 0)
         return EditResult::refused(QStringLiteral("there is no module '%1'").arg(parent));
     if (newId.isEmpty() || indexOf(newId) >= 0)
-        return EditResult::refused(QStringLiteral("module id '%1' is empty or already used").arg(newId));
+        return EditResult::refused(
+            QStringLiteral("module id '%1' is empty or already used").arg(newId));
     if (rotation < 0 || rotation > 3)
         return EditResult::refused(QStringLiteral("rotation must be 0, 90, 180 or 270 degrees"));
     const QString occupant = moduleAtFace(parent, parentFace);
     if (!occupant.isEmpty())
-        return EditResult::refused(QStringLiteral("face %1 of module '%2' is already used by module '%3'")
-                                       .arg(faceName(parentFace), parent, occupant));
+        return EditResult::refused(
+            QStringLiteral("face %1 of module '%2' is already used by module '%3'")
+                .arg(faceName(parentFace), parent, occupant));
     RobotDesign next = *this;
     Module m;
     m.id = newId;
@@ -177,13 +181,15 @@ EditResult RobotDesign::setJoint(const QString& id, int joint, double degrees) {
     return setJoints(id, joints);
 }
 
-EditResult RobotDesign::setJoints(const QString& id, const std::array<double, kJointCount>& degrees) {
+EditResult RobotDesign::setJoints(const QString& id,
+                                  const std::array<double, kJointCount>& degrees) {
     const int i = indexOf(id);
     if (i < 0)
         return EditResult::refused(QStringLiteral("there is no module '%1'").arg(id));
     for (double d : degrees)
         if (!std::isfinite(d) || std::abs(d) > 1e6)
-            return EditResult::refused(QStringLiteral("joint positions must be finite numbers of degrees"));
+            return EditResult::refused(
+                QStringLiteral("joint positions must be finite numbers of degrees"));
     RobotDesign next = *this;
     next.modules_[static_cast<size_t>(i)].joints = degrees;
     const EditResult overlap = next.checkOverlap();
@@ -233,9 +239,10 @@ std::optional<std::pair<int, int>> RobotDesign::findOverlap() const {
 
 EditResult RobotDesign::checkOverlap() const {
     if (const auto pair = findOverlap())
-        return EditResult::refused(QStringLiteral("modules '%1' and '%2' would occupy the same space")
-                                       .arg(modules_[static_cast<size_t>(pair->first)].id,
-                                            modules_[static_cast<size_t>(pair->second)].id));
+        return EditResult::refused(
+            QStringLiteral("modules '%1' and '%2' would occupy the same space")
+                .arg(modules_[static_cast<size_t>(pair->first)].id,
+                     modules_[static_cast<size_t>(pair->second)].id));
     return EditResult::done();
 }
 
@@ -244,25 +251,30 @@ EditResult RobotDesign::checkNetwork(const cpg::NetworkSpec& network) const {
     QSet<QPair<QString, int>> joints;
     for (const cpg::NeuronSpec& n : network.neurons) {
         if (n.id.isEmpty() || ids.contains(n.id))
-            return EditResult::refused(QStringLiteral("neuron id '%1' is empty or used twice").arg(n.id));
+            return EditResult::refused(
+                QStringLiteral("neuron id '%1' is empty or used twice").arg(n.id));
         ids.insert(n.id);
         if (indexOf(n.module) < 0)
             return EditResult::refused(
-                QStringLiteral("neuron '%1' drives a joint of unknown module '%2'").arg(n.id, n.module));
+                QStringLiteral("neuron '%1' drives a joint of unknown module '%2'")
+                    .arg(n.id, n.module));
         if (n.joint < 0 || n.joint >= kJointCount)
-            return EditResult::refused(QStringLiteral("neuron '%1': joint must be 0, 1 or 2").arg(n.id));
+            return EditResult::refused(
+                QStringLiteral("neuron '%1': joint must be 0, 1 or 2").arg(n.id));
         if (joints.contains({n.module, n.joint}))
-            return EditResult::refused(QStringLiteral("neuron '%1': joint %2 of module '%3' already has a neuron")
-                                           .arg(n.id)
-                                           .arg(n.joint)
-                                           .arg(n.module));
+            return EditResult::refused(
+                QStringLiteral("neuron '%1': joint %2 of module '%3' already has a neuron")
+                    .arg(n.id)
+                    .arg(n.joint)
+                    .arg(n.module));
         joints.insert({n.module, n.joint});
     }
     for (const cpg::NeuronSpec& n : network.neurons)
         for (const cpg::LinkSpec& l : n.links)
             if (!ids.contains(l.from))
                 return EditResult::refused(
-                    QStringLiteral("neuron '%1' has a link from unknown neuron '%2'").arg(n.id, l.from));
+                    QStringLiteral("neuron '%1' has a link from unknown neuron '%2'")
+                        .arg(n.id, l.from));
     return EditResult::done();
 }
 
@@ -272,25 +284,32 @@ EditResult RobotDesign::check() const {
     for (size_t i = 0; i < modules_.size(); ++i) {
         const Module& m = modules_[i];
         if (m.id.isEmpty() || seen.contains(m.id))
-            return EditResult::refused(QStringLiteral("module id '%1' is empty or used twice").arg(m.id));
+            return EditResult::refused(
+                QStringLiteral("module id '%1' is empty or used twice").arg(m.id));
         for (double d : m.joints)
             if (!std::isfinite(d) || std::abs(d) > 1e6)
-                return EditResult::refused(describe(m) + QStringLiteral(": joint positions must be finite"));
+                return EditResult::refused(describe(m) +
+                                           QStringLiteral(": joint positions must be finite"));
         if (i == 0 && m.connection)
-            return EditResult::refused(describe(m) + QStringLiteral(": the first module must be the root"));
+            return EditResult::refused(describe(m) +
+                                       QStringLiteral(": the first module must be the root"));
         if (i > 0) {
             if (!m.connection)
-                return EditResult::refused(describe(m) + QStringLiteral(": only the root has no connection"));
+                return EditResult::refused(describe(m) +
+                                           QStringLiteral(": only the root has no connection"));
             const Connection& c = *m.connection;
             if (!seen.contains(c.parent))
-                return EditResult::refused(describe(m) +
-                                           QStringLiteral(": parent '%1' is unknown or comes later").arg(c.parent));
+                return EditResult::refused(
+                    describe(m) +
+                    QStringLiteral(": parent '%1' is unknown or comes later").arg(c.parent));
             if (c.rotation < 0 || c.rotation > 3)
-                return EditResult::refused(describe(m) + QStringLiteral(": rotation must be 0, 90, 180 or 270"));
+                return EditResult::refused(describe(m) +
+                                           QStringLiteral(": rotation must be 0, 90, 180 or 270"));
             const QPair<QString, int> parentFace{c.parent, static_cast<int>(c.parentFace)};
             if (usedFaces.contains(parentFace))
-                return EditResult::refused(describe(m) + QStringLiteral(": face %1 of module '%2' is already used")
-                                                             .arg(faceName(c.parentFace), c.parent));
+                return EditResult::refused(
+                    describe(m) + QStringLiteral(": face %1 of module '%2' is already used")
+                                      .arg(faceName(c.parentFace), c.parent));
             usedFaces.insert(parentFace);
             usedFaces.insert({m.id, static_cast<int>(c.childFace)});
         }
@@ -302,8 +321,10 @@ EditResult RobotDesign::check() const {
     return checkNetwork(network_);
 }
 
-std::optional<RobotDesign> RobotDesign::fromModules(std::vector<Module> modules, const RootPose& pose,
-                                                    const cpg::NetworkSpec& network, QString* error) {
+std::optional<RobotDesign> RobotDesign::fromModules(std::vector<Module> modules,
+                                                    const RootPose& pose,
+                                                    const cpg::NetworkSpec& network,
+                                                    QString* error) {
     RobotDesign d;
     d.modules_ = std::move(modules);
     d.rootPose_ = pose;

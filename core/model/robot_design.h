@@ -22,8 +22,8 @@ struct Connection {
     int rotation = 0;  ///< 0..3 quarter turns (0, 90, 180, 270 degrees)
 
     friend bool operator==(const Connection& a, const Connection& b) {
-        return a.parent == b.parent && a.parentFace == b.parentFace &&
-               a.childFace == b.childFace && a.rotation == b.rotation;
+        return a.parent == b.parent && a.parentFace == b.parentFace && a.childFace == b.childFace &&
+               a.rotation == b.rotation;
     }
 };
 
@@ -32,7 +32,7 @@ struct Module {
     QString id;    ///< unique, stable; used by connections and neurons
     QString name;  ///< free text for people
     std::array<double, kJointCount> joints{{0, 0, 0}};  ///< J0, J1, J2 positions [deg]
-    std::optional<Connection> connection;  ///< empty for the root module
+    std::optional<Connection> connection;               ///< empty for the root module
 
     friend bool operator==(const Module& a, const Module& b) {
         return a.id == b.id && a.name == b.name && a.joints == b.joints &&
@@ -48,8 +48,8 @@ struct RootPose {
 
     Eigen::Isometry3d toIsometry() const;
     friend bool operator==(const RootPose& a, const RootPose& b) {
-        return a.x == b.x && a.y == b.y && a.z == b.z && a.roll == b.roll &&
-               a.pitch == b.pitch && a.yaw == b.yaw;
+        return a.x == b.x && a.y == b.y && a.z == b.z && a.roll == b.roll && a.pitch == b.pitch &&
+               a.yaw == b.yaw;
     }
 };
 
@@ -125,8 +125,7 @@ public:
 
     /// Builds a design from a complete module list (parents first); checks it.
     static std::optional<RobotDesign> fromModules(std::vector<Module> modules, const RootPose& pose,
-                                                  const cpg::NetworkSpec& network,
-                                                  QString* error);
+                                                  const cpg::NetworkSpec& network, QString* error);
 
     friend bool operator==(const RobotDesign& a, const RobotDesign& b) {
         return a.modules_ == b.modules_ && a.rootPose_ == b.rootPose_ && a.network_ == b.network_;

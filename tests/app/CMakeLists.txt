@@ -1,1 +1,3 @@
-# tests of app
+# tests that run the command-line tool as a user would
+roombots_add_test(test_cli SOURCES test_cli.cpp LIBS Qt5::Core LABELS app)
+add_dependencies(test_cli roombots)

@@ -1,1 +1,1 @@
-# tests of widgets
+roombots_add_test(test_module_tree_model SOURCES test_module_tree_model.cpp LIBS roombots_widgets LABELS widgets)

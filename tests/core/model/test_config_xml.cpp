@@ -1,0 +1,287 @@
+// Reading and writing configuration files: round trips, the DTD, located errors, atomic saves.
+#include "core/model/config_xml.h"
+
+#include <sys/resource.h>
+#include <QDir>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+#include <csignal>
+
+using namespace roombots::model;
+
+namespace {
+
+QStringList exampleConfigs() {
+    QStringList paths;
+    for (const QString& f :
+         QDir(QStringLiteral(ROOMBOTS_CONFIGS_DIR)).entryList({QStringLiteral("*.xml")}))
+        paths << QStringLiteral(ROOMBOTS_CONFIGS_DIR "/") + f;
+    return paths;
+}
+
+// the errors of parsing text, or an empty list if it parsed
+QString errorsOf(const QByteArray& text) {
+    const ConfigReadResult r = parseConfig(text, QStringLiteral("t.xml"));
+    if (r.config)
+        return QString();
+    return r.errorText();
+}
+
+QByteArray minimal(const QByteArray& moduleBody, const QByteArray& extra = QByteArray()) {
+    return "<?xml version=\"1.0\"?>\n<roombot_config version=\"1\">\n<module_tree>\n<module "
+           "id=\"m\">" +
+           moduleBody + "</module>\n</module_tree>\n" + extra + "</roombot_config>\n";
+}
+
+}  // namespace
+
+class TestConfigXml : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void everyConfigLoads_data() {
+        QTest::addColumn<QString>("path");
+        for (const QString& p : exampleConfigs())
+            QTest::newRow(qPrintable(QFileInfo(p).fileName())) << p;
+    }
+    void everyConfigLoads() {
+        QFETCH(QString, path);
+        const ConfigReadResult r = readConfigFile(path);
+        QVERIFY2(r.config, qPrintable(r.errorText()));
+        QVERIFY(!r.config->description.isEmpty());  // each file says what it is
+        QVERIFY(r.config->design.check().ok());
+    }
+
+    void roundTripIsLossless_data() { everyConfigLoads_data(); }
+    void roundTripIsLossless() {
+        QFETCH(QString, path);
+        const ConfigReadResult first = readConfigFile(path);
+        QVERIFY(first.config);
+        const QByteArray written = writeConfig(*first.config);
+        const ConfigReadResult second = parseConfig(written, path);
+        QVERIFY2(second.config, qPrintable(second.errorText()));
+        QVERIFY(*first.config == *second.config);
+        QCOMPARE(writeConfig(*second.config), written);
+    }
+
+    void examplesAreWhatTheWriterWrites_data() { everyConfigLoads_data(); }
+    void examplesAreWhatTheWriterWrites() {
+        QFETCH(QString, path);
+        QFile f(path);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const ConfigReadResult r = readConfigFile(path);
+        QVERIFY(r.config);
+        QCOMPARE(writeConfig(*r.config), f.readAll());
+    }
+
+    void writtenFilesValidateAgainstTheDtd_data() { everyConfigLoads_data(); }
+    void writtenFilesValidateAgainstTheDtd() {
+        QFETCH(QString, path);
+        const ConfigReadResult r = readConfigFile(path);
+        QVERIFY(r.config);
+        QTemporaryDir dir;
+        const QString out = dir.filePath(QStringLiteral("copy.xml"));
+        QString error;
+        QVERIFY2(saveConfigFile(*r.config, out, &error), qPrintable(error));
+        QProcess xmllint;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert(QStringLiteral("XML_CATALOG_FILES"),
+                   QStringLiteral(ROOMBOTS_RESOURCES_DIR "/catalog.xml"));
+        xmllint.setProcessEnvironment(env);
+        xmllint.start(
+            QStringLiteral("xmllint"),
+            {QStringLiteral("--valid"), QStringLiteral("--noout"), QStringLiteral("--nonet"), out});
+        QVERIFY2(xmllint.waitForFinished(30000), "xmllint (libxml2-utils) must be installed");
+        QVERIFY2(xmllint.exitCode() == 0, xmllint.readAllStandardError().constData());
+    }
+
+    void dtdRejectsWhatTheReaderRejects() {
+        // the DTD is not decoration: xmllint catches a structural error too
+        QTemporaryDir dir;
+        const QString out = dir.filePath(QStringLiteral("bad.xml"));
+        QFile f(out);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(
+            "<?xml version=\"1.0\"?>\n<!DOCTYPE roombot_config PUBLIC \"-//Roombots Studio//DTD "
+            "Roombot Config "
+            "1//EN\" \"roombot_config.dtd\">\n<roombot_config version=\"1\"><module_tree><module "
+            "id=\"m\">"
+            "<wheel/></module></module_tree></roombot_config>\n");
+        f.close();
+        QProcess xmllint;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert(QStringLiteral("XML_CATALOG_FILES"),
+                   QStringLiteral(ROOMBOTS_RESOURCES_DIR "/catalog.xml"));
+        xmllint.setProcessEnvironment(env);
+        xmllint.start(
+            QStringLiteral("xmllint"),
+            {QStringLiteral("--valid"), QStringLiteral("--noout"), QStringLiteral("--nonet"), out});
+        QVERIFY(xmllint.waitForFinished(30000));
+        QVERIFY(xmllint.exitCode() != 0);
+        QVERIFY(!readConfigFile(out).config);
+    }
+
+    void errorsAreLocated_data() {
+        QTest::addColumn<QByteArray>("text");
+        QTest::addColumn<QString>("expected");
+        QTest::newRow("unknown element") << minimal("<wheel/>")
+                                         << "t.xml:4:"
+                                            "|unknown element <wheel> in <module>";
+        QTest::newRow("unknown attribute")
+            << minimal("<joints j0=\"1\" j9=\"2\"/>") << "t.xml:4:|unknown attribute 'j9'";
+        QTest::newRow("not a number")
+            << minimal("<joints j0=\"abc\"/>") << "t.xml:4:|'j0' must be a finite number";
+        QTest::newRow("nan") << minimal("<joints j0=\"nan\"/>") << "t.xml:4:|finite number";
+        QTest::newRow("huge") << minimal("<joints j0=\"1e400\"/>") << "t.xml:4:|finite number";
+        QTest::newRow("out of range")
+            << minimal("", "<parameter><simulation time_step=\"5\"/></parameter>\n")
+            << "t.xml:6:|'time_step' = 5 is out of range";
+        QTest::newRow("unknown face")
+            << minimal("<module id=\"c\"><connection parent_face=\"C+q\" face=\"A-x\"/></module>")
+            << "t.xml:4:|unknown parent_face 'C+q'";
+        QTest::newRow("bad rotation") << minimal(
+                                             "<module id=\"c\"><connection parent_face=\"A-x\" "
+                                             "face=\"A-x\" rotation=\"45\"/></module>")
+                                      << "t.xml:4:|'rotation' must be one of 0, 90, 180, 270";
+        QTest::newRow("duplicate id")
+            << minimal("<module id=\"m\"><connection parent_face=\"A-x\" face=\"A-x\"/></module>")
+            << "t.xml:4:|module id 'm' is already used";
+        QTest::newRow("face used twice")
+            << minimal(
+                   "<module id=\"a\"><connection parent_face=\"A-y\" face=\"A-x\"/></module>"
+                   "<module id=\"b\"><connection parent_face=\"A-y\" face=\"A-x\"/></module>")
+            << "t.xml:4:|face A-y of module 'm' is already used";
+        QTest::newRow("overlap")
+            << minimal(
+                   "<module id=\"a\"><connection parent_face=\"A+y\" face=\"A-y\"/></module>\n"
+                   "<module id=\"b\"><connection parent_face=\"B+y\" face=\"A-y\"/></module>")
+            << "t.xml:5:|occupy the same space";
+        QTest::newRow("dangling link") << minimal(
+                                              "<neuron_list><neuron id=\"n\" joint=\"0\"><link "
+                                              "from=\"ghost\"/></neuron></neuron_list>")
+                                       << "t.xml:4:|link from unknown neuron 'ghost'";
+        QTest::newRow("open without bounds")
+            << minimal(
+                   "<neuron_list><neuron id=\"n\" joint=\"0\"><param name=\"amplitude\" "
+                   "value=\"1\" "
+                   "open=\"true\"/></neuron></neuron_list>")
+            << "t.xml:4:|needs 'min' and 'max'";
+        QTest::newRow("share bounds differ")
+            << minimal(
+                   "<neuron_list><neuron id=\"n\" joint=\"0\"><param name=\"a\" value=\"1\" "
+                   "open=\"true\" "
+                   "min=\"0\" max=\"2\" share=\"s\"/></neuron>\n<neuron id=\"k\" "
+                   "joint=\"1\"><param name=\"a\" "
+                   "value=\"1\" open=\"true\" min=\"0\" max=\"3\" "
+                   "share=\"s\"/></neuron></neuron_list>")
+            << "t.xml:5:|share group 's'";
+        QTest::newRow("missing version")
+            << QByteArray(
+                   "<roombot_config><module_tree><module id=\"m\"/></module_tree></roombot_config>")
+            << "t.xml:1:|missing attribute 'version'";
+        QTest::newRow("wrong version") << QByteArray(
+                                              "<roombot_config version=\"7\"><module_tree><module "
+                                              "id=\"m\"/></module_tree></roombot_config>")
+                                       << "t.xml:1:|unsupported format version '7'";
+        QTest::newRow("text") << minimal("hello") << "t.xml:4:|unexpected text 'hello'";
+        QTest::newRow("malformed") << QByteArray("<roombot_config version=\"1\"><module_tree>")
+                                   << "t.xml:1:|malformed XML";
+        QTest::newRow("entity")
+            << QByteArray(
+                   "<?xml version=\"1.0\"?>\n<!DOCTYPE roombot_config [<!ENTITY a \"x\">]>\n"
+                   "<roombot_config version=\"1\"/>")
+            << "t.xml:2:|entity declarations";
+        QTest::newRow("no module tree")
+            << QByteArray("<roombot_config version=\"1\"/>") << "t.xml:1:|needs a <module_tree>";
+        QTest::newRow("pose on child") << minimal(
+                                              "<module id=\"c\"><pose/><connection "
+                                              "parent_face=\"A-x\" face=\"A-x\"/></module>")
+                                       << "t.xml:4:|only the root module has a <pose>";
+    }
+    void errorsAreLocated() {
+        QFETCH(QByteArray, text);
+        QFETCH(QString, expected);
+        const QStringList parts = expected.split(QLatin1Char('|'));
+        const QString errors = errorsOf(text);
+        QVERIFY2(!errors.isEmpty(), "the text should have been refused");
+        QVERIFY2(errors.startsWith(parts[0]), qPrintable(errors));
+        QVERIFY2(errors.contains(parts[1]), qPrintable(errors));
+    }
+
+    void reportsSeveralProblemsAtOnce() {
+        const QString errors = errorsOf(minimal("<joints j0=\"x\" j1=\"y\"/><wheel/>"));
+        QVERIFY(errors.count(QLatin1Char('\n')) >= 2);
+    }
+
+    void failedSaveKeepsTheOldFile() {
+        QTemporaryDir dir;
+        const QString path = dir.filePath(QStringLiteral("robot.xml"));
+        RobotConfig config;
+        config.name = QStringLiteral("first");
+        QString error;
+        QVERIFY(saveConfigFile(config, path, &error));
+        const qint64 oldSize = QFileInfo(path).size();
+        // a file-size limit makes the write fail half-way, even for root
+        const ConfigReadResult big =
+            readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/hexapod.xml"));
+        QVERIFY(big.config);
+        rlimit old{};
+        QCOMPARE(getrlimit(RLIMIT_FSIZE, &old), 0);
+        const auto oldHandler = std::signal(SIGXFSZ, SIG_IGN);
+        rlimit small = old;
+        small.rlim_cur = static_cast<rlim_t>(oldSize + 100);
+        QCOMPARE(setrlimit(RLIMIT_FSIZE, &small), 0);
+        const bool saved = saveConfigFile(*big.config, path, &error);
+        setrlimit(RLIMIT_FSIZE, &old);
+        std::signal(SIGXFSZ, oldHandler);
+        QVERIFY(!saved);
+        QVERIFY2(error.contains(path), qPrintable(error));
+        const ConfigReadResult r = readConfigFile(path);
+        QVERIFY2(r.config, qPrintable(r.errorText()));
+        QCOMPARE(r.config->name, QStringLiteral("first"));
+        // and no temporary file is left behind
+        QCOMPARE(QDir(dir.path()).entryList(QDir::Files), QStringList{QStringLiteral("robot.xml")});
+    }
+
+    void saveIntoMissingDirectoryFails() {
+        QString error;
+        QVERIFY(
+            !saveConfigFile(RobotConfig(), QStringLiteral("/nonexistent-dir/x/robot.xml"), &error));
+        QVERIFY(!error.isEmpty());
+    }
+
+    void openParametersOfTheQuadruped() {
+        const ConfigReadResult r =
+            readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml"));
+        QVERIFY(r.config);
+        const auto open = openParameters(r.config->design);
+        QStringList names;
+        for (const OpenParameter& p : open)
+            names << p.name;
+        QCOMPARE(names.size(), 5);
+        QVERIFY(names.contains(QStringLiteral("leg_amplitude")));
+        QVERIFY(names.contains(QStringLiteral("leg_offset")));
+        QVERIFY(names.contains(QStringLiteral("hip_amplitude")));
+        QVERIFY(names.contains(QStringLiteral("hip_thorax_bias")));
+        for (const OpenParameter& p : open)
+            if (p.name == QLatin1String("leg_amplitude"))
+                QCOMPARE(p.targets.size(), 4);
+        // frequency is fixed at 0.25 Hz everywhere
+        for (const auto& n : r.config->design.network().neurons) {
+            QCOMPARE(n.params.at(QStringLiteral("frequency")).value, 0.25);
+            QVERIFY(!n.params.at(QStringLiteral("frequency")).open);
+        }
+        QCOMPARE(r.config->design.network().neurons.size(), size_t(7));
+        // setting a shared parameter through its keys
+        roombots::cpg::NetworkSpec net = r.config->design.network();
+        for (const OpenParameter& p : open)
+            for (const QString& key : p.targets)
+                applyParameter(net, key, 12.5);
+        QCOMPARE(net.neurons[0].params.at(QStringLiteral("amplitude")).value, 12.5);
+        QVERIFY_EXCEPTION_THROWN(applyParameter(net, QStringLiteral("neuron:nobody:amplitude"), 1),
+                                 roombots::Error);
+    }
+};
+
+QTEST_GUILESS_MAIN(TestConfigXml)
+#include "test_config_xml.moc"
