@@ -156,32 +156,40 @@ void Optimizer::processBatch() {
     handedOut_.clear();
 
     // a batch cut by the budget ends the run without updating the algorithm
-    const bool iterationDone = cut ? true : absorb(values);
-    if (iterationDone) {
-        LogRow row;
-        row.iteration = iteration() + 1;
-        row.evaluations = evaluations_;
-        row.best = bestValue_;
-        row.failures = iterationFailures_;
-        row.bestX = bestX_;
-        const double n = static_cast<double>(iterationValues_.size());
-        if (iterationValues_.empty()) {
-            row.mean = row.spread = std::numeric_limits<double>::quiet_NaN();
-        } else {
-            double sum = 0.0;
-            for (double v : iterationValues_)
-                sum += v;
-            row.mean = sum / n;
-            double squares = 0.0;
-            for (double v : iterationValues_)
-                squares += (v - row.mean) * (v - row.mean);
-            row.spread = std::sqrt(squares / n);
-        }
-        log_.push_back(row);
-        iterationValues_.clear();
-        iterationFailures_ = 0;
-    }
+    iterationEvaluations_ += static_cast<qint64>(values.size());
+    if (cut || absorb(values))
+        appendLogRow();
     checkStop();
+    // the last evaluations of a run always make it into the log
+    if (finished_ && iterationEvaluations_ > 0)
+        appendLogRow();
+}
+
+void Optimizer::appendLogRow() {
+    // statistics of the evaluations since the last row
+    LogRow row;
+    row.iteration = iteration() + 1;
+    row.evaluations = evaluations_;
+    row.best = bestValue_;
+    row.failures = iterationFailures_;
+    row.bestX = bestX_;
+    const double n = static_cast<double>(iterationValues_.size());
+    if (iterationValues_.empty()) {
+        row.mean = row.spread = std::numeric_limits<double>::quiet_NaN();
+    } else {
+        double sum = 0.0;
+        for (double v : iterationValues_)
+            sum += v;
+        row.mean = sum / n;
+        double squares = 0.0;
+        for (double v : iterationValues_)
+            squares += (v - row.mean) * (v - row.mean);
+        row.spread = std::sqrt(squares / n);
+    }
+    log_.push_back(row);
+    iterationValues_.clear();
+    iterationFailures_ = 0;
+    iterationEvaluations_ = 0;
 }
 
 void Optimizer::checkStop() {
@@ -272,7 +280,7 @@ void Optimizer::save(QDataStream& out) const {
     out << qint64(iterationValues_.size());
     for (double v : iterationValues_)
         out << v;
-    out << iterationFailures_ << qint64(log_.size());
+    out << iterationFailures_ << iterationEvaluations_ << qint64(log_.size());
     for (const LogRow& r : log_)
         out << r;
     out << finished_ << stopReason_;
@@ -328,7 +336,8 @@ void Optimizer::load(QDataStream& in) {
     std::vector<double> iterationValues(static_cast<size_t>(values));
     for (double& v : iterationValues)
         in >> v;
-    in >> iterationFailures >> rows;
+    qint64 iterationEvaluations = 0;
+    in >> iterationFailures >> iterationEvaluations >> rows;
     if (in.status() != QDataStream::Ok || rows < 0 || rows > kMaxStoredSize) {
         corrupt();
         return;
@@ -362,6 +371,7 @@ void Optimizer::load(QDataStream& in) {
     worstValue_ = worstValue;
     iterationValues_ = iterationValues;
     iterationFailures_ = iterationFailures;
+    iterationEvaluations_ = iterationEvaluations;
     log_ = log;
     finished_ = finished;
     stopReason_ = stopReason;

@@ -47,7 +47,8 @@ struct OptimizerSettings {
     SettingsMap toMap() const;
 };
 
-/// One row of the optimization log, written when an iteration completes.
+/// One row of the optimization log, written when an iteration completes (and once more when
+/// the run stops with evaluations that no row counts yet, e.g. a batch cut by the budget).
 struct LogRow {
     qint64 iteration = 0;    ///< 1-based number of the completed iteration
     qint64 evaluations = 0;  ///< evaluations so far, this iteration's included
@@ -139,6 +140,7 @@ protected:
 
 private:
     void processBatch();
+    void appendLogRow();
     void checkStop();
 
     ParameterSpace space_;
@@ -161,6 +163,7 @@ private:
     double worstValue_ = -std::numeric_limits<double>::infinity();
     std::vector<double> iterationValues_;
     qint64 iterationFailures_ = 0;
+    qint64 iterationEvaluations_ = 0;
     std::vector<LogRow> log_;
     bool finished_ = false;
     QString stopReason_;

@@ -25,6 +25,8 @@ TestFunction::TestFunction(TestFunctionKind kind, int dimension, int instance)
     if (dimension < 1)
         throw Error(QStringLiteral("test function: the dimension must be at least 1, got %1")
                         .arg(dimension));
+    if (kind == TestFunctionKind::Rosenbrock && dimension < 2)
+        throw Error(QStringLiteral("test function rosenbrock: the dimension must be at least 2"));
     // the shift depends on the instance and dimension only
     Random random(1000003ull * static_cast<quint64>(instance) + static_cast<quint64>(dimension));
     optimum_.resize(dimension);
@@ -83,8 +85,8 @@ double TestFunction::value(const Eigen::VectorXd& x) const {
             }
             break;
     }
-    // rounding can leave a tiny negative value near the optimum of Schwefel
-    return std::max(f, 0.0);
+    // (Schwefel's constant is rounded: its value at the optimum is 0 within 1e-12 D)
+    return f;
 }
 
 QString testFunctionHelp() {

@@ -26,7 +26,8 @@ QStringList testFunctionNames();
 /// A test function as an objective (thread-safe, never fails).
 class TestFunction : public OFCalculator {
 public:
-    /// The function kind in dimension >= 1; instance selects the shift (1 by default).
+    /// The function kind in dimension >= 1 (>= 2 for Rosenbrock); instance selects the shift
+    /// (1 by default). Throws roombots::Error for a bad dimension.
     TestFunction(TestFunctionKind kind, int dimension, int instance = 1);
 
     /// The function called name; throws roombots::Error for an unknown name or dimension < 1.

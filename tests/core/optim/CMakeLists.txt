@@ -1,1 +1,10 @@
-# tests of core/optim
+# tests of core/optim: one executable per class or concern
+roombots_add_test(test_random SOURCES test_random.cpp LIBS roombots_core LABELS core)
+roombots_add_test(test_parameter_space SOURCES test_parameter_space.cpp LIBS roombots_core LABELS core)
+roombots_add_test(test_test_functions SOURCES test_test_functions.cpp LIBS roombots_core LABELS core)
+roombots_add_test(test_settings SOURCES test_settings.cpp LIBS roombots_core LABELS core)
+roombots_add_test(test_optimizer SOURCES test_optimizer.cpp optim_test_util.h LIBS roombots_core LABELS core)
+roombots_add_test(test_checkpoint SOURCES test_checkpoint.cpp optim_test_util.h LIBS roombots_core LABELS core)
+roombots_add_test(test_evaluators SOURCES test_evaluators.cpp optim_test_util.h LIBS roombots_core LABELS core)
+roombots_add_test(test_optimization_log SOURCES test_optimization_log.cpp LIBS roombots_core LABELS core)
+roombots_add_test(test_quality SOURCES test_quality.cpp optim_test_util.h LIBS roombots_core LABELS core)
