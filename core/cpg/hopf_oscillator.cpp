@@ -1,0 +1,237 @@
+#include "core/cpg/hopf_oscillator.h"
+
+#include "core/cpg/neuron.h"
+
+#include <cmath>
+
+namespace roombots::cpg {
+
+namespace {
+
+// below this joint amplitude the feedback term uses 1 deg, so that it stays bounded near A = 0
+constexpr double kFeedbackMinAmplitude = kPi / 180.0;  // [rad]
+
+// 2 pi frac(0.618... * index): well-spread, deterministic initial angles
+double initialAngle(int index) {
+    const double golden = 0.61803398874989484820;
+    const double f = index * golden;
+    return 2.0 * kPi * (f - std::floor(f));
+}
+
+// 1 / (exp(-z) + 1) without overflow
+double logistic(double z) {
+    if (z >= 0.0)
+        return 1.0 / (1.0 + std::exp(-z));
+    const double e = std::exp(z);
+    return e / (1.0 + e);
+}
+
+}  // namespace
+
+QStringList HopfOscillatorModel::stateNames() const {
+    return {QStringLiteral("x"),  QStringLiteral("y"), QStringLiteral("A"),
+            QStringLiteral("dA"), QStringLiteral("O"), QStringLiteral("dO")};
+}
+
+const std::vector<ParamInfo>& HopfOscillatorModel::neuronParams() const {
+    // the table is in NeuronParam order
+    static const std::vector<ParamInfo> params = [] {
+        const double inf = std::numeric_limits<double>::infinity();
+        std::vector<ParamInfo> p(kNeuronParamCount);
+        p[kAlpha] = {QStringLiteral("alpha"),
+                     50.0,
+                     ParamUnit::None,
+                     0.0,
+                     inf,
+                     true,
+                     false,
+                     false,
+                     QStringLiteral("radial convergence rate of x [1/s]")};
+        p[kBeta] = {QStringLiteral("beta"),
+                    50.0,
+                    ParamUnit::None,
+                    0.0,
+                    inf,
+                    true,
+                    false,
+                    false,
+                    QStringLiteral("radial convergence rate of y [1/s]")};
+        p[kMu] = {QStringLiteral("mu"),
+                  1.0,
+                  ParamUnit::None,
+                  0.0,
+                  inf,
+                  true,
+                  false,
+                  false,
+                  QStringLiteral("squared radius of the limit cycle")};
+        p[kB] = {QStringLiteral("b"),
+                 50.0,
+                 ParamUnit::None,
+                 0.0,
+                 inf,
+                 false,
+                 false,
+                 false,
+                 QStringLiteral("sharpness of the stance/swing frequency switch")};
+        p[kStanceFrequency] = {QStringLiteral("stance_frequency"),
+                               1.0,
+                               ParamUnit::Hertz,
+                               0.0,
+                               inf,
+                               false,
+                               false,
+                               false,
+                               QStringLiteral("stance frequency: stance lasts 1/(2 f) [Hz]")};
+        p[kSwingFrequency] = {QStringLiteral("swing_frequency"),
+                              1.0,
+                              ParamUnit::Hertz,
+                              0.0,
+                              inf,
+                              false,
+                              false,
+                              false,
+                              QStringLiteral("swing frequency: swing lasts 1/(2 f) [Hz]")};
+        p[kAmplitude] = {QStringLiteral("amplitude"),
+                         0.0,
+                         ParamUnit::Degree,
+                         0.0,
+                         inf,
+                         false,
+                         false,
+                         false,
+                         QStringLiteral("joint amplitude R [deg]")};
+        p[kOffset] = {QStringLiteral("offset"),
+                      0.0,
+                      ParamUnit::Degree,
+                      -inf,
+                      inf,
+                      false,
+                      false,
+                      false,
+                      QStringLiteral("joint offset X [deg]")};
+        p[kAr] = {QStringLiteral("a_r"),
+                  20.0,
+                  ParamUnit::None,
+                  0.0,
+                  inf,
+                  true,
+                  false,
+                  false,
+                  QStringLiteral("amplitude filter gain a_r [1/s]")};
+        p[kAx] = {QStringLiteral("a_x"),
+                  20.0,
+                  ParamUnit::None,
+                  0.0,
+                  inf,
+                  true,
+                  false,
+                  false,
+                  QStringLiteral("offset filter gain a_x [1/s]")};
+        p[kFeedbackGain] = {QStringLiteral("feedback_gain"),
+                            0.0,
+                            ParamUnit::None,
+                            0.0,
+                            inf,
+                            false,
+                            false,
+                            false,
+                            QStringLiteral("servo feedback gain K [1/s], 0 = off")};
+        p[kGaitCoupling] = {QStringLiteral("gait_coupling"),
+                            1.0,
+                            ParamUnit::None,
+                            0.0,
+                            inf,
+                            false,
+                            false,
+                            false,
+                            QStringLiteral("scale of the gait matrix entries k_ij [1/s]")};
+        p[kLeg] = {QStringLiteral("leg"),
+                   -1.0,
+                   ParamUnit::None,
+                   -1.0,
+                   3.0,
+                   false,
+                   true,
+                   true,
+                   QStringLiteral("leg for gait templates: 0 LF, 1 RF, 2 LH, 3 RH, -1 none")};
+        return p;
+    }();
+    return params;
+}
+
+const std::vector<ParamInfo>& HopfOscillatorModel::linkParams() const {
+    // the table is in LinkParam order
+    static const std::vector<ParamInfo> params = [] {
+        const double inf = std::numeric_limits<double>::infinity();
+        std::vector<ParamInfo> p(kLinkParamCount);
+        p[kK] = {QStringLiteral("k"),
+                 1.0,
+                 ParamUnit::None,
+                 -inf,
+                 inf,
+                 false,
+                 false,
+                 false,
+                 QStringLiteral("coupling k_ij of the parent's y into the child's y [1/s]")};
+        return p;
+    }();
+    return params;
+}
+
+void HopfOscillatorModel::initialState(const double* param, int index, double* state) const {
+    const double radius = std::sqrt(param[kMu]);
+    const double angle = initialAngle(index);
+    state[kX] = radius * std::cos(angle);
+    state[kY] = radius * std::sin(angle);
+    state[kA] = 0.0;
+    state[kDa] = 0.0;
+    state[kO] = 0.0;
+    state[kDo] = 0.0;
+}
+
+void HopfOscillatorModel::derivative(const NeuronInput& in, const double* s, double* d) const {
+    const double* p = in.param;
+    const double x = s[kX];
+    const double y = s[kY];
+    const double r2 = x * x + y * y;
+    const double radial = p[kMu] - r2;
+    // stance/swing frequency (eq. 1.7)
+    const double stance = logistic(p[kB] * y);
+    const double omega = p[kStanceFrequency] * stance + p[kSwingFrequency] * (1.0 - stance);
+    // Hopf oscillator with y coupling (eq. 1.5, 1.6)
+    double dx = p[kAlpha] * radial * x - omega * y;
+    double dy = p[kBeta] * radial * y + omega * x;
+    for (int l = 0; l < in.linkCount; ++l) {
+        const Link& link = in.links[l];
+        dy += link.values[kK] * in.parents[link.from * kStateSize + kY];
+    }
+    // servo feedback: a rotation that makes the phase follow the measured angle
+    const double gain = p[kFeedbackGain];
+    if (gain != 0.0 && std::isfinite(in.measured) && r2 > 0.0) {
+        const double theta = s[kO] + s[kA] * x / std::sqrt(p[kMu]);
+        const double a = std::max(std::abs(s[kA]), kFeedbackMinAmplitude);
+        const double g = -gain * (y / std::sqrt(r2)) * (in.measured - theta) / a;
+        dx -= g * y;
+        dy += g * x;
+    }
+    d[kX] = dx;
+    d[kY] = dy;
+    // joint amplitude and offset: critically damped second order
+    d[kA] = s[kDa];
+    d[kDa] = p[kAr] * (p[kAr] / 4.0 * (p[kAmplitude] - s[kA]) - s[kDa]);
+    d[kO] = s[kDo];
+    d[kDo] = p[kAx] * (p[kAx] / 4.0 * (p[kOffset] - s[kO]) - s[kDo]);
+}
+
+double HopfOscillatorModel::output(const double* param, const double* s) const {
+    return s[kO] + s[kA] * s[kX] / std::sqrt(param[kMu]);
+}
+
+void HopfOscillatorModel::gaitLink(const double* childParam, double k, double phaseBias,
+                                   double* linkValues) const {
+    (void)phaseBias;
+    linkValues[kK] = childParam[kGaitCoupling] * k;
+}
+
+}  // namespace roombots::cpg

@@ -1,0 +1,192 @@
+#include "core/cpg/phase_oscillator.h"
+
+#include "core/cpg/neuron.h"
+
+#include <cmath>
+
+namespace roombots::cpg {
+
+namespace {
+
+// below this amplitude the feedback term uses 1 deg, so that it stays bounded near r = 0
+constexpr double kFeedbackMinAmplitude = kPi / 180.0;  // [rad]
+
+// 2 pi frac(0.618... * index): well-spread, deterministic initial phases
+double initialPhase(int index) {
+    const double golden = 0.61803398874989484820;
+    const double f = index * golden;
+    return 2.0 * kPi * (f - std::floor(f));
+}
+
+}  // namespace
+
+QStringList PhaseOscillatorModel::stateNames() const {
+    return {QStringLiteral("phi"), QStringLiteral("r"), QStringLiteral("dr"), QStringLiteral("x"),
+            QStringLiteral("dx")};
+}
+
+const std::vector<ParamInfo>& PhaseOscillatorModel::neuronParams() const {
+    // the table is in NeuronParam order
+    static const std::vector<ParamInfo> params = [] {
+        const double inf = std::numeric_limits<double>::infinity();
+        std::vector<ParamInfo> p(kNeuronParamCount);
+        p[kFrequency] = {QStringLiteral("frequency"),
+                         1.0,
+                         ParamUnit::Hertz,
+                         0.0,
+                         inf,
+                         false,
+                         false,
+                         false,
+                         QStringLiteral("intrinsic frequency [Hz]")};
+        p[kAmplitude] = {QStringLiteral("amplitude"),
+                         0.0,
+                         ParamUnit::Degree,
+                         0.0,
+                         inf,
+                         false,
+                         false,
+                         false,
+                         QStringLiteral("amplitude R of the output [deg]")};
+        p[kOffset] = {QStringLiteral("offset"),
+                      0.0,
+                      ParamUnit::Degree,
+                      -inf,
+                      inf,
+                      false,
+                      false,
+                      false,
+                      QStringLiteral("offset X of the output [deg]")};
+        p[kAr] = {QStringLiteral("a_r"),
+                  20.0,
+                  ParamUnit::None,
+                  0.0,
+                  inf,
+                  true,
+                  false,
+                  false,
+                  QStringLiteral("amplitude convergence gain a_r [1/s]")};
+        p[kAx] = {QStringLiteral("a_x"),
+                  20.0,
+                  ParamUnit::None,
+                  0.0,
+                  inf,
+                  true,
+                  false,
+                  false,
+                  QStringLiteral("offset convergence gain a_x [1/s]")};
+        p[kFeedbackGain] = {QStringLiteral("feedback_gain"),
+                            0.0,
+                            ParamUnit::None,
+                            0.0,
+                            inf,
+                            false,
+                            false,
+                            false,
+                            QStringLiteral("servo feedback gain K [1/s], 0 = off")};
+        p[kGaitCoupling] = {QStringLiteral("gait_coupling"),
+                            1.0,
+                            ParamUnit::None,
+                            0.0,
+                            inf,
+                            false,
+                            false,
+                            false,
+                            QStringLiteral("weight of gait template links into it [1/(s rad)]")};
+        p[kLeg] = {QStringLiteral("leg"),
+                   -1.0,
+                   ParamUnit::None,
+                   -1.0,
+                   3.0,
+                   false,
+                   true,
+                   true,
+                   QStringLiteral("leg for gait templates: 0 LF, 1 RF, 2 LH, 3 RH, -1 none")};
+        return p;
+    }();
+    return params;
+}
+
+const std::vector<ParamInfo>& PhaseOscillatorModel::linkParams() const {
+    // the table is in LinkParam order
+    static const std::vector<ParamInfo> params = [] {
+        const double inf = std::numeric_limits<double>::infinity();
+        std::vector<ParamInfo> p(kLinkParamCount);
+        p[kWeight] = {QStringLiteral("weight"),
+                      1.0,
+                      ParamUnit::None,
+                      -inf,
+                      inf,
+                      false,
+                      false,
+                      false,
+                      QStringLiteral("coupling weight w [1/(s rad)]")};
+        p[kPhaseBias] = {QStringLiteral("phase_bias"),
+                         0.0,
+                         ParamUnit::Degree,
+                         -inf,
+                         inf,
+                         false,
+                         false,
+                         false,
+                         QStringLiteral("phase bias psi: the child lags its parent by psi [deg]")};
+        return p;
+    }();
+    return params;
+}
+
+void PhaseOscillatorModel::initialState(const double* param, int index, double* state) const {
+    (void)param;
+    state[kPhi] = initialPhase(index);
+    state[kR] = 0.0;
+    state[kDr] = 0.0;
+    state[kX] = 0.0;
+    state[kDx] = 0.0;
+}
+
+void PhaseOscillatorModel::derivative(const NeuronInput& in, const double* s, double* d) const {
+    const double* p = in.param;
+    const double phi = s[kPhi];
+    // phase: intrinsic frequency plus couplings (eq. 1.1)
+    double dphi = p[kFrequency];
+    for (int l = 0; l < in.linkCount; ++l) {
+        const Link& link = in.links[l];
+        const double* parent = in.parents + link.from * kStateSize;
+        const double* w = link.values.data();
+        dphi += w[kWeight] * parent[kR] * std::sin(parent[kPhi] - phi - w[kPhaseBias]);
+    }
+    // servo feedback: the phase follows the measured angle
+    const double gain = p[kFeedbackGain];
+    if (gain != 0.0 && std::isfinite(in.measured)) {
+        const double theta = s[kX] + s[kR] * std::cos(phi);
+        const double r = std::max(std::abs(s[kR]), kFeedbackMinAmplitude);
+        dphi -= gain * std::sin(phi) * (in.measured - theta) / r;
+    }
+    d[kPhi] = dphi;
+    // amplitude and offset: critically damped second order (eq. 1.2, 1.3)
+    d[kR] = s[kDr];
+    d[kDr] = p[kAr] * (p[kAr] / 4.0 * (p[kAmplitude] - s[kR]) - s[kDr]);
+    d[kX] = s[kDx];
+    d[kDx] = p[kAx] * (p[kAx] / 4.0 * (p[kOffset] - s[kX]) - s[kDx]);
+}
+
+double PhaseOscillatorModel::output(const double* param, const double* s) const {
+    (void)param;
+    return s[kX] + s[kR] * std::cos(s[kPhi]);
+}
+
+void PhaseOscillatorModel::normalize(double* s) const {
+    // keep phi in [0, 2 pi) so long runs keep their precision
+    const double twoPi = 2.0 * kPi;
+    if (s[kPhi] >= twoPi || s[kPhi] < 0.0)
+        s[kPhi] -= twoPi * std::floor(s[kPhi] / twoPi);
+}
+
+void PhaseOscillatorModel::gaitLink(const double* childParam, double k, double phaseBias,
+                                    double* linkValues) const {
+    (void)k;
+    linkValues[kWeight] = childParam[kGaitCoupling];
+    linkValues[kPhaseBias] = phaseBias;
+}
+
+}  // namespace roombots::cpg
