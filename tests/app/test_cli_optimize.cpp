@@ -1,0 +1,142 @@
+// roombots optimize --function: runs as a user would run it, checks output, determinism across
+// threads, logs, checkpoints and argument errors (exit code 2 with a message).
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+namespace {
+
+struct Run {
+    int exitCode = -1;
+    QByteArray out;
+    QString err;
+};
+
+Run roombots(const QStringList& args) {
+    QProcess p;
+    p.start(QStringLiteral(ROOMBOTS_CLI), QStringList{QStringLiteral("optimize")} + args);
+    p.waitForFinished(120000);
+    return {p.exitCode(), p.readAllStandardOutput(), QString::fromUtf8(p.readAllStandardError())};
+}
+
+}  // namespace
+
+class TestCliOptimize : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void jsonResult() {
+        const Run r = roombots({"--function", "sphere", "--dimension", "5", "--budget", "3000",
+                                "--algorithm", "cmaes", "--seed", "4", "--json"});
+        QCOMPARE(r.exitCode, 0);
+        const QJsonObject o = QJsonDocument::fromJson(r.out).object();
+        QCOMPARE(o.value("evaluations").toInt(), 3000);
+        QVERIFY(o.value("best_objective").toDouble() < 1e-8);
+        QCOMPARE(o.value("best_parameters").toArray().size(), 5);
+        QCOMPARE(o.value("algorithm").toString(), QStringLiteral("cmaes"));
+        QCOMPARE(o.value("function").toString(), QStringLiteral("sphere"));
+        // progress went to stderr
+        QVERIFY(r.err.contains(QStringLiteral("iteration ")));
+    }
+
+    void plainResult() {
+        const Run r = roombots({"--function", "rastrigin", "--dimension", "3", "--budget", "200"});
+        QCOMPARE(r.exitCode, 0);
+        const QString out = QString::fromUtf8(r.out);
+        QVERIFY(out.contains(QStringLiteral("best_objective: ")));
+        QVERIFY(out.contains(QStringLiteral("evaluations: 200\n")));
+        const QString x = out.section(QStringLiteral("best_parameters: "), 1).section('\n', 0, 0);
+        QCOMPARE(x.split(' ').size(), 3);
+    }
+
+    void sameResultWithAnyThreadCount() {
+        for (const char* algorithm : {"pso", "cmaes", "powell", "random"}) {
+            const QStringList args{"--function", "rosenbrock",  "--dimension", "6",     "--budget",
+                                   "2000",       "--algorithm", algorithm,     "--json"};
+            const Run one = roombots(args + QStringList{"--threads", "1"});
+            const Run four = roombots(args + QStringList{"--threads", "4"});
+            QCOMPARE(one.exitCode, 0);
+            QCOMPARE(one.out, four.out);
+        }
+    }
+
+    void logsAndCheckpoints() {
+        QTemporaryDir dir;
+        const QString csv = dir.filePath("run.csv");
+        const QString jsonl = dir.filePath("run.jsonl");
+        const QString checkpoint = dir.filePath("run.checkpoint");
+        const QStringList args{"--function", "ellipsoid",     "--dimension", "4",
+                               "--budget",   "400",           "--algorithm", "pso",
+                               "--set",      "swarm_size=20", "--json"};
+        const Run a = roombots(args + QStringList{"--log", csv, "--checkpoint", checkpoint});
+        QCOMPARE(a.exitCode, 0);
+        QFile f(csv);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QList<QByteArray> lines = f.readAll().trimmed().split('\n');
+        QCOMPARE(lines.first(),
+                 QByteArray("iteration,evaluations,best,mean,spread,failures,x0,x1,x2,x3"));
+        QCOMPARE(lines.size(), 1 + 400 / 20);
+        QVERIFY(QFile::exists(checkpoint));
+        const Run b = roombots(args + QStringList{"--log", jsonl});
+        QFile j(jsonl);
+        QVERIFY(j.open(QIODevice::ReadOnly));
+        const QList<QByteArray> rows = j.readAll().trimmed().split('\n');
+        QCOMPARE(rows.size(), 20);
+        QCOMPARE(QJsonDocument::fromJson(rows.last()).object().value("evaluations").toInt(), 400);
+        // resuming a finished run gives its result again
+        const Run c = roombots(args + QStringList{"--resume", checkpoint});
+        QCOMPARE(c.exitCode, 0);
+        QCOMPARE(QJsonDocument::fromJson(c.out).object().value("best_objective"),
+                 QJsonDocument::fromJson(a.out).object().value("best_objective"));
+    }
+
+    void badArguments_data() {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("no mode") << QStringList{} << "expected --function";
+        QTest::newRow("config file") << QStringList{"configs/quadruped.xml"} << "not built yet";
+        QTest::newRow("function") << QStringList{"--function", "banana"} << "got 'banana'";
+        QTest::newRow("algorithm") << QStringList{"--function", "sphere", "--algorithm", "ga"}
+                                   << "--algorithm: expected one of";
+        QTest::newRow("dimension")
+            << QStringList{"--function", "sphere", "--dimension", "0"} << "--dimension";
+        QTest::newRow("budget") << QStringList{"--function", "sphere", "--budget", "-3"}
+                                << "--budget";
+        QTest::newRow("seed") << QStringList{"--function", "sphere", "--seed", "x"} << "--seed";
+        QTest::newRow("set form") << QStringList{"--function", "sphere", "--set", "chi"}
+                                  << "NAME=VALUE";
+        QTest::newRow("unknown setting")
+            << QStringList{"--function", "sphere", "--set", "temperature=3"}
+            << "unknown setting 'temperature'";
+        QTest::newRow("bad setting")
+            << QStringList{"--function", "sphere", "--set", "chi=2"} << "setting 'chi'";
+        QTest::newRow("bad checkpoint")
+            << QStringList{"--function", "sphere", "--resume", "/nonexistent/run.checkpoint"}
+            << "cannot read the checkpoint";
+        QTest::newRow("unknown option") << QStringList{"--function", "sphere", "--fast"} << "fast";
+    }
+
+    void badArguments() {
+        QFETCH(QStringList, args);
+        QFETCH(QString, message);
+        const Run r = roombots(args);
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains(message), qPrintable(r.err));
+        QVERIFY(r.out.isEmpty());
+    }
+
+    void helpStatesTheFunctions() {
+        const Run r = roombots({"--help"});
+        QCOMPARE(r.exitCode, 0);
+        const QString help = QString::fromUtf8(r.out);
+        for (const char* name : {"sphere", "ellipsoid", "rosenbrock", "rastrigin", "schwefel"})
+            QVERIFY(help.contains(QLatin1String(name)));
+        QVERIFY(help.contains(QStringLiteral("minimum 0 at a shifted optimum")));
+        QVERIFY(help.contains(QStringLiteral("swarm_size=40")));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestCliOptimize)
+#include "test_cli_optimize.moc"
