@@ -15,3 +15,4 @@ function(roombots_add_benchmark name)
 endfunction()
 
 # one line per benchmark program
+roombots_add_benchmark(bench_cpg SOURCES bench_cpg.cpp LIBS roombots_core)

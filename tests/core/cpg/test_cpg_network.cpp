@@ -5,9 +5,11 @@
 #include "core/cpg/model_registry.h"
 #include "core/cpg/neuron.h"
 #include "core/cpg/phase_oscillator.h"
+#include "core/model/config_xml.h"
 #include "core/util/error.h"
 #include "tests/core/cpg/cpg_test_util.h"
 
+#include <QDir>
 #include <QtTest>
 #include <functional>
 #include <limits>
@@ -324,6 +326,40 @@ private Q_SLOTS:
                 dt, lock(stagewise) - kPi / 4, lock(startOfStep) - kPi / 4, predicted);
             QVERIFY(std::abs(lock(stagewise) - kPi / 4) < 1e-7);
             QVERIFY(std::abs(lock(startOfStep) - kPi / 4 - predicted) < 0.05 * predicted);
+        }
+    }
+
+    // every example configuration builds and runs, also with its open parameters at their
+    // bounds (the optimizer's search space)
+    void exampleConfigsBuild() {
+        const QDir dir(QStringLiteral(ROOMBOTS_CONFIGS_DIR));
+        const QStringList files = dir.entryList({QStringLiteral("*.xml")});
+        QVERIFY(!files.isEmpty());
+        for (const QString& file : files) {
+            const roombots::model::ConfigReadResult read =
+                roombots::model::readConfigFile(dir.filePath(file));
+            QVERIFY2(read.config, qPrintable(read.errorText()));
+            const NetworkSpec& spec = read.config->design.network();
+            std::vector<NetworkSpec> variants = {spec};
+            for (const roombots::model::OpenParameter& p :
+                 roombots::model::openParameters(read.config->design))
+                for (double v : {p.min, p.max}) {
+                    NetworkSpec s = spec;
+                    for (const QString& key : p.targets)
+                        roombots::model::applyParameter(s, key, v);
+                    variants.push_back(s);
+                }
+            for (const NetworkSpec& s : variants) {
+                try {
+                    Network net(s);
+                    for (int k = 0; k < 200; ++k)
+                        net.step(0.01);
+                    for (double t : net.servoTargets())
+                        QVERIFY(std::isfinite(t));
+                } catch (const Error& e) {
+                    QFAIL(qPrintable(file + QStringLiteral(": ") + e.message()));
+                }
+            }
         }
     }
 
