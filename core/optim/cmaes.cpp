@@ -110,10 +110,8 @@ Strategy strategy(int lambda, int dimensions) {
 
 }  // namespace
 
-void Cmaes::start(int lambda) {
-    // strategy parameters for this population size
-    const int n = space().size();
-    const Strategy s = strategy(lambda, n);
+void Cmaes::setStrategy(int lambda) {
+    const Strategy s = strategy(lambda, space().size());
     lambda_ = lambda;
     mu_ = s.mu;
     weights_ = s.weights;
@@ -124,6 +122,12 @@ void Cmaes::start(int lambda) {
     c1_ = s.c1;
     cMu_ = s.cMu;
     chiN_ = s.chiN;
+}
+
+void Cmaes::start(int lambda) {
+    // strategy parameters for this population size
+    const int n = space().size();
+    setStrategy(lambda);
     // a fresh distribution around a uniform mean
     mean_.resize(n);
     for (int i = 0; i < n; ++i)
@@ -228,7 +232,6 @@ bool Cmaes::absorb(const std::vector<double>& values) {
             stopped_ = QStringLiteral("converged (%1)").arg(reason);
         }
     }
-    (void)values;
     return true;
 }
 
@@ -239,7 +242,7 @@ QString Cmaes::stagnation() const {
     if (history_.size() >= window) {
         const auto first = history_.end() - static_cast<std::ptrdiff_t>(window);
         const auto [lo, hi] = std::minmax_element(first, history_.end());
-        if (*hi - *lo < settings_.tolFun)
+        if (*hi - *lo < settings_.tolFun * std::max(std::abs(*lo), std::abs(*hi)))
             return QStringLiteral("tol_fun");
     }
     // the distribution is tiny
@@ -300,17 +303,7 @@ void Cmaes::loadState(QDataStream& in) {
     if (in.status() != QDataStream::Ok)
         return;
     // strategy parameters follow from lambda; then the state
-    const Strategy s = strategy(lambda, n);
-    lambda_ = lambda;
-    mu_ = s.mu;
-    weights_ = s.weights;
-    muEff_ = s.muEff;
-    cSigma_ = s.cSigma;
-    dSigma_ = s.dSigma;
-    cc_ = s.cc;
-    c1_ = s.c1;
-    cMu_ = s.cMu;
-    chiN_ = s.chiN;
+    setStrategy(lambda);
     restartsDone_ = restartsDone;
     mean_ = mean;
     pSigma_ = pSigma;

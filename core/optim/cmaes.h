@@ -22,11 +22,14 @@ struct CmaesSettings {
     int restarts = 9;
     /// Factor applied to lambda at each restart, >= 1 (2 is IPOP-CMA-ES).
     double populationIncrease = 2.0;
-    /// Converged when the best values of the last 10 + 30 n / lambda generations and the
-    /// current ones span less than this, >= 0.
+    /// Converged when the best values of the last 10 + 30 n / lambda generations span less
+    /// than tol_fun times their magnitude (a relative tolerance), >= 0.
     double tolFun = 1e-12;
     /// Converged when sigma times every axis length is below this (normalized units), >= 0.
-    double tolX = 1e-12;
+    /// The default 0 leaves it to the tests that always apply: the step no longer changes the
+    /// mean in double precision (along an axis or a coordinate), the covariance condition
+    /// number exceeds 1e14, or sigma grows 1e4-fold.
+    double tolX = 0.0;
 
     /// Throws roombots::Error naming the first invalid setting.
     void validate() const;
@@ -63,6 +66,7 @@ protected:
     void loadState(QDataStream& in) override;
 
 private:
+    void setStrategy(int lambda);
     void start(int lambda);
     void decompose();
     QString stagnation() const;

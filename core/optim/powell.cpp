@@ -56,28 +56,28 @@ Powell::Powell(const ParameterSpace& space, quint64 seed, const PowellSettings& 
 void Powell::restartFrom(const Eigen::VectorXd& x) {
     // the coordinate axes as directions; first evaluate the start point
     const int n = space().size();
-    directions_ = Eigen::MatrixXd::Identity(n, n);
-    phase_ = Start;
-    next_ = x;
+    s_.directions = Eigen::MatrixXd::Identity(n, n);
+    s_.phase = Start;
+    s_.next = x;
 }
 
 std::vector<Eigen::VectorXd> Powell::propose() {
-    return {next_};
+    return {s_.next};
 }
 
 bool Powell::absorb(const std::vector<double>& values) {
     const double f = values.front();
-    switch (phase_) {
+    switch (s_.phase) {
         case Start:
-            x_ = next_;
-            fx_ = f;
+            s_.x = s_.next;
+            s_.fx = f;
             startSweep();
             nextLine();
             return false;
         case Line:
             brentTell(f);
-            if (lineEvaluations_ < settings_.maxLineEvaluations && brentStep()) {
-                next_ = x_ + tu_ * direction_;
+            if (s_.lineEvaluations < settings_.maxLineEvaluations && brentStep()) {
+                s_.next = s_.x + s_.tu * s_.direction;
                 return false;
             }
             lineFinished();
@@ -92,120 +92,121 @@ bool Powell::absorb(const std::vector<double>& values) {
 }
 
 void Powell::startSweep() {
-    x0_ = x_;
-    f0_ = fx_;
-    biggestDrop_ = 0.0;
-    biggestIndex_ = 0;
-    lineIndex_ = 0;
+    s_.x0 = s_.x;
+    s_.f0 = s_.fx;
+    s_.biggestDrop = 0.0;
+    s_.biggestIndex = 0;
+    s_.lineIndex = 0;
 }
 
 void Powell::nextLine() {
     // the next direction whose segment inside the box is not degenerate
     const int n = space().size();
-    while (lineIndex_ < n) {
-        if (startLine(directions_.col(lineIndex_)))
+    while (s_.lineIndex < n) {
+        if (startLine(s_.directions.col(s_.lineIndex)))
             return;
-        ++lineIndex_;
+        ++s_.lineIndex;
     }
     endSweep();
 }
 
 bool Powell::startLine(const Eigen::VectorXd& direction) {
     // the segment t in [a, b] where x + t direction stays in [0, 1]^n
-    direction_ = direction;
-    a_ = -std::numeric_limits<double>::infinity();
-    b_ = std::numeric_limits<double>::infinity();
+    s_.direction = direction;
+    s_.a = -std::numeric_limits<double>::infinity();
+    s_.b = std::numeric_limits<double>::infinity();
     for (Eigen::Index i = 0; i < direction.size(); ++i) {
         const double di = direction[i];
         if (di == 0.0)
             continue;
-        const double t0 = (0.0 - x_[i]) / di;
-        const double t1 = (1.0 - x_[i]) / di;
-        a_ = std::max(a_, std::min(t0, t1));
-        b_ = std::min(b_, std::max(t0, t1));
+        const double t0 = (0.0 - s_.x[i]) / di;
+        const double t1 = (1.0 - s_.x[i]) / di;
+        s_.a = std::max(s_.a, std::min(t0, t1));
+        s_.b = std::min(s_.b, std::max(t0, t1));
     }
-    a_ = std::min(a_, 0.0);
-    b_ = std::max(b_, 0.0);
-    if (!std::isfinite(a_) || !std::isfinite(b_) || b_ - a_ < 4.0 * settings_.tolX)
+    s_.a = std::min(s_.a, 0.0);
+    s_.b = std::max(s_.b, 0.0);
+    if (!std::isfinite(s_.a) || !std::isfinite(s_.b) || s_.b - s_.a < 4.0 * settings_.tolX)
         return false;
     // Brent starts at the current point, whose value is known
-    fLineStart_ = fx_;
-    tx_ = tw_ = tv_ = 0.0;
-    fxLine_ = fw_ = fv_ = fx_;
-    step_ = previousStep_ = 0.0;
-    lineEvaluations_ = 0;
+    s_.fLineStart = s_.fx;
+    s_.tx = s_.tw = s_.tv = 0.0;
+    s_.fxLine = s_.fw = s_.fv = s_.fx;
+    s_.step = s_.previousStep = 0.0;
+    s_.lineEvaluations = 0;
     if (!brentStep())
         return false;
-    phase_ = Line;
-    next_ = x_ + tu_ * direction_;
+    s_.phase = Line;
+    s_.next = s_.x + s_.tu * s_.direction;
     return true;
 }
 
 bool Powell::brentStep() {
-    // Brent's localmin: the next trial point tu_, or false once the bracket is small enough
-    const double middle = 0.5 * (a_ + b_);
-    const double tol1 = kSqrtEpsilon * std::abs(tx_) + settings_.tolX / 3.0;
+    // Brent's localmin: the next trial point s_.tu, or false once the bracket is small enough
+    const double middle = 0.5 * (s_.a + s_.b);
+    const double tol1 = kSqrtEpsilon * std::abs(s_.tx) + settings_.tolX / 3.0;
     const double tol2 = 2.0 * tol1;
-    if (std::abs(tx_ - middle) <= tol2 - 0.5 * (b_ - a_))
+    if (std::abs(s_.tx - middle) <= tol2 - 0.5 * (s_.b - s_.a))
         return false;
     bool golden = true;
-    if (std::abs(previousStep_) > tol1) {
+    if (std::abs(s_.previousStep) > tol1) {
         // parabola through x, w, v
-        double r = (tx_ - tw_) * (fxLine_ - fv_);
-        double q = (tx_ - tv_) * (fxLine_ - fw_);
-        double p = (tx_ - tv_) * q - (tx_ - tw_) * r;
+        double r = (s_.tx - s_.tw) * (s_.fxLine - s_.fv);
+        double q = (s_.tx - s_.tv) * (s_.fxLine - s_.fw);
+        double p = (s_.tx - s_.tv) * q - (s_.tx - s_.tw) * r;
         q = 2.0 * (q - r);
         if (q > 0.0)
             p = -p;
         else
             q = -q;
-        r = previousStep_;
-        previousStep_ = step_;
-        if (std::abs(p) < std::abs(0.5 * q * r) && p > q * (a_ - tx_) && p < q * (b_ - tx_)) {
-            step_ = p / q;
-            const double u = tx_ + step_;
-            if (u - a_ < tol2 || b_ - u < tol2)
-                step_ = tx_ < middle ? tol1 : -tol1;
+        r = s_.previousStep;
+        s_.previousStep = s_.step;
+        if (std::abs(p) < std::abs(0.5 * q * r) && p > q * (s_.a - s_.tx) &&
+            p < q * (s_.b - s_.tx)) {
+            s_.step = p / q;
+            const double u = s_.tx + s_.step;
+            if (u - s_.a < tol2 || s_.b - u < tol2)
+                s_.step = s_.tx < middle ? tol1 : -tol1;
             golden = false;
         }
     }
     if (golden) {
         // golden section into the larger part
-        previousStep_ = (tx_ < middle ? b_ : a_) - tx_;
-        step_ = kGolden * previousStep_;
+        s_.previousStep = (s_.tx < middle ? s_.b : s_.a) - s_.tx;
+        s_.step = kGolden * s_.previousStep;
     }
-    tu_ = tx_ + (std::abs(step_) >= tol1 ? step_ : (step_ > 0.0 ? tol1 : -tol1));
-    tu_ = std::clamp(tu_, a_, b_);
+    s_.tu = s_.tx + (std::abs(s_.step) >= tol1 ? s_.step : (s_.step > 0.0 ? tol1 : -tol1));
+    s_.tu = std::clamp(s_.tu, s_.a, s_.b);
     return true;
 }
 
 void Powell::brentTell(double fu) {
-    ++lineEvaluations_;
+    ++s_.lineEvaluations;
     // keep x the best, w the second best, v the previous w
-    if (fu <= fxLine_) {
-        if (tu_ < tx_)
-            b_ = tx_;
+    if (fu <= s_.fxLine) {
+        if (s_.tu < s_.tx)
+            s_.b = s_.tx;
         else
-            a_ = tx_;
-        tv_ = tw_;
-        fv_ = fw_;
-        tw_ = tx_;
-        fw_ = fxLine_;
-        tx_ = tu_;
-        fxLine_ = fu;
+            s_.a = s_.tx;
+        s_.tv = s_.tw;
+        s_.fv = s_.fw;
+        s_.tw = s_.tx;
+        s_.fw = s_.fxLine;
+        s_.tx = s_.tu;
+        s_.fxLine = fu;
     } else {
-        if (tu_ < tx_)
-            a_ = tu_;
+        if (s_.tu < s_.tx)
+            s_.a = s_.tu;
         else
-            b_ = tu_;
-        if (fu <= fw_ || tw_ == tx_) {
-            tv_ = tw_;
-            fv_ = fw_;
-            tw_ = tu_;
-            fw_ = fu;
-        } else if (fu <= fv_ || tv_ == tx_ || tv_ == tw_) {
-            tv_ = tu_;
-            fv_ = fu;
+            s_.b = s_.tu;
+        if (fu <= s_.fw || s_.tw == s_.tx) {
+            s_.tv = s_.tw;
+            s_.fv = s_.fw;
+            s_.tw = s_.tu;
+            s_.fw = fu;
+        } else if (fu <= s_.fv || s_.tv == s_.tx || s_.tv == s_.tw) {
+            s_.tv = s_.tu;
+            s_.fv = fu;
         }
     }
 }
@@ -213,15 +214,15 @@ void Powell::brentTell(double fu) {
 void Powell::lineFinished() {
     // move to the line's minimum
     const int n = space().size();
-    x_ = (x_ + tx_ * direction_).cwiseMax(0.0).cwiseMin(1.0);
-    fx_ = fxLine_;
-    if (lineIndex_ < n) {
-        const double drop = fLineStart_ - fx_;
-        if (drop > biggestDrop_) {
-            biggestDrop_ = drop;
-            biggestIndex_ = lineIndex_;
+    s_.x = (s_.x + s_.tx * s_.direction).cwiseMax(0.0).cwiseMin(1.0);
+    s_.fx = s_.fxLine;
+    if (s_.lineIndex < n) {
+        const double drop = s_.fLineStart - s_.fx;
+        if (drop > s_.biggestDrop) {
+            s_.biggestDrop = drop;
+            s_.biggestIndex = s_.lineIndex;
         }
-        ++lineIndex_;
+        ++s_.lineIndex;
         nextLine();
     } else {
         // the line along the new direction ends the sweep
@@ -232,25 +233,25 @@ void Powell::lineFinished() {
 
 void Powell::endSweep() {
     // converged: restart from a new point, or stop
-    if (2.0 * (f0_ - fx_) <= settings_.tolF * (std::abs(f0_) + std::abs(fx_)) + 1e-300) {
+    if (2.0 * (s_.f0 - s_.fx) <= settings_.tolF * (std::abs(s_.f0) + std::abs(s_.fx)) + 1e-300) {
         if (settings_.restart) {
-            ++restartsDone_;
+            ++s_.restartsDone;
             Eigen::VectorXd x(space().size());
             for (int i = 0; i < space().size(); ++i)
                 x[i] = random().uniform();
             restartFrom(x);
         } else {
-            phase_ = Stopped;
-            stopped_ = QStringLiteral("converged");
-            next_ = x_;
+            s_.phase = Stopped;
+            s_.stopped = QStringLiteral("converged");
+            s_.next = s_.x;
         }
         return;
     }
     // the extrapolated point 2 x - x0, when inside the box
-    const Eigen::VectorXd xe = 2.0 * x_ - x0_;
+    const Eigen::VectorXd xe = 2.0 * s_.x - s_.x0;
     if ((xe.array() >= 0.0).all() && (xe.array() <= 1.0).all()) {
-        phase_ = Extrapolate;
-        next_ = xe;
+        s_.phase = Extrapolate;
+        s_.next = xe;
         return;
     }
     startSweep();
@@ -260,18 +261,18 @@ void Powell::endSweep() {
 void Powell::extrapolated(double fe) {
     // Numerical Recipes' test for replacing the direction of largest decrease
     const int n = space().size();
-    if (fe < f0_) {
-        const double a = f0_ - fx_ - biggestDrop_;
-        const double b = f0_ - fe;
-        const double t = 2.0 * (f0_ - 2.0 * fx_ + fe) * a * a - biggestDrop_ * b * b;
-        const Eigen::VectorXd d = x_ - x0_;
+    if (fe < s_.f0) {
+        const double a = s_.f0 - s_.fx - s_.biggestDrop;
+        const double b = s_.f0 - fe;
+        const double t = 2.0 * (s_.f0 - 2.0 * s_.fx + fe) * a * a - s_.biggestDrop * b * b;
+        const Eigen::VectorXd d = s_.x - s_.x0;
         const double norm = d.norm();
         if (t < 0.0 && norm > 0.0) {
-            newDirection_ = d / norm;
-            directions_.col(biggestIndex_) = directions_.col(n - 1);
-            directions_.col(n - 1) = newDirection_;
-            lineIndex_ = n;
-            if (startLine(newDirection_))
+            s_.newDirection = d / norm;
+            s_.directions.col(s_.biggestIndex) = s_.directions.col(n - 1);
+            s_.directions.col(n - 1) = s_.newDirection;
+            s_.lineIndex = n;
+            if (startLine(s_.newDirection))
                 return;
         }
     }
@@ -280,56 +281,30 @@ void Powell::extrapolated(double fe) {
 }
 
 void Powell::saveState(QDataStream& out) const {
-    out << qint32(phase_) << next_ << x_ << x0_ << fx_ << f0_ << directions_ << lineIndex_
-        << biggestDrop_ << fLineStart_ << biggestIndex_ << newDirection_ << direction_ << a_ << b_
-        << tx_ << tw_ << tv_ << tu_ << fxLine_ << fw_ << fv_ << step_ << previousStep_
-        << lineEvaluations_ << restartsDone_ << stopped_;
+    out << qint32(s_.phase) << s_.next << s_.x << s_.x0 << s_.fx << s_.f0 << s_.directions
+        << s_.lineIndex << s_.biggestDrop << s_.fLineStart << s_.biggestIndex << s_.newDirection
+        << s_.direction << s_.a << s_.b << s_.tx << s_.tw << s_.tv << s_.tu << s_.fxLine << s_.fw
+        << s_.fv << s_.step << s_.previousStep << s_.lineEvaluations << s_.restartsDone
+        << s_.stopped;
 }
 
 void Powell::loadState(QDataStream& in) {
+    // read into a copy, commit only when it is consistent
+    State t;
     qint32 phase = 0;
-    Powell copy(space(), seed(), settings_, settings());
-    in >> phase >> copy.next_ >> copy.x_ >> copy.x0_ >> copy.fx_ >> copy.f0_ >> copy.directions_ >>
-        copy.lineIndex_ >> copy.biggestDrop_ >> copy.fLineStart_ >> copy.biggestIndex_ >>
-        copy.newDirection_ >> copy.direction_ >> copy.a_ >> copy.b_ >> copy.tx_ >> copy.tw_ >>
-        copy.tv_ >> copy.tu_ >> copy.fxLine_ >> copy.fw_ >> copy.fv_ >> copy.step_ >>
-        copy.previousStep_ >> copy.lineEvaluations_ >> copy.restartsDone_ >> copy.stopped_;
+    in >> phase >> t.next >> t.x >> t.x0 >> t.fx >> t.f0 >> t.directions >> t.lineIndex >>
+        t.biggestDrop >> t.fLineStart >> t.biggestIndex >> t.newDirection >> t.direction >> t.a >>
+        t.b >> t.tx >> t.tw >> t.tv >> t.tu >> t.fxLine >> t.fw >> t.fv >> t.step >>
+        t.previousStep >> t.lineEvaluations >> t.restartsDone >> t.stopped;
     const int n = space().size();
-    if (in.status() != QDataStream::Ok || phase < Start || phase > Stopped ||
-        copy.next_.size() != n || copy.directions_.rows() != n || copy.directions_.cols() != n ||
-        copy.lineIndex_ < 0 || copy.lineIndex_ > n || copy.biggestIndex_ < 0 ||
-        copy.biggestIndex_ >= n) {
+    if (in.status() != QDataStream::Ok || phase < Start || phase > Stopped || t.next.size() != n ||
+        t.directions.rows() != n || t.directions.cols() != n || t.lineIndex < 0 ||
+        t.lineIndex > n || t.biggestIndex < 0 || t.biggestIndex >= n) {
         in.setStatus(QDataStream::ReadCorruptData);
         return;
     }
-    // commit
-    phase_ = static_cast<Phase>(phase);
-    next_ = copy.next_;
-    x_ = copy.x_;
-    x0_ = copy.x0_;
-    fx_ = copy.fx_;
-    f0_ = copy.f0_;
-    directions_ = copy.directions_;
-    lineIndex_ = copy.lineIndex_;
-    biggestDrop_ = copy.biggestDrop_;
-    fLineStart_ = copy.fLineStart_;
-    biggestIndex_ = copy.biggestIndex_;
-    newDirection_ = copy.newDirection_;
-    direction_ = copy.direction_;
-    a_ = copy.a_;
-    b_ = copy.b_;
-    tx_ = copy.tx_;
-    tw_ = copy.tw_;
-    tv_ = copy.tv_;
-    tu_ = copy.tu_;
-    fxLine_ = copy.fxLine_;
-    fw_ = copy.fw_;
-    fv_ = copy.fv_;
-    step_ = copy.step_;
-    previousStep_ = copy.previousStep_;
-    lineEvaluations_ = copy.lineEvaluations_;
-    restartsDone_ = copy.restartsDone_;
-    stopped_ = copy.stopped_;
+    t.phase = static_cast<Phase>(phase);
+    s_ = t;
 }
 
 }  // namespace roombots::optim

@@ -45,12 +45,12 @@ public:
     QString algorithm() const override { return QStringLiteral("powell"); }
     SettingsMap algorithmSettings() const override { return settings_.toMap(); }
     /// Restarts done so far.
-    int restartCount() const { return restartsDone_; }
+    int restartCount() const { return s_.restartsDone; }
 
 protected:
     std::vector<Eigen::VectorXd> propose() override;
     bool absorb(const std::vector<double>& values) override;
-    QString converged() const override { return stopped_; }
+    QString converged() const override { return s_.stopped; }
     void saveState(QDataStream& out) const override;
     void loadState(QDataStream& in) override;
 
@@ -68,23 +68,27 @@ private:
     void extrapolated(double fe);
 
     PowellSettings settings_;
-    Phase phase_ = Start;
-    Eigen::VectorXd next_;  // the point proposed next
-    // the method's state
-    Eigen::VectorXd x_, x0_;
-    double fx_ = 0, f0_ = 0;
-    Eigen::MatrixXd directions_;
-    qint32 lineIndex_ = 0;  // direction of the current line search; n: the new direction
-    double biggestDrop_ = 0, fLineStart_ = 0;
-    qint32 biggestIndex_ = 0;
-    Eigen::VectorXd newDirection_;
-    // Brent's state on the line x_ + t direction_, t in [a_, b_]
-    Eigen::VectorXd direction_;
-    double a_ = 0, b_ = 0, tx_ = 0, tw_ = 0, tv_ = 0, tu_ = 0;
-    double fxLine_ = 0, fw_ = 0, fv_ = 0, step_ = 0, previousStep_ = 0;
-    qint32 lineEvaluations_ = 0;
-    qint32 restartsDone_ = 0;
-    QString stopped_;
+    // everything that changes during a run (saved in checkpoints)
+    struct State {
+        Phase phase = Start;
+        Eigen::VectorXd next;  // the point proposed next
+        // the method: current point, sweep start, direction set
+        Eigen::VectorXd x, x0;
+        double fx = 0, f0 = 0;
+        Eigen::MatrixXd directions;
+        qint32 lineIndex = 0;  // direction of the current line search; n: the new direction
+        double biggestDrop = 0, fLineStart = 0;
+        qint32 biggestIndex = 0;
+        Eigen::VectorXd newDirection;
+        // Brent's state on the line x + t direction, t in [a, b]
+        Eigen::VectorXd direction;
+        double a = 0, b = 0, tx = 0, tw = 0, tv = 0, tu = 0;
+        double fxLine = 0, fw = 0, fv = 0, step = 0, previousStep = 0;
+        qint32 lineEvaluations = 0;
+        qint32 restartsDone = 0;
+        QString stopped;
+    };
+    State s_;
 };
 
 }  // namespace roombots::optim

@@ -145,18 +145,24 @@ Pso::Pso(const ParameterSpace& space, quint64 seed, const PsoSettings& settings,
     settings_.validate();
     const int n = space.size();
     const int s = settings_.swarmSize;
-    // uniform positions; velocities towards a uniform point, halved (SPSO 2007)
     x_.resize(n, s);
     v_.resize(n, s);
+    informs_ = Eigen::MatrixXd::Zero(s, s);
+    scatter();
+}
+
+void Pso::scatter() {
+    // uniform positions and velocities, no memory
+    const int n = space().size();
+    const int s = settings_.swarmSize;
+    const double vmax = std::min(settings_.maxVelocity, 1.0);
     for (int i = 0; i < s; ++i)
         for (int d = 0; d < n; ++d) {
             x_(d, i) = random().uniform();
-            const double vmax = settings_.maxVelocity;
-            v_(d, i) = std::clamp((random().uniform() - x_(d, i)) / 2.0, -vmax, vmax);
+            v_(d, i) = random().uniform(-vmax, vmax);
         }
     p_ = x_;
     pValue_ = Eigen::VectorXd::Constant(s, std::numeric_limits<double>::infinity());
-    informs_ = Eigen::MatrixXd::Zero(s, s);
     if (settings_.topology == PsoTopology::Adaptive)
         drawInformants();
 }
@@ -186,8 +192,12 @@ int Pso::bestInformant(int i) const {
                 consider(j);
             break;
         case PsoTopology::Ring:
-            for (int k = -settings_.ringNeighbours; k <= settings_.ringNeighbours; ++k)
-                consider(((i + k) % s + s) % s);
+            // lbest-k: the k neighbours on each side, the particle itself excluded
+            best = (i + 1) % s;
+            for (int k = 1; k <= settings_.ringNeighbours; ++k) {
+                consider((i + k) % s);
+                consider((i - k % s + s) % s);
+            }
             break;
         case PsoTopology::Adaptive:
             for (int j = 0; j < s; ++j)

@@ -9,7 +9,8 @@
 //     inertia_end over the run (max_iterations, or max_evaluations / swarm_size).
 // p is the particle's best point, l the best point among its informants (the topology).
 // Then |v| is clamped to max_velocity (a fraction of each range), x <- x + v, and coordinates
-// that left the box are confined (absorb, reflect or random).
+// that left the box are confined (absorb, reflect or random). Positions start uniform in the
+// box, velocities uniform in [-max_velocity, max_velocity] (as pagmo's pso_gen does).
 
 #include "core/optim/optimizer.h"
 
@@ -19,14 +20,15 @@ namespace roombots::optim {
 
 /// How the velocity keeps its momentum.
 enum class PsoVariant { Constriction, Inertia };
-/// Who informs whom: everybody (global), the ring neighbours, or K random informants
-/// redrawn after every generation that did not improve the best value (SPSO-2011).
+/// Who informs whom: everybody (global); the k ring neighbours on each side, the particle
+/// itself excluded (lbest-k); or the particle itself and K random informants, redrawn after
+/// every generation that did not improve the best value (adaptive random, SPSO-2011).
 enum class PsoTopology { Global, Ring, Adaptive };
 /// What happens to a coordinate that leaves [min, max]: clamped with its velocity zeroed
 /// (absorb), mirrored with its velocity reversed (reflect), or redrawn uniformly (random).
 enum class PsoBoundary { Absorb, Reflect, Random };
 
-/// Settings of Pso; the defaults are the standard constriction PSO with SPSO-2011 topology.
+/// Settings of Pso; the defaults are the canonical constriction PSO with an lbest-2 ring.
 struct PsoSettings {
     int swarmSize = 40;                             ///< particles, >= 2 (setting swarm_size)
     PsoVariant variant = PsoVariant::Constriction;  ///< "constriction" or "inertia"
@@ -35,8 +37,8 @@ struct PsoSettings {
     double c2 = 1.49618;                            ///< social coefficient, >= 0
     double inertiaStart = 0.9;                      ///< inertia weight at the start, [0, 1]
     double inertiaEnd = 0.4;                        ///< inertia weight at the end, [0, 1]
-    PsoTopology topology = PsoTopology::Adaptive;   ///< "global", "ring" or "adaptive"
-    int ringNeighbours = 1;                         ///< ring: neighbours on each side, >= 1
+    PsoTopology topology = PsoTopology::Ring;       ///< "global", "ring" or "adaptive"
+    int ringNeighbours = 2;                         ///< ring: neighbours on each side, >= 1
     int informants = 3;                             ///< adaptive: K informants, >= 1
     double maxVelocity = 0.5;                       ///< per coordinate, fraction of range, > 0
     PsoBoundary boundary = PsoBoundary::Absorb;     ///< "absorb", "reflect" or "random"
@@ -69,6 +71,7 @@ protected:
     void loadState(QDataStream& in) override;
 
 private:
+    void scatter();
     void drawInformants();
     int bestInformant(int i) const;
     void move();

@@ -16,3 +16,13 @@ endfunction()
 
 # one line per benchmark program
 roombots_add_benchmark(bench_cpg SOURCES bench_cpg.cpp LIBS roombots_core)
+roombots_add_benchmark(bench_optim SOURCES bench_optim.cpp LIBS roombots_core)
+
+# our optimizers side by side with pagmo2's, when it is installed (apt-get install libpagmo-dev)
+find_package(Pagmo QUIET)
+if(Pagmo_FOUND)
+  add_executable(compare_pagmo compare_pagmo.cpp)
+  target_link_libraries(compare_pagmo PRIVATE roombots_core Pagmo::pagmo)
+else()
+  message(STATUS "pagmo2 not found: compare_pagmo not built")
+endif()

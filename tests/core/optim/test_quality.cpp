@@ -8,8 +8,9 @@
 //   cmaes      rastrigin   200,000   1e-8                 (IPOP restarts)
 //   pso        sphere       20,000   1e-8
 //   pso        ellipsoid    30,000   1e-8
-//   pso        rosenbrock  100,000   2
-//   pso        rastrigin   100,000   10                   5
+//   pso        rosenbrock  100,000   5                    1      (a run may end near the
+//                                                               second minimum, f = 3.99)
+//   pso        rastrigin   100,000   6                    5
 //   powell     sphere        1,000   1e-8
 //   powell     ellipsoid     1,000   1e-8
 //   powell     rosenbrock   20,000   1e-8
@@ -19,10 +20,10 @@
 //
 // CMA-ES figures match the published ones (about 1,500 / 6,000 / 6,500 evaluations to 1e-8 on
 // sphere / ellipsoid / Rosenbrock in 10-D; IPOP solves Rastrigin with a population of
-// 80-160). Constriction PSO with adaptive random topology converges linearly on convex
-// quadratics but stalls in Rosenbrock's valley and in Rastrigin's local minima (1-8 at 1e5
-// evaluations, as SPSO-2011 does). A value reaches a target when it is <= the target; each run
-// stops at the stricter of its two targets.
+// 80-160). Constriction PSO (lbest-2 ring, 40 particles) converges linearly on convex
+// quadratics but slows down in Rosenbrock's valley and stays in one of Rastrigin's local minima
+// (3-5 at 1e5 evaluations, as pagmo's pso_gen with the same settings). A value reaches a target
+// when it is <= the target; each run stops at the stricter of its two targets.
 #include "core/optim/run.h"
 #include "optim_test_util.h"
 
@@ -49,8 +50,8 @@ private Q_SLOTS:
         row("cmaes", "rastrigin", 200000, 1e-8, 1e-8);
         row("pso", "sphere", 20000, 1e-8, 1e-8);
         row("pso", "ellipsoid", 30000, 1e-8, 1e-8);
-        row("pso", "rosenbrock", 100000, 2.0, 2.0);
-        row("pso", "rastrigin", 100000, 10.0, 5.0);
+        row("pso", "rosenbrock", 100000, 5.0, 1.0);
+        row("pso", "rastrigin", 100000, 6.0, 5.0);
         row("powell", "sphere", 1000, 1e-8, 1e-8);
         row("powell", "ellipsoid", 1000, 1e-8, 1e-8);
         row("powell", "rosenbrock", 20000, 1e-8, 1e-8);
