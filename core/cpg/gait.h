@@ -10,7 +10,12 @@
 namespace roombots::cpg {
 
 /// Legs of a quadruped, in the order of the gait matrices.
-enum class Leg { LF = 0, RF = 1, LH = 2, RH = 3 };
+enum class Leg {
+    LF = 0,  ///< left front
+    RF = 1,  ///< right front
+    LH = 2,  ///< left hind
+    RH = 3,  ///< right hind
+};
 
 /// Coupling matrix: entry [i][j] couples leg j (parent) into leg i (child).
 using GaitMatrix = std::array<std::array<double, 4>, 4>;

@@ -18,7 +18,13 @@
 // per step. The other parts' neurons are then held at their start-of-step states during a step.
 // With Coupling::StartOfStep the whole network reads every parent that way too, so a split
 // network follows bit-for-bit the trajectory of the whole one. Coupling::Stagewise (default) is
-// the classic RK4 of the whole system, which is more accurate for strong couplings.
+// the classic RK4 of the whole system (4th order). StartOfStep is 1st order in the couplings:
+// e.g. a pair with amplitudes r_a, r_b locks at psi + (omega dt / 2) (r_a - r_b) / (r_a + r_b)
+// instead of psi (1.3e-3 rad at dt = 2 ms, 1 Hz, 30/20 deg), and the locked frequency shifts by
+// O(dt); the neurons' own dynamics stay 4th order.
+//
+// Threads: a Network is used by one thread at a time; different Networks (even of the same
+// model) can step in parallel, models are stateless.
 
 #include "core/cpg/gait.h"
 #include "core/cpg/model.h"
