@@ -95,7 +95,7 @@ std::vector<Candidate> Optimizer::ask() {
     // hand out what has not been handed out yet
     std::vector<Candidate> out;
     for (size_t i = 0; i < batch_.size(); ++i) {
-        if (!handedOut_[i]) {
+        if (!handedOut_[i] && !told_[i]) {
             handedOut_[i] = true;
             out.push_back(batch_[i]);
         }
@@ -108,7 +108,8 @@ bool Optimizer::tell(quint64 id, const Evaluation& evaluation) {
     if (batch_.empty() || id < batch_.front().id || id > batch_.back().id)
         return false;
     const size_t i = static_cast<size_t>(id - batch_.front().id);
-    if (told_[i] || !handedOut_[i])
+    // (a result for a candidate not handed out again since load() is welcome too)
+    if (told_[i])
         return false;
     told_[i] = true;
     results_[i] = evaluation;
@@ -208,7 +209,7 @@ void Optimizer::checkStop() {
 std::vector<Candidate> Optimizer::pending() const {
     std::vector<Candidate> out;
     for (size_t i = 0; i < batch_.size(); ++i)
-        if (handedOut_[i] && !told_[i])
+        if (!told_[i])
             out.push_back(batch_[i]);
     return out;
 }

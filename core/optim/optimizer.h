@@ -87,6 +87,8 @@ public:
 
     /// The result for candidate id. Returns false (and ignores it) when id is not awaited:
     /// unknown, already told, or from an older batch (e.g. a re-queued job told twice).
+    /// After load(), results for the restored candidates are accepted whether or not they
+    /// have been asked again (e.g. from a worker that kept running across a restart).
     bool tell(quint64 id, const Evaluation& evaluation);
 
     /// True when a stop criterion holds; ask() then returns nothing.
@@ -94,7 +96,7 @@ public:
     /// Why the run stopped ("budget", "iterations", "target", or the algorithm's reason).
     QString stopReason() const { return stopReason_; }
 
-    /// Candidates asked but not told yet.
+    /// Candidates of the current batch not told yet (handed out or still to be handed out).
     std::vector<Candidate> pending() const;
 
     /// Evaluations processed so far (batches are processed when complete).

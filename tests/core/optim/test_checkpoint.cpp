@@ -77,10 +77,15 @@ private Q_SLOTS:
             first->tell(batch[i].id, f.evaluate(batch[i].x));
         const QByteArray bytes = serializeOptimizer(*first);
         std::unique_ptr<Optimizer> resumed = deserializeOptimizer(bytes);
-        // the untold candidates come again, with their ids and points
-        const std::vector<Candidate> again = resumed->ask();
         const std::vector<Candidate> untold = first->pending();
-        QCOMPARE(again.size(), untold.size());
+        QCOMPARE(resumed->pending().size(), untold.size());
+        // a result may come back before the candidate is asked again (a worker that kept going)
+        const size_t early = untold.size() > 1 ? 1 : 0;
+        if (early)
+            QVERIFY(resumed->tell(untold.back().id, f.evaluate(untold.back().x)));
+        // the other untold candidates come again, with their ids and points
+        const std::vector<Candidate> again = resumed->ask();
+        QCOMPARE(again.size(), untold.size() - early);
         for (size_t i = 0; i < again.size(); ++i) {
             QCOMPARE(again[i].id, untold[i].id);
             QCOMPARE(again[i].x, untold[i].x);
