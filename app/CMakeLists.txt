@@ -7,6 +7,7 @@ target_sources(roombots_cli PRIVATE
   cli/cli_util.h cli/cli_util.cpp
   cli/cmd_validate.cpp
   cli/cmd_info.cpp
+  cli/cmd_simulate.cpp
   cli/cmd_optimize.cpp
 )
 add_executable(roombots cli/main.cpp)

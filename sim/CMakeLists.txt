@@ -3,5 +3,10 @@ add_library(roombots_sim STATIC)
 target_include_directories(roombots_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(roombots_sim PUBLIC roombots_core PkgConfig::ODE)
 target_sources(roombots_sim PRIVATE
-  ode_world.h ode_world.cpp
+  ode_thread.h ode_thread.cpp
+  part_geometry.h part_geometry.cpp
+  roombot_geom.h roombot_geom.cpp
+  physics_model.h physics_model.cpp
+  simulation.h simulation.cpp
+  gait_evaluation.h gait_evaluation.cpp
 )

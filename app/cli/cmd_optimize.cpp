@@ -4,10 +4,11 @@
 // problem builder: (1) the options shared by every mode and their parsing (OptimizeOptions),
 // (2) building the Problem (a parameter space and an OFCalculator) for the chosen mode, and
 // (3) running it with progress on stderr, log, checkpoints and the result on stdout
-// (runProblem). Modes: --function NAME (a built-in test function); CONFIG.xml (a simulation of
-// a robot configuration) is not built yet.
+// (runProblem). Modes: --function NAME (a built-in test function); CONFIG.xml (the gait of a
+// robot configuration, simulated in ODE: objective 1 / (1 + distance)).
 #include "app/cli/cli_util.h"
 #include "app/cli/commands.h"
+#include "core/model/config_xml.h"
 #include "core/optim/checkpoint.h"
 #include "core/optim/factory.h"
 #include "core/optim/optimization_log.h"
@@ -15,6 +16,7 @@
 #include "core/optim/test_functions.h"
 #include "core/optim/thread_pool_evaluator.h"
 #include "core/util/error.h"
+#include "sim/gait_evaluation.h"
 
 #include <QElapsedTimer>
 #include <QJsonArray>
@@ -160,8 +162,58 @@ QString settingsHelp() {
 struct Problem {
     ParameterSpace space;
     std::unique_ptr<OFCalculator> objective;
-    QJsonObject description;  // merged into the JSON result
+    QJsonObject description;                   // merged into the JSON result
+    std::optional<model::RobotConfig> config;  // the robot, in CONFIG.xml mode
+    int iterations = 0;                        // the iteration budget, 0 for none
 };
+
+// CONFIG.xml: the gait of a robot; the file's <optimizer> gives the defaults
+std::optional<Problem> configProblem(const QString& path, const QCommandLineParser& parser,
+                                     OptimizeOptions* o) {
+    const model::ConfigReadResult r = model::readConfigFile(path);
+    if (!r.config) {
+        err() << r.errorText() << "\n";
+        return std::nullopt;
+    }
+    Problem p;
+    p.config = *r.config;
+    try {
+        p.space = sim::parameterSpace(*p.config);
+    } catch (const Error& e) {
+        err() << path << ": " << e.message() << "\n";
+        return std::nullopt;
+    }
+    if (p.space.size() == 0) {
+        err() << path << ": the configuration has no open parameters to optimize\n";
+        return std::nullopt;
+    }
+    const model::OptimizerSpec& spec = p.config->optimizer;
+    if (!parser.isSet(QStringLiteral("algorithm")))
+        o->algorithm = spec.algorithm;
+    if (!parser.isSet(QStringLiteral("seed")))
+        o->seed = spec.seed;
+    if (!parser.isSet(QStringLiteral("budget")))
+        o->budget = std::numeric_limits<int>::max();
+    // the file's settings, then --set on top
+    if (!parser.isSet(QStringLiteral("algorithm")) || o->algorithm == spec.algorithm) {
+        SettingsMap merged;
+        for (const auto& [name, value] : spec.settings)
+            merged[name] = value;
+        for (auto it = o->settings.constBegin(); it != o->settings.constEnd(); ++it)
+            merged[it.key()] = it.value();
+        o->settings = merged;
+    }
+    bool ok = true;
+    p.iterations = parser.isSet(QStringLiteral("iterations"))
+                       ? intOption(parser, QStringLiteral("iterations"), 1, 1000000, &ok)
+                       : spec.iterations;
+    if (!ok)
+        return std::nullopt;
+    o->settings[QStringLiteral("max_iterations")] = QString::number(p.iterations);
+    p.description = {{QStringLiteral("config"), path}};
+    p.objective = std::make_unique<sim::GaitCalculator>(*p.config);
+    return p;
+}
 
 // --function NAME --dimension D
 std::optional<Problem> functionProblem(const QCommandLineParser& parser, const QString& name,
@@ -209,14 +261,28 @@ std::unique_ptr<Optimizer> makeOrResume(const OptimizeOptions& o, const Problem&
     return makeOptimizer(o.algorithm, problem.space, settings, o.seed);
 }
 
-// one progress line on stderr
-void printProgress(const LogRow& row) {
-    err() << QStringLiteral("iteration %1  evaluations %2  best %3  mean %4  spread %5%6\n")
+// one progress line on stderr: with the rate, and the time left when the number of
+// iterations is known
+void printProgress(const LogRow& row, double seconds, qint64 evaluationsBefore,
+                   int iterationsBefore, int iterations) {
+    const double rate =
+        seconds > 0 ? static_cast<double>(row.evaluations - evaluationsBefore) / seconds : 0.0;
+    QString eta;
+    const qint64 done = row.iteration - iterationsBefore;
+    if (iterations > 0 && done > 0 && seconds > 0) {
+        const double left =
+            seconds / done * static_cast<double>(std::max<qint64>(0, iterations - row.iteration));
+        eta = QStringLiteral("  ETA %1 s").arg(left, 0, 'f', 0);
+    }
+    err() << QStringLiteral(
+                 "iteration %1  evaluations %2  best %3  mean %4  spread %5  %6 eval/s%7%8\n")
                  .arg(row.iteration)
                  .arg(row.evaluations)
                  .arg(row.best, 0, 'g', 8)
                  .arg(row.mean, 0, 'g', 4)
                  .arg(row.spread, 0, 'g', 4)
+                 .arg(rate, 0, 'f', 1)
+                 .arg(eta)
                  .arg(row.failures > 0 ? QStringLiteral("  failures %1").arg(row.failures)
                                        : QString());
     err().flush();
@@ -224,9 +290,20 @@ void printProgress(const LogRow& row) {
 
 // the result on stdout: plain lines or one JSON object
 void printResult(const OptimizeOptions& o, const Problem& problem, const Optimizer& optimizer,
-                 const RunResult& r) {
+                 const RunResult& r, double wallTime) {
     if (o.json) {
         QJsonObject obj = problem.description;
+        obj[QStringLiteral("wall_time")] = wallTime;
+        if (problem.config) {
+            // the gait: distance from the objective 1 / (1 + D), parameters by name
+            obj[QStringLiteral("best_distance")] = std::isfinite(r.bestValue) && r.bestValue > 0
+                                                       ? QJsonValue(1.0 / r.bestValue - 1.0)
+                                                       : QJsonValue();
+            QJsonObject named;
+            for (int i = 0; i < problem.space.size() && i < r.bestParameters.size(); ++i)
+                named[problem.space.dimension(i).name] = r.bestParameters[i];
+            obj[QStringLiteral("best_parameters")] = named;
+        }
         QJsonArray x;
         for (Eigen::Index i = 0; i < r.bestParameters.size(); ++i)
             x.append(r.bestParameters[i]);
@@ -240,7 +317,8 @@ void printResult(const OptimizeOptions& o, const Problem& problem, const Optimiz
             std::isfinite(r.bestValue) ? QJsonValue(r.bestValue) : QJsonValue();
         obj[QStringLiteral("evaluations")] = r.evaluations;
         obj[QStringLiteral("iterations")] = optimizer.iteration();
-        obj[QStringLiteral("best_parameters")] = x;
+        if (!problem.config)
+            obj[QStringLiteral("best_parameters")] = x;
         obj[QStringLiteral("parameter_names")] = QJsonArray::fromStringList(problem.space.names());
         obj[QStringLiteral("stop_reason")] = r.stopReason;
         printJson(obj);
@@ -249,15 +327,23 @@ void printResult(const OptimizeOptions& o, const Problem& problem, const Optimiz
     QStringList x;
     for (Eigen::Index i = 0; i < r.bestParameters.size(); ++i)
         x << QString::number(r.bestParameters[i], 'g', 17);
-    out() << "best_objective: " << QString::number(r.bestValue, 'g', 17) << "\n"
-          << "evaluations: " << r.evaluations << "\n"
-          << "best_parameters: " << x.join(QLatin1Char(' ')) << "\n"
-          << "stop_reason: " << r.stopReason << "\n";
+    out() << "best_objective: " << QString::number(r.bestValue, 'g', 17) << "\n";
+    if (problem.config && r.bestValue > 0)
+        out() << "best_distance: " << QString::number(1.0 / r.bestValue - 1.0, 'f', 4) << " m\n";
+    out() << "evaluations: " << r.evaluations << "\n"
+          << "best_parameters: " << x.join(QLatin1Char(' ')) << "\n";
+    if (problem.config)
+        for (int i = 0; i < problem.space.size() && i < r.bestParameters.size(); ++i)
+            out() << "  " << problem.space.dimension(i).name << " = "
+                  << QString::number(r.bestParameters[i], 'g', 8) << "\n";
+    out() << "stop_reason: " << r.stopReason << "\n"
+          << "wall_time: " << QString::number(wallTime, 'f', 2) << " s\n";
     out().flush();
 }
 
 // runs the optimizer on the problem; returns the exit code
-int runProblem(const QString& command, const OptimizeOptions& o, Problem& problem) {
+int runProblem(const QString& command, const OptimizeOptions& o, Problem& problem,
+               const QString& outputPath = QString()) {
     // bad settings or a bad checkpoint are argument errors
     std::unique_ptr<Optimizer> optimizer;
     try {
@@ -281,21 +367,36 @@ int runProblem(const QString& command, const OptimizeOptions& o, Problem& proble
         QElapsedTimer clock;
         clock.start();
         qint64 lastPrinted = -1000;
+        int lastPrintedIteration = -1;
+        const qint64 evaluationsBefore = optimizer->evaluations();
+        const int iterationsBefore = optimizer->iteration();
+        auto seconds = [&clock] { return static_cast<double>(clock.nsecsElapsed()) * 1e-9; };
         RunCallbacks callbacks;
         callbacks.onIteration = [&](const LogRow& row) {
             if (log)
                 log->write(row);
             if (clock.elapsed() - lastPrinted >= 100) {
-                printProgress(row);
+                printProgress(row, seconds(), evaluationsBefore, iterationsBefore,
+                              problem.iterations);
                 lastPrinted = clock.elapsed();
+                lastPrintedIteration = row.iteration;
             }
         };
         RunOptions options;
         options.checkpointPath = o.checkpointPath;
         const RunResult r = runOptimization(*optimizer, *evaluator, callbacks, options);
-        if (!optimizer->log().empty())
-            printProgress(optimizer->log().back());
-        printResult(o, problem, *optimizer, r);
+        if (!optimizer->log().empty() && optimizer->log().back().iteration != lastPrintedIteration)
+            printProgress(optimizer->log().back(), seconds(), evaluationsBefore, iterationsBefore,
+                          problem.iterations);
+        // the best gait written back into a valid configuration
+        if (!outputPath.isEmpty() && problem.config &&
+            r.bestParameters.size() == problem.space.size()) {
+            model::RobotConfig best = sim::withParameters(*problem.config, r.bestParameters);
+            QString error;
+            if (!model::saveConfigFile(best, outputPath, &error))
+                throw Error(error);
+        }
+        printResult(o, problem, *optimizer, r, seconds());
         return 0;
     } catch (const Error& e) {
         // files that cannot be written
@@ -311,7 +412,8 @@ int runOptimize(const QStringList& args) {
     QCommandLineParser parser;
     parser.addPositionalArgument(
         QStringLiteral("config"),
-        QStringLiteral("Robot configuration whose gait to optimize (not built yet)."),
+        QStringLiteral("Robot configuration whose gait to optimize (its <optimizer> gives the "
+                       "defaults of --algorithm, --seed, --iterations and the settings)."),
         QStringLiteral("[CONFIG.xml]"));
     const QCommandLineOption function(
         QStringLiteral("function"),
@@ -322,12 +424,25 @@ int runOptimize(const QStringList& args) {
                                        QStringLiteral("Dimension of the test function (default "
                                                       "10)."),
                                        QStringLiteral("D"), QStringLiteral("10"));
-    parser.addOptions({function, dimension});
+    const QCommandLineOption iterations(
+        QStringLiteral("iterations"),
+        QStringLiteral("CONFIG mode: iterations (generations) to run "
+                       "(default: the file's)."),
+        QStringLiteral("N"));
+    const QCommandLineOption output(
+        QStringLiteral("output"),
+        QStringLiteral("CONFIG mode: write the configuration with the best "
+                       "parameters to FILE."),
+        QStringLiteral("FILE"));
+    parser.addOptions({function, dimension, iterations, output});
     const OptimizeParser common;
     common.addTo(parser);
     const QString description =
         QStringLiteral(
             "Runs an optimizer and prints best_objective, evaluations and best_parameters.\n"
+            "With CONFIG.xml it learns a gait: each evaluation simulates the robot for the file's\n"
+            "duration and the objective is 1 / (1 + D), D the distance its centre of mass covered\n"
+            "(best_distance); with --json best_parameters maps names to values.\n"
             "Progress goes to stderr, one line per iteration (at most ten a second).\n\n") +
         testFunctionHelp() + QLatin1Char('\n') + settingsHelp();
     const int exit = parseOrExit(parser, args, description);
@@ -336,21 +451,31 @@ int runOptimize(const QStringList& args) {
 
     // the mode: a configuration file or a test function
     const QStringList positional = parser.positionalArguments();
-    if (!positional.isEmpty()) {
-        err() << command << ": optimizing the gait of a configuration (" << positional.first()
-              << ") needs the simulation-backed objective, which is not built yet; use "
-                 "--function NAME to try an optimizer on a test function\n";
-        return 2;
-    }
-    if (!parser.isSet(function)) {
-        err() << command << ": expected --function NAME (or a CONFIG.xml, not built yet)\n"
+    if (positional.size() > 1 || (positional.isEmpty() && !parser.isSet(function)) ||
+        (!positional.isEmpty() && parser.isSet(function))) {
+        err() << command << ": expected one CONFIG.xml or --function NAME\n"
               << "Run '" << command << " --help' for usage.\n";
         return 2;
     }
     OptimizeOptions options;
+    const bool optionsOk = common.read(parser, &options);
+    if (!optionsOk) {
+        err() << "Run '" << command << " --help' for usage.\n";
+        return 2;
+    }
+    if (!positional.isEmpty()) {
+        std::optional<Problem> problem = configProblem(positional.first(), parser, &options);
+        if (!problem)
+            return 1;
+        return runProblem(command, options, *problem, parser.value(output));
+    }
+    if (parser.isSet(iterations) || parser.isSet(output)) {
+        err() << command << ": --iterations and --output need a CONFIG.xml\n";
+        return 2;
+    }
     std::optional<Problem> problem =
         functionProblem(parser, parser.value(function), QStringLiteral("dimension"));
-    if (!common.read(parser, &options) || !problem) {
+    if (!problem) {
         err() << "Run '" << command << " --help' for usage.\n";
         return 2;
     }

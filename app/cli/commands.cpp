@@ -10,6 +10,8 @@ const std::vector<Command>& commands() {
     static const std::vector<Command> all = {
         {"validate", "check configuration files (exit 1 if any is invalid)", runValidate},
         {"info", "summarize a configuration: modules, joints, neurons, open parameters", runInfo},
+        {"simulate", "simulate a configuration in ODE: distance, speed, real-time factor, traces",
+         runSimulate},
         {"optimize",
          "optimize a gait (or a standard test function) with PSO, CMA-ES, Powell, random",
          runOptimize},

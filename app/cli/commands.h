@@ -23,6 +23,7 @@ int run(const QStringList& arguments);
 // subcommands (one file each: cmd_<name>.cpp)
 int runValidate(const QStringList& args);
 int runInfo(const QStringList& args);
+int runSimulate(const QStringList& args);
 int runOptimize(const QStringList& args);
 
 }  // namespace roombots::cli

@@ -18,13 +18,16 @@ struct SimulationSettings {
     double settleTime = 0.0;    ///< time before the distance is measured [s]
     double gravity = 9.81;      ///< magnitude of gravity, pointing down [m/s^2]
     double friction = 1.0;      ///< Coulomb friction coefficient with the ground and between parts
-    int solverIterations = 50;  ///< iterations of ODE's QuickStep solver
+    int solverIterations = 20;  ///< iterations of ODE's QuickStep solver
+    double contactStiffness = 1e5;  ///< ground and part contacts as springs [N/m]
+    double contactDamping = 750;    ///< and dampers [N s/m]
 
     friend bool operator==(const SimulationSettings& a, const SimulationSettings& b) {
         return a.duration == b.duration && a.timeStep == b.timeStep &&
                a.controlStep == b.controlStep && a.settleTime == b.settleTime &&
                a.gravity == b.gravity && a.friction == b.friction &&
-               a.solverIterations == b.solverIterations;
+               a.solverIterations == b.solverIterations &&
+               a.contactStiffness == b.contactStiffness && a.contactDamping == b.contactDamping;
     }
 };
 
@@ -36,12 +39,10 @@ struct ServoSettings {
     double kd = 0.0;                   ///< derivative gain [1] (pid only)
     double maxSpeed = kServoMaxSpeed;  ///< speed limit [rad/s]
     double maxTorque = 5.0;            ///< torque limit [N m]; not published for Roombots
-    double feedbackGain = 0.0;         ///< servo-angle feedback into the CPG (0 = open loop)
 
     friend bool operator==(const ServoSettings& a, const ServoSettings& b) {
         return a.controller == b.controller && a.kp == b.kp && a.ki == b.ki && a.kd == b.kd &&
-               a.maxSpeed == b.maxSpeed && a.maxTorque == b.maxTorque &&
-               a.feedbackGain == b.feedbackGain;
+               a.maxSpeed == b.maxSpeed && a.maxTorque == b.maxTorque;
     }
 };
 

@@ -577,7 +577,7 @@ void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     checkChildren(ctx, n, {});
     Attributes a(ctx, n,
                  {"duration", "time_step", "control_step", "settle_time", "gravity", "friction",
-                  "solver_iterations"});
+                  "solver_iterations", "contact_stiffness", "contact_damping"});
     s.duration = a.number("duration", s.duration, 1e-3, 1e5);
     s.timeStep = a.number("time_step", s.timeStep, 1e-5, 0.1);
     s.controlStep = a.number("control_step", s.controlStep, 1e-5, 1.0);
@@ -596,8 +596,7 @@ void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
 
 void readServo(Context& ctx, const Node& n, ServoSettings& s) {
     checkChildren(ctx, n, {});
-    Attributes a(ctx, n,
-                 {"controller", "kp", "ki", "kd", "max_speed", "max_torque", "feedback_gain"});
+    Attributes a(ctx, n, {"controller", "kp", "ki", "kd", "max_speed", "max_torque"});
     s.controller =
         a.choice("controller", s.controller, {QStringLiteral("p"), QStringLiteral("pid")});
     s.kp = a.number("kp", s.kp, 0, 1e6);
@@ -605,7 +604,6 @@ void readServo(Context& ctx, const Node& n, ServoSettings& s) {
     s.kd = a.number("kd", s.kd, 0, 1e6);
     s.maxSpeed = a.number("max_speed", s.maxSpeed, 1e-3, 1e3);
     s.maxTorque = a.number("max_torque", s.maxTorque, 1e-3, 1e4);
-    s.feedbackGain = a.number("feedback_gain", s.feedbackGain, 0, 1e3);
 }
 
 void readOptimizer(Context& ctx, const Node& n, OptimizerSpec& o) {
@@ -875,6 +873,8 @@ QByteArray writeConfig(const RobotConfig& config) {
     w.writeAttribute(QStringLiteral("gravity"), num(s.gravity));
     w.writeAttribute(QStringLiteral("friction"), num(s.friction));
     w.writeAttribute(QStringLiteral("solver_iterations"), QString::number(s.solverIterations));
+    w.writeAttribute(QStringLiteral("contact_stiffness"), num(s.contactStiffness));
+    w.writeAttribute(QStringLiteral("contact_damping"), num(s.contactDamping));
     const ServoSettings& v = config.servo;
     w.writeEmptyElement(QStringLiteral("servo"));
     w.writeAttribute(QStringLiteral("controller"), v.controller);
@@ -883,7 +883,6 @@ QByteArray writeConfig(const RobotConfig& config) {
     w.writeAttribute(QStringLiteral("kd"), num(v.kd));
     w.writeAttribute(QStringLiteral("max_speed"), num(v.maxSpeed));
     w.writeAttribute(QStringLiteral("max_torque"), num(v.maxTorque));
-    w.writeAttribute(QStringLiteral("feedback_gain"), num(v.feedbackGain));
     w.writeEndElement();
 
     const OptimizerSpec& o = config.optimizer;

@@ -1,12 +1,13 @@
 #include "core/optim/checkpoint.h"
 
+#include "core/util/atomic_file.h"
+
 #include "core/optim/factory.h"
 #include "core/util/error.h"
 
 #include <QCryptographicHash>
 #include <QDataStream>
 #include <QFile>
-#include <QSaveFile>
 
 namespace roombots::optim {
 
@@ -86,14 +87,9 @@ std::unique_ptr<Optimizer> deserializeOptimizer(const QByteArray& bytes) {
 }
 
 void saveCheckpoint(const Optimizer& optimizer, const QString& path) {
-    QSaveFile file(path);
-    if (!file.open(QIODevice::WriteOnly))
-        throw Error(
-            QStringLiteral("%1: cannot write the checkpoint: %2").arg(path, file.errorString()));
-    file.write(serializeOptimizer(optimizer));
-    if (!file.commit())
-        throw Error(
-            QStringLiteral("%1: cannot write the checkpoint: %2").arg(path, file.errorString()));
+    QString error;
+    if (!writeFileAtomically(path, serializeOptimizer(optimizer), &error))
+        throw Error(QStringLiteral("checkpoint not saved: %1").arg(error));
 }
 
 std::unique_ptr<Optimizer> loadCheckpoint(const QString& path) {

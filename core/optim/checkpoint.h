@@ -25,8 +25,8 @@ QByteArray serializeOptimizer(const Optimizer& optimizer);
 /// for data that is not a checkpoint, truncated, corrupt, or of another format version.
 std::unique_ptr<Optimizer> deserializeOptimizer(const QByteArray& bytes);
 
-/// Writes the checkpoint of optimizer to path atomically (QSaveFile: a crash leaves the old
-/// file). Throws roombots::Error when the file cannot be written.
+/// Writes the checkpoint of optimizer to path atomically (core/util/atomic_file.h: a crash leaves
+/// the old file). Throws roombots::Error when the file cannot be written.
 void saveCheckpoint(const Optimizer& optimizer, const QString& path);
 
 /// Reads the checkpoint at path. Throws roombots::Error naming the file on any problem.

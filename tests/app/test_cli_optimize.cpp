@@ -58,7 +58,13 @@ private Q_SLOTS:
             const Run one = roombots(args + QStringList{"--threads", "1"});
             const Run four = roombots(args + QStringList{"--threads", "4"});
             QCOMPARE(one.exitCode, 0);
-            QCOMPARE(one.out, four.out);
+            // everything but the wall time
+            QJsonObject a = QJsonDocument::fromJson(one.out).object();
+            QJsonObject b = QJsonDocument::fromJson(four.out).object();
+            QVERIFY(a.contains(QStringLiteral("wall_time")));
+            a.remove(QStringLiteral("wall_time"));
+            b.remove(QStringLiteral("wall_time"));
+            QCOMPARE(a, b);
         }
     }
 
@@ -95,8 +101,11 @@ private Q_SLOTS:
     void badArguments_data() {
         QTest::addColumn<QStringList>("args");
         QTest::addColumn<QString>("message");
-        QTest::newRow("no mode") << QStringList{} << "expected --function";
-        QTest::newRow("config file") << QStringList{"configs/quadruped.xml"} << "not built yet";
+        QTest::newRow("no mode") << QStringList{} << "expected one CONFIG.xml or --function NAME";
+        QTest::newRow("both modes") << QStringList{"configs/quadruped.xml", "--function", "sphere"}
+                                    << "expected one CONFIG.xml or --function NAME";
+        QTest::newRow("iterations without config")
+            << QStringList{"--function", "sphere", "--iterations", "3"} << "need a CONFIG.xml";
         QTest::newRow("function") << QStringList{"--function", "banana"} << "got 'banana'";
         QTest::newRow("algorithm") << QStringList{"--function", "sphere", "--algorithm", "ga"}
                                    << "--algorithm: expected one of";

@@ -1,0 +1,143 @@
+// roombots simulate FILE: run one gait evaluation and report what it measured.
+#include "app/cli/cli_util.h"
+#include "app/cli/commands.h"
+#include "core/cpg/network.h"
+#include "core/model/config_xml.h"
+#include "core/util/atomic_file.h"
+#include "sim/gait_evaluation.h"
+#include "sim/simulation.h"
+
+namespace roombots::cli {
+
+namespace {
+
+// the --trace CSV: time, per driven joint neuron output and servo angle, COM
+class TraceWriter {
+public:
+    void header(const sim::Simulation& s) {
+        QStringList cols{QStringLiteral("time")};
+        for (size_t j = 0; j < s.servos().size(); ++j) {
+            if (s.neuronOfJoint(static_cast<int>(j)) < 0)
+                continue;
+            const QString name = s.network().neuron(s.neuronOfJoint(static_cast<int>(j))).id;
+            cols << name + QStringLiteral("_output") << name + QStringLiteral("_target")
+                 << name + QStringLiteral("_angle");
+        }
+        cols << QStringLiteral("com_x") << QStringLiteral("com_y") << QStringLiteral("com_z");
+        text_ += cols.join(QLatin1Char(',')) + QLatin1Char('\n');
+    }
+    void row(const sim::Simulation& s) {
+        if (text_.isEmpty())
+            header(s);
+        QStringList cols{QString::number(s.time(), 'f', 4)};
+        for (size_t j = 0; j < s.servos().size(); ++j) {
+            const int n = s.neuronOfJoint(static_cast<int>(j));
+            if (n < 0)
+                continue;
+            cols << QString::number(s.network().output(n), 'g', 8)
+                 << QString::number(s.servos()[j].target, 'g', 8)
+                 << QString::number(s.servos()[j].angle, 'g', 8);
+        }
+        const Eigen::Vector3d c = s.centerOfMass();
+        cols << QString::number(c.x(), 'g', 8) << QString::number(c.y(), 'g', 8)
+             << QString::number(c.z(), 'g', 8);
+        text_ += cols.join(QLatin1Char(',')) + QLatin1Char('\n');
+    }
+    QByteArray bytes() const { return text_.toUtf8(); }
+
+private:
+    QString text_;
+};
+
+}  // namespace
+
+int runSimulate(const QStringList& args) {
+    QCommandLineParser parser;
+    parser.addPositionalArgument(QStringLiteral("file"),
+                                 QStringLiteral("Configuration to simulate."),
+                                 QStringLiteral("FILE"));
+    const QCommandLineOption duration(
+        QStringLiteral("duration"),
+        QStringLiteral("Simulated time in seconds (default: the file's)."), QStringLiteral("S"));
+    const QCommandLineOption trace(
+        QStringLiteral("trace"),
+        QStringLiteral("Write a CSV trace: time, per driven joint the neuron "
+                       "output, servo target and servo angle [rad], and the "
+                       "centre of mass [m]."),
+        QStringLiteral("CSV"));
+    const QCommandLineOption json(
+        QStringLiteral("json"),
+        QStringLiteral("Print one JSON object: distance [m], speed [m/s], objective, "
+                       "duration [s], wall_time [s], real_time_factor, time_step [s], "
+                       "bodies, joints, contacts_mean, tracking_error_rms [rad]."));
+    parser.addOptions({duration, trace, json});
+    const int exit =
+        parseOrExit(parser, args,
+                    QStringLiteral("Simulates a configuration in ODE with its CPG and prints the "
+                                   "distance its centre of mass covered, its speed, the wall time "
+                                   "and the real-time factor."));
+    if (exit >= 0)
+        return exit;
+    if (parser.positionalArguments().size() != 1) {
+        err() << args.value(0) << ": expected one FILE\nRun '" << args.value(0)
+              << " --help' for usage.\n";
+        return 2;
+    }
+    bool ok = true;
+    const double seconds = parser.isSet(duration)
+                               ? numberOption(parser, QStringLiteral("duration"), 1e-3, 1e5, &ok)
+                               : 0;
+    if (!ok)
+        return 2;
+    const QString file = parser.positionalArguments().first();
+    const model::ConfigReadResult cfg = model::readConfigFile(file);
+    if (!cfg.config) {
+        err() << cfg.errorText() << "\n";
+        return 1;
+    }
+    TraceWriter writer;
+    sim::StepObserver observer;
+    if (parser.isSet(trace))
+        observer = [&writer](const sim::Simulation& s) { writer.row(s); };
+    const sim::GaitResult r = sim::evaluateGait(*cfg.config, seconds, observer);
+    if (parser.isSet(trace)) {
+        QString error;
+        if (!writeFileAtomically(parser.value(trace), writer.bytes(), &error)) {
+            err() << error << "\n";
+            return 1;
+        }
+    }
+    if (!r.ok) {
+        err() << file << ": " << r.error << "\n";
+        return 1;
+    }
+    if (parser.isSet(json)) {
+        QJsonObject o;
+        o[QStringLiteral("distance")] = r.distance;
+        o[QStringLiteral("speed")] = r.speed;
+        o[QStringLiteral("objective")] = r.objective;
+        o[QStringLiteral("duration")] = r.duration;
+        o[QStringLiteral("wall_time")] = r.wallTime;
+        o[QStringLiteral("real_time_factor")] = r.realTimeFactor;
+        o[QStringLiteral("time_step")] = r.timeStep;
+        o[QStringLiteral("bodies")] = r.bodies;
+        o[QStringLiteral("joints")] = r.joints;
+        o[QStringLiteral("contacts_mean")] = r.contactsMean;
+        o[QStringLiteral("tracking_error_rms")] = r.trackingErrorRms;
+        printJson(o);
+        return 0;
+    }
+    out() << file << ": " << QString::number(r.distance, 'f', 3) << " m in " << r.duration << " s ("
+          << QString::number(r.speed, 'f', 4) << " m/s), objective "
+          << QString::number(r.objective, 'f', 4) << "\n"
+          << "  " << r.bodies << " bodies, " << r.joints << " joints, "
+          << QString::number(r.contactsMean, 'f', 1) << " contacts per step, servo tracking error "
+          << QString::number(r.trackingErrorRms, 'f', 3) << " rad RMS\n"
+          << "  wall time " << QString::number(r.wallTime, 'f', 3) << " s, "
+          << QString::number(r.realTimeFactor, 'f', 0) << "x real time, time step " << r.timeStep
+          << " s\n";
+    out().flush();
+    return 0;
+}
+
+}  // namespace roombots::cli

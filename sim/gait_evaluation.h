@@ -1,0 +1,63 @@
+#pragma once
+// Gait evaluation (seed section 3.1.2): simulate a configuration for T seconds and measure the
+// horizontal distance D covered by the centre of mass (after an optional settle time);
+// objective 1 / (1 + D), minimized. GaitCalculator makes that an OFCalculator over the
+// configuration's open parameters, for every optimizer and evaluation back-end.
+
+#include "core/model/config.h"
+#include "core/optim/of_calculator.h"
+#include "core/optim/parameter_space.h"
+
+#include <functional>
+
+namespace roombots::sim {
+
+class Simulation;
+
+/// What one evaluation measured. SI units.
+struct GaitResult {
+    bool ok = false;
+    QString error;                ///< why it failed (invalid CPG, instability), when !ok
+    double distance = 0;          ///< horizontal distance of the centre of mass [m]
+    double speed = 0;             ///< distance / measured time [m/s]
+    double objective = 1;         ///< 1 / (1 + distance)
+    double duration = 0;          ///< simulated time [s]
+    double wallTime = 0;          ///< [s]
+    double realTimeFactor = 0;    ///< simulated time / wall time
+    double timeStep = 0;          ///< physics step [s]
+    int bodies = 0;               ///< ODE bodies
+    int joints = 0;               ///< ODE hinge joints
+    double contactsMean = 0;      ///< mean contacts per physics step
+    double trackingErrorRms = 0;  ///< RMS of servo target - servo angle over driven joints [rad]
+};
+
+/// Called after every control step (for traces and live views).
+using StepObserver = std::function<void(const Simulation&)>;
+
+/// Simulates config for duration seconds (<= 0: the config's own duration). Never throws:
+/// problems become a failed result.
+GaitResult evaluateGait(const model::RobotConfig& config, double duration = 0,
+                        const StepObserver& observer = {});
+
+/// The search space of a configuration: its open parameters.
+optim::ParameterSpace parameterSpace(const model::RobotConfig& config);
+
+/// The configuration with the open parameters set to x (in parameterSpace() order).
+model::RobotConfig withParameters(const model::RobotConfig& config, const Eigen::VectorXd& x);
+
+/// Objective 1 / (1 + D) of a configuration's open parameters. Thread-safe: every call builds
+/// its own world.
+class GaitCalculator : public optim::OFCalculator {
+public:
+    explicit GaitCalculator(model::RobotConfig config);
+    optim::Evaluation evaluate(const Eigen::VectorXd& x) override;
+    bool threadSafe() const override { return true; }
+    std::unique_ptr<optim::OFCalculator> clone() const override;
+
+    const model::RobotConfig& config() const { return config_; }
+
+private:
+    model::RobotConfig config_;
+};
+
+}  // namespace roombots::sim

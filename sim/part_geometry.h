@@ -1,0 +1,45 @@
+#pragma once
+// Geometry of one Roombots part for the physics, ODE-free so it can be tested on its own:
+// its mass properties (computed once by numerical integration over the real shape) and its
+// exact contact with a plane (seed section 2.2.2, with the flat-face case done right).
+//
+// The part (core/model/module.h, PartShape) is the ball of radius rho around the cube centre,
+// on one side of the diagonal cut, with three small caps cut off by the cube's face planes.
+// Its boundary: the spherical surface, the cut disk (radius rho, never clipped by the face
+// planes) and three face disks (radius sqrt(rho^2 - (a/2)^2)), all disjoint. The deepest
+// point towards a plane is therefore on exactly one of: the sphere, the cut disk, one face
+// disk.
+
+#include "core/model/module.h"
+
+#include <Eigen/Geometry>
+#include <array>
+
+namespace roombots::sim {
+
+/// Mass properties of a part of mass model::kPartMass, in the module's rest frame.
+struct PartMass {
+    double mass = 0;           ///< [kg]
+    double volume = 0;         ///< of the real shape [m^3]
+    Eigen::Vector3d centroid;  ///< centre of mass [m]
+    Eigen::Matrix3d inertia;   ///< about the centroid, rest-frame axes [kg m^2]
+};
+
+/// Mass properties of part 0..3 (uniform density); computed on first use, then cached.
+const PartMass& partMass(int part);
+
+/// One contact point of a part with a plane.
+struct PlaneContact {
+    Eigen::Vector3d position;  ///< on the part's surface [m]
+    double depth = 0;          ///< penetration along the plane normal [m], >= 0
+};
+
+/// Contacts of `part` at pose (rest frame to world) with the solid half-space
+/// {p : normal.p <= offset} (normal of unit length, pointing out of the solid).
+/// One contact on the sphere; on a flat disk the exact deepest rim point plus those of four
+/// rim points fixed in the part that penetrate too (a part lying on a face rests on four
+/// points, like a box on its corners). Returns the number written, <= 4.
+int collidePartWithPlane(int part, const Eigen::Isometry3d& pose, const Eigen::Vector3d& normal,
+                         double offset, std::array<PlaneContact, 4>& out);
+
+}  // namespace roombots::sim

@@ -1,0 +1,56 @@
+#pragma once
+// PhysicsModel: a robot design compiled for the simulator (like MuJoCo's mjModel): rigid
+// bodies, their mass properties, the geoms of their parts and the hinge joints, all computed
+// once from the design and immutable. A Simulation instantiates it in its own ODE world.
+
+#include "core/model/kinematics.h"
+
+#include <Eigen/Geometry>
+#include <vector>
+
+namespace roombots::sim {
+
+/// One part as a piece of a rigid body.
+struct PartRef {
+    int module = 0;            ///< module index in the design
+    int part = 0;              ///< 0..3
+    Eigen::Isometry3d offset;  ///< part pose relative to the body frame (rest frame to body)
+};
+
+/// A rigid body: parts rigidly connected, fused across connections.
+struct BodyModel {
+    std::vector<PartRef> parts;
+    double mass = 0;                ///< [kg]
+    Eigen::Isometry3d initialPose;  ///< body frame in the world at the start: origin at the
+                                    ///< centre of mass, axes world-aligned
+    Eigen::Matrix3d inertia;        ///< about the centre of mass, body axes [kg m^2]
+};
+
+/// A Roombots joint as a hinge between two bodies.
+struct JointModel {
+    int module = 0;           ///< module index
+    int joint = 0;            ///< 0..2
+    int body1 = 0;            ///< body on the P0 side
+    int body2 = 0;            ///< body on the P3 side
+    Eigen::Vector3d anchor;   ///< world point on the axis at the start [m]
+    Eigen::Vector3d axis;     ///< world direction at the start
+    double initialAngle = 0;  ///< the joint position of the design [rad]
+};
+
+/// The compiled robot.
+struct PhysicsModel {
+    std::vector<BodyModel> bodies;
+    std::vector<JointModel> joints;  ///< index = 3 * module + joint
+    double totalMass = 0;
+
+    /// Compiles a design: groups parts into bodies and sets up the joints.
+    static PhysicsModel build(const model::RobotDesign& design);
+
+    /// Index of the body holding part `part` of module `module`.
+    int bodyOf(int module, int part) const;
+
+private:
+    std::vector<std::array<int, model::kPartCount>> bodyOfPart_;
+};
+
+}  // namespace roombots::sim

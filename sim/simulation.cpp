@@ -1,0 +1,347 @@
+#include "sim/simulation.h"
+
+#include "core/cpg/network.h"
+#include "core/util/error.h"
+#include "sim/ode_thread.h"
+#include "sim/part_geometry.h"
+#include "sim/roombot_geom.h"
+
+#include <ode/ode.h>
+
+#include <cmath>
+
+namespace roombots::sim {
+
+namespace {
+
+// part-part collisions use a sphere at each part's centroid: never touching a flush
+// neighbour (adjacent cubes' centroids are >= 0.0836 m apart), so robots cannot pass
+// through themselves or each other, at the price of up to ~2 cm interpenetration first
+constexpr double kProxyRadius = 0.040;  // [m]
+constexpr int kMaxContacts = 8;
+// instability limits
+constexpr double kMaxSpeed = 50.0;   // [m/s]
+constexpr double kMaxHeight = 20.0;  // [m]
+constexpr double kMinHeight = -0.5;  // [m]
+
+double wrapAngle(double a) {
+    return std::remainder(a, 2 * M_PI);
+}
+
+// ODE's QuickStep shuffles its constraints with dRandInt(), which steps one process-wide
+// seed: evaluations in parallel threads would disturb each other and results would depend on
+// the thread count. This definition replaces ODE's (the executable's symbol wins the dynamic
+// link) with the same generator on a per-thread seed that every Simulation resets, so each
+// evaluation sees the same sequence whatever else runs.
+thread_local quint32 odeRandomSeed = 0;
+
+}  // namespace
+
+}  // namespace roombots::sim
+
+extern "C" int dRandInt(int n) {
+    using roombots::sim::odeRandomSeed;
+    odeRandomSeed = 1664525u * odeRandomSeed + 1013904223u;
+    return static_cast<int>((static_cast<quint64>(odeRandomSeed) * static_cast<quint64>(n)) >> 32);
+}
+
+namespace roombots::sim {
+
+// the ODE objects of one simulation
+struct Simulation::Ode {
+    dThreadingImplementationID threading = nullptr;
+    dWorldID world = nullptr;
+    dJointGroupID contacts = nullptr;
+    dGeomID ground = nullptr;
+    std::vector<dBodyID> bodies;
+    std::vector<dJointID> hinges;
+    std::vector<dGeomID> parts;    // part geometries (collide with the ground)
+    std::vector<dGeomID> proxies;  // proxy spheres (collide with each other)
+    std::vector<int> proxyModule;  // module of each proxy
+    double friction = 1.0;
+    double softErp = 0, softCfm = 0;
+
+    ~Ode() {
+        for (dGeomID g : parts)
+            dGeomDestroy(g);
+        for (dGeomID g : proxies)
+            dGeomDestroy(g);
+        if (ground)
+            dGeomDestroy(ground);
+        if (contacts)
+            dJointGroupDestroy(contacts);
+        if (world)
+            dWorldDestroy(world);
+        if (threading)
+            dThreadingFreeImplementation(threading);
+    }
+
+    void addContact(const dContactGeom& g, dBodyID a, dBodyID b) {
+        dContact c{};
+        c.surface.mode = dContactApprox1;
+        c.surface.mu = friction;
+        c.surface.mode |= dContactSoftERP | dContactSoftCFM;
+        c.surface.soft_erp = softErp;
+        c.surface.soft_cfm = softCfm;
+        c.geom = g;
+        dJointID j = dJointCreateContact(world, contacts, &c);
+        dJointAttach(j, a, b);
+    }
+};
+
+Simulation::Simulation(const model::RobotConfig& config)
+    : config_(config), model_(PhysicsModel::build(config.design)) {
+    ensureOdeThread();
+    odeRandomSeed = 0;
+    const model::SimulationSettings& s = config_.simulation;
+    timeStep_ = s.timeStep;
+    physicsSteps_ = std::max(1, static_cast<int>(std::lround(s.controlStep / s.timeStep)));
+
+    // the CPG, and which neuron drives which joint
+    network_ = std::make_unique<cpg::Network>(config_.design.network());
+    neuronOfJoint_.assign(model_.joints.size(), -1);
+    for (size_t j = 0; j < model_.joints.size(); ++j) {
+        const JointModel& jm = model_.joints[j];
+        neuronOfJoint_[j] = network_->indexOf(
+            config_.design.modules()[static_cast<size_t>(jm.module)].id, jm.joint);
+    }
+
+    ode_ = std::make_unique<Ode>();
+    Ode& o = *ode_;
+    o.friction = s.friction;
+    o.world = dWorldCreate();
+    // a stepping "threading implementation" of its own: ODE's default one is shared by all
+    // worlds and breaks when worlds step in parallel threads
+    o.threading = dThreadingAllocateSelfThreadedImplementation();
+    dWorldSetStepThreadingImplementation(o.world, dThreadingImplementationGetFunctions(o.threading),
+                                         o.threading);
+    dWorldSetGravity(o.world, 0, 0, -s.gravity);
+    dWorldSetERP(o.world, 0.2);
+    dWorldSetCFM(o.world, 1e-5);
+    dWorldSetQuickStepNumIterations(o.world, s.solverIterations);
+    // contacts as a spring-damper (soft ERP/CFM): absorbs the solver's residual at rest
+    o.softErp =
+        timeStep_ * s.contactStiffness / (timeStep_ * s.contactStiffness + s.contactDamping);
+    o.softCfm = 1.0 / (timeStep_ * s.contactStiffness + s.contactDamping);
+    dWorldSetContactSurfaceLayer(o.world, 1e-4);
+    dWorldSetContactMaxCorrectingVel(o.world, 0.01);
+    o.contacts = dJointGroupCreate(0);
+    o.ground = dCreatePlane(nullptr, 0, 0, 1, 0);
+
+    // bodies with their part geometries and proxy spheres
+    for (const BodyModel& bm : model_.bodies) {
+        dBodyID b = dBodyCreate(o.world);
+        dMass m;
+        dMassSetZero(&m);
+        m.mass = bm.mass;
+        for (int i = 0; i < 3; ++i)
+            for (int k = 0; k < 3; ++k)
+                m.I[i * 4 + k] = bm.inertia(i, k);
+        dBodySetMass(b, &m);
+        const Eigen::Vector3d p = bm.initialPose.translation();
+        dBodySetPosition(b, p.x(), p.y(), p.z());
+        for (const PartRef& ref : bm.parts) {
+            const Eigen::Isometry3d world = bm.initialPose * ref.offset;
+            dMatrix3 r;
+            for (int i = 0; i < 3; ++i) {
+                for (int k = 0; k < 3; ++k)
+                    r[i * 4 + k] = world.linear()(i, k);
+                r[i * 4 + 3] = 0;
+            }
+            dGeomID g = createRoombotGeom(nullptr, ref.part, ref.module);
+            dGeomSetBody(g, b);
+            dGeomSetOffsetWorldPosition(g, world.translation().x(), world.translation().y(),
+                                        world.translation().z());
+            dGeomSetOffsetWorldRotation(g, r);
+            o.parts.push_back(g);
+            const Eigen::Vector3d c = world * partMass(ref.part).centroid;
+            dGeomID sphere = dCreateSphere(nullptr, kProxyRadius);
+            dGeomSetBody(sphere, b);
+            dGeomSetOffsetWorldPosition(sphere, c.x(), c.y(), c.z());
+            o.proxies.push_back(sphere);
+            o.proxyModule.push_back(ref.module);
+        }
+        o.bodies.push_back(b);
+    }
+
+    // a hinge with a motor per joint
+    const model::ServoSettings& servo = config_.servo;
+    servos_.resize(model_.joints.size());
+    rawAngles_.assign(model_.joints.size(), 0.0);
+    for (size_t j = 0; j < model_.joints.size(); ++j) {
+        const JointModel& jm = model_.joints[j];
+        dJointID h = dJointCreateHinge(o.world, nullptr);
+        dJointAttach(h, o.bodies[static_cast<size_t>(jm.body1)],
+                     o.bodies[static_cast<size_t>(jm.body2)]);
+        dJointSetHingeAnchor(h, jm.anchor.x(), jm.anchor.y(), jm.anchor.z());
+        dJointSetHingeAxis(h, jm.axis.x(), jm.axis.y(), jm.axis.z());
+        dJointSetHingeParam(h, dParamFMax, servo.maxTorque);
+        dJointSetHingeParam(h, dParamVel, 0);
+        o.hinges.push_back(h);
+        servos_[j].angle = jm.initialAngle;
+        servos_[j].target = jm.initialAngle;
+    }
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::readJointAngles() {
+    for (size_t j = 0; j < servos_.size(); ++j) {
+        const double raw = dJointGetHingeAngle(ode_->hinges[j]);
+        servos_[j].angle += wrapAngle(raw - rawAngles_[j]);
+        rawAngles_[j] = raw;
+    }
+}
+
+void Simulation::updateServos(double dt) {
+    const model::ServoSettings& s = config_.servo;
+    const bool pid = s.controller == QLatin1String("pid");
+    for (size_t j = 0; j < servos_.size(); ++j) {
+        ServoState& sv = servos_[j];
+        const double error = sv.target - sv.angle;
+        double velocity = s.kp * error;
+        if (pid) {
+            sv.integral += error * dt;
+            velocity += s.ki * sv.integral + s.kd * (error - sv.lastError) / dt;
+        }
+        sv.lastError = error;
+        velocity = std::clamp(velocity, -s.maxSpeed, s.maxSpeed);
+        dJointSetHingeParam(ode_->hinges[j], dParamVel, velocity);
+    }
+}
+
+void Simulation::physicsStep() {
+    Ode& o = *ode_;
+    int contacts = 0;
+    dContactGeom found[kMaxContacts];
+    // parts against the ground: the exact part geometry
+    for (dGeomID g : o.parts) {
+        const int n = dCollide(g, o.ground, kMaxContacts, found, sizeof(dContactGeom));
+        for (int i = 0; i < n; ++i)
+            o.addContact(found[i], dGeomGetBody(g), nullptr);
+        contacts += n;
+    }
+    // parts of different bodies against each other: proxy spheres, not within one module
+    // and not across a joint
+    for (size_t a = 0; a < o.proxies.size(); ++a)
+        for (size_t b = a + 1; b < o.proxies.size(); ++b) {
+            if (o.proxyModule[a] == o.proxyModule[b])
+                continue;
+            dBodyID ba = dGeomGetBody(o.proxies[a]);
+            dBodyID bb = dGeomGetBody(o.proxies[b]);
+            if (ba == bb || dAreConnectedExcluding(ba, bb, dJointTypeContact))
+                continue;
+            const int n = dCollide(o.proxies[a], o.proxies[b], 1, found, sizeof(dContactGeom));
+            for (int i = 0; i < n; ++i)
+                o.addContact(found[i], ba, bb);
+            contacts += n;
+        }
+    dWorldQuickStep(o.world, timeStep_);
+    dJointGroupEmpty(o.contacts);
+    lastContacts_ = contacts;
+    contactSum_ += contacts;
+    ++physicsStepCount_;
+}
+
+void Simulation::step() {
+    if (instability_)
+        return;
+    // the CPG, fed with the measured angles, sets the servo targets
+    const double dt = controlStep();
+    for (size_t j = 0; j < servos_.size(); ++j)
+        if (neuronOfJoint_[j] >= 0)
+            network_->setMeasuredServoAngle(neuronOfJoint_[j], servos_[j].angle);
+    network_->step(dt);
+    for (size_t j = 0; j < servos_.size(); ++j)
+        if (neuronOfJoint_[j] >= 0)
+            servos_[j].target = network_->servoTarget(neuronOfJoint_[j]);
+    // physics, with the servos' P (or PID) loop at the physics rate like Webots'
+    for (int k = 0; k < physicsSteps_; ++k) {
+        updateServos(timeStep_);
+        physicsStep();
+        readJointAngles();
+    }
+    time_ += dt;
+    checkStability();
+}
+
+void Simulation::checkStability() {
+    for (size_t i = 0; i < ode_->bodies.size(); ++i) {
+        const dReal* p = dBodyGetPosition(ode_->bodies[i]);
+        const dReal* v = dBodyGetLinearVel(ode_->bodies[i]);
+        if (!std::isfinite(p[0] + p[1] + p[2] + v[0] + v[1] + v[2])) {
+            instability_ =
+                QStringLiteral("the simulation became unstable at t = %1 s (not a number)")
+                    .arg(time_);
+            return;
+        }
+        const double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        if (speed > kMaxSpeed) {
+            instability_ =
+                QStringLiteral("the simulation exploded at t = %1 s (a body moved at %2 m/s)")
+                    .arg(time_)
+                    .arg(speed, 0, 'g', 3);
+            return;
+        }
+        if (p[2] > kMaxHeight || p[2] < kMinHeight) {
+            instability_ =
+                QStringLiteral("a part flew off or fell through the ground at t = %1 s (z = %2 m)")
+                    .arg(time_)
+                    .arg(p[2], 0, 'g', 3);
+            return;
+        }
+    }
+}
+
+Eigen::Vector3d Simulation::centerOfMass() const {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (size_t i = 0; i < ode_->bodies.size(); ++i) {
+        const dReal* p = dBodyGetPosition(ode_->bodies[i]);
+        sum += model_.bodies[i].mass * Eigen::Vector3d(p[0], p[1], p[2]);
+    }
+    return sum / model_.totalMass;
+}
+
+std::vector<Eigen::Isometry3d> Simulation::bodyPoses() const {
+    std::vector<Eigen::Isometry3d> poses;
+    poses.reserve(ode_->bodies.size());
+    for (dBodyID b : ode_->bodies) {
+        const dReal* p = dBodyGetPosition(b);
+        const dReal* r = dBodyGetRotation(b);
+        Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+        for (int i = 0; i < 3; ++i) {
+            for (int k = 0; k < 3; ++k)
+                t.linear()(i, k) = r[i * 4 + k];
+            t.translation()[i] = p[i];
+        }
+        poses.push_back(t);
+    }
+    return poses;
+}
+
+std::vector<model::PartPoses> Simulation::partPoses() const {
+    const std::vector<Eigen::Isometry3d> bodies = bodyPoses();
+    std::vector<model::PartPoses> result(static_cast<size_t>(config_.design.moduleCount()));
+    for (size_t b = 0; b < model_.bodies.size(); ++b)
+        for (const PartRef& ref : model_.bodies[b].parts)
+            result[static_cast<size_t>(ref.module)][static_cast<size_t>(ref.part)] =
+                bodies[b] * ref.offset;
+    return result;
+}
+
+double Simulation::meanContactCount() const {
+    return physicsStepCount_
+               ? static_cast<double>(contactSum_) / static_cast<double>(physicsStepCount_)
+               : 0.0;
+}
+
+double Simulation::maxBodySpeed() const {
+    double best = 0;
+    for (dBodyID b : ode_->bodies) {
+        const dReal* v = dBodyGetLinearVel(b);
+        best = std::max(best, std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+    }
+    return best;
+}
+
+}  // namespace roombots::sim

@@ -1,0 +1,101 @@
+#pragma once
+// Simulation: one robot configuration running in its own ODE world (like MuJoCo's mjData for
+// an mjModel): the CPG at the control rate drives the servos, the physics steps in between.
+// One Simulation per evaluation, so evaluations run in parallel threads. step() is the one
+// entry point; everything else reads the state.
+
+#include "core/model/config.h"
+#include "sim/physics_model.h"
+
+#include <QString>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace roombots::cpg {
+class Network;
+}
+
+namespace roombots::sim {
+
+/// One joint's servo: a P controller like Webots' (velocity = kp * error, clamped to the
+/// speed limit, torque limited by the hinge motor) or a PID.
+struct ServoState {
+    double target = 0;     ///< [rad]
+    double angle = 0;      ///< measured, unwrapped [rad]
+    double integral = 0;   ///< PID integral of the error [rad s]
+    double lastError = 0;  ///< [rad]
+};
+
+class Simulation {
+public:
+    /// Builds the world for config; throws roombots::Error when the CPG is invalid.
+    explicit Simulation(const model::RobotConfig& config);
+    ~Simulation();
+    Simulation(const Simulation&) = delete;
+    Simulation& operator=(const Simulation&) = delete;
+
+    /// Advances one control step: CPG, servo targets, then the physics steps it holds.
+    void step();
+
+    /// Simulated time [s].
+    double time() const { return time_; }
+    /// Control period [s] (a whole number of physics steps).
+    double controlStep() const { return physicsSteps_ * timeStep_; }
+    /// Physics step [s].
+    double timeStep() const { return timeStep_; }
+
+    const PhysicsModel& physicsModel() const { return model_; }
+    const model::RobotConfig& config() const { return config_; }
+    /// The CPG network driving the servos.
+    const cpg::Network& network() const { return *network_; }
+
+    /// Centre of mass of the robot [m].
+    Eigen::Vector3d centerOfMass() const;
+    /// Pose of every body (body frame to world).
+    std::vector<Eigen::Isometry3d> bodyPoses() const;
+    /// Pose of every part by module index (rest frame to world), as forward kinematics gives
+    /// them: what a view draws.
+    std::vector<model::PartPoses> partPoses() const;
+    /// Servo state of every joint (index 3 * module + joint).
+    const std::vector<ServoState>& servos() const { return servos_; }
+    /// Index of the neuron driving joint j (3 * module + joint), or -1 when it holds its posture.
+    int neuronOfJoint(int j) const { return neuronOfJoint_[static_cast<size_t>(j)]; }
+    /// Contacts created during the last physics step.
+    int lastContactCount() const { return lastContacts_; }
+    /// Mean contacts per physics step so far.
+    double meanContactCount() const;
+
+    /// Why the simulation is no longer physical (NaN, exploding speeds, parts flying off or
+    /// falling through the ground), or nothing while it is fine. Checked after every step.
+    const std::optional<QString>& instability() const { return instability_; }
+
+    /// Largest linear speed of any body [m/s].
+    double maxBodySpeed() const;
+
+private:
+    void physicsStep();
+    void updateServos(double dt);
+    void readJointAngles();
+    void checkStability();
+
+    model::RobotConfig config_;
+    PhysicsModel model_;
+    std::unique_ptr<cpg::Network> network_;
+    std::vector<int> neuronOfJoint_;  // neuron index per joint, -1 if none
+
+    struct Ode;
+    std::unique_ptr<Ode> ode_;
+
+    std::vector<ServoState> servos_;
+    std::vector<double> rawAngles_;  // last hinge angles from ODE, for unwrapping
+    double timeStep_ = 0.002;
+    int physicsSteps_ = 5;
+    double time_ = 0;
+    int lastContacts_ = 0;
+    long long contactSum_ = 0;
+    long long physicsStepCount_ = 0;
+    std::optional<QString> instability_;
+};
+
+}  // namespace roombots::sim

@@ -1,0 +1,164 @@
+// `roombots simulate` and `roombots optimize CONFIG.xml` as a user runs them.
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+namespace {
+
+struct Run {
+    int exitCode = -1;
+    QByteArray out;
+    QString err;
+};
+
+Run roombots(const QStringList& args) {
+    QProcess p;
+    p.start(QStringLiteral(ROOMBOTS_CLI), args);
+    Run r;
+    if (!p.waitForFinished(300000)) {
+        p.kill();
+        p.waitForFinished();
+        return r;
+    }
+    r.exitCode = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2;
+    r.out = p.readAllStandardOutput();
+    r.err = QString::fromUtf8(p.readAllStandardError());
+    return r;
+}
+
+QString config(const char* name) {
+    return QStringLiteral(ROOMBOTS_CONFIGS_DIR "/") + QLatin1String(name);
+}
+
+// a copy of an example with a shorter simulated duration
+QString shortCopy(const QTemporaryDir& dir, const char* name, const char* duration) {
+    QFile in(config(name));
+    in.open(QIODevice::ReadOnly);
+    QByteArray text = in.readAll();
+    const int at = text.indexOf("duration=\"");
+    const int end = text.indexOf('"', at + 10);
+    text.replace(at, end - at + 1, QByteArray("duration=\"") + duration + "\"");
+    const QString path = dir.filePath(QLatin1String(name));
+    QFile out(path);
+    out.open(QIODevice::WriteOnly);
+    out.write(text);
+    return path;
+}
+
+}  // namespace
+
+class TestCliSim : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void simulateJson() {
+        const Run r =
+            roombots({QStringLiteral("simulate"), config("snake.xml"), QStringLiteral("--duration"),
+                      QStringLiteral("2"), QStringLiteral("--json")});
+        QCOMPARE(r.exitCode, 0);
+        const QJsonObject o = QJsonDocument::fromJson(r.out).object();
+        for (const char* key :
+             {"distance", "speed", "objective", "duration", "wall_time", "real_time_factor",
+              "time_step", "bodies", "joints", "contacts_mean"})
+            QVERIFY2(o.contains(QLatin1String(key)), key);
+        QCOMPARE(o.value(QStringLiteral("duration")).toDouble(), 2.0);
+        QCOMPARE(o.value(QStringLiteral("joints")).toInt(), 15);
+        QVERIFY(o.value(QStringLiteral("distance")).toDouble() > 0);
+        const double d = o.value(QStringLiteral("distance")).toDouble();
+        QVERIFY(std::abs(o.value(QStringLiteral("objective")).toDouble() - 1 / (1 + d)) < 1e-12);
+    }
+
+    void simulateTrace() {
+        QTemporaryDir dir;
+        const QString csv = dir.filePath(QStringLiteral("trace.csv"));
+        const Run r = roombots({QStringLiteral("simulate"), config("quadruped.xml"),
+                                QStringLiteral("--duration"), QStringLiteral("1"),
+                                QStringLiteral("--trace"), csv});
+        QCOMPARE(r.exitCode, 0);
+        QFile f(csv);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QList<QByteArray> lines = f.readAll().trimmed().split('\n');
+        QCOMPARE(lines.size(), 1 + 100);  // header + one row per 10 ms control step
+        const QList<QByteArray> header = lines[0].split(',');
+        QCOMPARE(header.first(), QByteArray("time"));
+        QVERIFY(header.contains("thorax_output") && header.contains("thorax_angle"));
+        QVERIFY(header.contains("com_x") && header.contains("com_z"));
+        QCOMPARE(header.size(), 1 + 7 * 3 + 3);
+        QCOMPARE(lines.last().split(',').size(), header.size());
+    }
+
+    void simulateBadInput() {
+        const Run missing =
+            roombots({QStringLiteral("simulate"), QStringLiteral("/nonexistent.xml")});
+        QCOMPARE(missing.exitCode, 1);
+        QVERIFY(missing.err.contains(QStringLiteral("cannot open")));
+        const Run duration = roombots({QStringLiteral("simulate"), config("snake.xml"),
+                                       QStringLiteral("--duration"), QStringLiteral("-1")});
+        QCOMPARE(duration.exitCode, 2);
+        QVERIFY(duration.err.contains(QStringLiteral("--duration")));
+    }
+
+    void optimizeConfig() {
+        QTemporaryDir dir;
+        const QString file = shortCopy(dir, "single.xml", "2");
+        const QString best = dir.filePath(QStringLiteral("best.xml"));
+        const QStringList args{QStringLiteral("optimize"),     file,
+                               QStringLiteral("--iterations"), QStringLiteral("3"),
+                               QStringLiteral("--set"),        QStringLiteral("swarm_size=6"),
+                               QStringLiteral("--json")};
+        const Run one =
+            roombots(args + QStringList{QStringLiteral("--threads"), QStringLiteral("1"),
+                                        QStringLiteral("--output"), best});
+        QCOMPARE(one.exitCode, 0);
+        QVERIFY(one.err.contains(QStringLiteral("eval/s")));
+        QVERIFY(one.err.contains(QStringLiteral("ETA")));
+        QJsonObject a = QJsonDocument::fromJson(one.out).object();
+        QCOMPARE(a.value(QStringLiteral("evaluations")).toInt(), 18);
+        const QJsonObject params = a.value(QStringLiteral("best_parameters")).toObject();
+        QCOMPARE(params.keys(),
+                 (QStringList{QStringLiteral("amplitude"), QStringLiteral("frequency")}));
+        const double objective = a.value(QStringLiteral("best_objective")).toDouble();
+        QVERIFY(std::abs(a.value(QStringLiteral("best_distance")).toDouble() -
+                         (1 / objective - 1)) < 1e-9);
+        QVERIFY(a.value(QStringLiteral("wall_time")).toDouble() > 0);
+        // the best gait written back is a valid configuration that walks that far
+        QCOMPARE(roombots({QStringLiteral("validate"), best}).exitCode, 0);
+        const Run replay = roombots({QStringLiteral("simulate"), best, QStringLiteral("--json")});
+        QCOMPARE(QJsonDocument::fromJson(replay.out)
+                     .object()
+                     .value(QStringLiteral("objective"))
+                     .toDouble(),
+                 objective);
+        // the same result on two threads
+        const Run two =
+            roombots(args + QStringList{QStringLiteral("--threads"), QStringLiteral("2")});
+        QJsonObject b = QJsonDocument::fromJson(two.out).object();
+        a.remove(QStringLiteral("wall_time"));
+        b.remove(QStringLiteral("wall_time"));
+        QCOMPARE(a, b);
+    }
+
+    void optimizeBadConfig() {
+        QTemporaryDir dir;
+        const QString bad = dir.filePath(QStringLiteral("bad.xml"));
+        QFile f(bad);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(
+            "<roombot_config version=\"1\"><module_tree><module "
+            "id=\"m\"/></module_tree></roombot_config>\n");
+        f.close();
+        const Run none = roombots({QStringLiteral("optimize"), bad});
+        QCOMPARE(none.exitCode, 1);
+        QVERIFY2(none.err.contains(QStringLiteral("no open parameters")), qPrintable(none.err));
+        f.open(QIODevice::WriteOnly);
+        f.write("<roombot_config version=\"1\"><module_tree>");
+        f.close();
+        const Run broken = roombots({QStringLiteral("optimize"), bad});
+        QCOMPARE(broken.exitCode, 1);
+        QVERIFY(broken.err.startsWith(bad + QLatin1Char(':')));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestCliSim)
+#include "test_cli_sim.moc"

@@ -1,0 +1,151 @@
+// A part's mass properties against analysis, and its exact contact with a plane.
+#include "sim/part_geometry.h"
+
+#include <Eigen/Eigenvalues>
+#include <QtTest>
+#include <random>
+
+using namespace roombots;
+using namespace roombots::sim;
+using Eigen::Vector3d;
+
+namespace {
+
+constexpr double kRho = model::kSphereRadius;
+constexpr double kH = model::kHalfEdge;
+
+// volume of a spherical cap of height t
+double capVolume(double t) {
+    return M_PI * t * t * (3 * kRho - t) / 3;
+}
+
+Eigen::Isometry3d rotation(const Vector3d& axis, double angle) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.rotate(Eigen::AngleAxisd(angle, axis.normalized()));
+    return t;
+}
+
+}  // namespace
+
+class TestPartGeometry : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void volumeMatchesAnalysis() {
+        // half ball minus three caps of height rho - a/2
+        const double expected = 2 * M_PI * kRho * kRho * kRho / 3 - 3 * capVolume(kRho - kH);
+        for (int k = 0; k < model::kPartCount; ++k)
+            QVERIFY2(std::abs(partMass(k).volume / expected - 1) < 5e-3,
+                     qPrintable(QString::number(partMass(k).volume)));
+    }
+
+    void centroidAndInertiaAreSymmetric() {
+        for (int k = 0; k < model::kPartCount; ++k) {
+            const PartMass& m = partMass(k);
+            QCOMPARE(m.mass, model::kPartMass);
+            const model::PartShape& s = model::partShape(k);
+            const Vector3d c = m.centroid - s.centre;
+            // the centroid lies on the cut normal (the shape is symmetric about that axis under
+            // the 120-degree turns that permute its faces), about 3 rho / 8 from the centre
+            QVERIFY((c - c.dot(s.cut) * s.cut).norm() < 1e-4);
+            QVERIFY(c.dot(s.cut) > 0.8 * 3 * kRho / 8 && c.dot(s.cut) < 1.05 * 3 * kRho / 8);
+            // the inertia is invariant under the 120-degree turn about the cut normal
+            const Eigen::Matrix3d r = Eigen::AngleAxisd(2 * M_PI / 3, s.cut).toRotationMatrix();
+            QVERIFY((r * m.inertia * r.transpose() - m.inertia).norm() < 1e-3 * m.inertia.norm());
+            // and bounded by a solid half ball's, about its centroid
+            const double halfBall = 0.4 * m.mass * kRho * kRho;  // about the centre
+            QVERIFY(m.inertia.trace() < 3 * halfBall);
+            QVERIFY(m.inertia.eigenvalues().real().minCoeff() > 0);
+        }
+    }
+
+    void sphereContact() {
+        // part P1 (corner +,+,+) above the plane with its round side down
+        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        pose.linear() = Eigen::Quaterniond::FromTwoVectors(Vector3d(1, 1, 1), -Vector3d::UnitZ())
+                            .toRotationMatrix();
+        const Vector3d c = pose * model::partShape(1).centre;
+        const Vector3d down = pose.linear() * model::partShape(1).cut;
+        QVERIFY(down.z() < -0.5);
+        std::array<PlaneContact, 4> out;
+        // a plane 1 mm into the sphere's bottom point along -z
+        const double offset = c.z() - kRho + 0.001;
+        const int n = collidePartWithPlane(1, pose, Vector3d::UnitZ(), offset, out);
+        // the bottom point (c - rho z) is on the sphere only if it passes the cut and faces
+        QCOMPARE(n, 1);
+        QVERIFY(std::abs(out[0].depth - 0.001) < 1e-12);
+        QVERIFY((out[0].position - (c - kRho * Vector3d::UnitZ())).norm() < 1e-12);
+        // lifted clear: no contact
+        QCOMPARE(collidePartWithPlane(1, pose, Vector3d::UnitZ(), offset - 0.01, out), 0);
+    }
+
+    void lyingOnAFaceGivesFourContacts() {
+        // P0 at rest: its A-z face (normal -z) flat on the plane z = -a/2 + depth
+        const Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        std::array<PlaneContact, 4> out;
+        const double depth = 0.0005;
+        const int n = collidePartWithPlane(0, pose, Vector3d::UnitZ(), -kH + depth, out);
+        QCOMPARE(n, 4);
+        const Vector3d faceCentre = model::partShape(0).centre - kH * Vector3d::UnitZ();
+        for (int i = 0; i < n; ++i) {
+            QVERIFY(std::abs(out[static_cast<size_t>(i)].depth - depth) < 1e-12);
+            // on the rim of the flat disk
+            QVERIFY(std::abs((out[static_cast<size_t>(i)].position - faceCentre).norm() -
+                             model::flatDiskRadius()) < 1e-12);
+            QVERIFY(std::abs(out[static_cast<size_t>(i)].position.z() + kH) < 1e-12);
+        }
+    }
+
+    void tiltedFaceTouchesOnTheRim() {
+        // tilt P0 by 10 degrees about x: the A-z disk touches along its lowest rim point first
+        const Eigen::Isometry3d pose = rotation(Vector3d::UnitX(), 10 * M_PI / 180);
+        const Vector3d faceNormal = pose.linear() * Vector3d(0, 0, -1);
+        const Vector3d faceCentre = pose * (model::partShape(0).centre - kH * Vector3d::UnitZ());
+        const Vector3d down =
+            (Vector3d(0, 0, -1) - Vector3d(0, 0, -1).dot(faceNormal) * faceNormal).normalized();
+        const Vector3d lowest = faceCentre + model::flatDiskRadius() * down;
+        std::array<PlaneContact, 4> out;
+        const int n = collidePartWithPlane(0, pose, Vector3d::UnitZ(), lowest.z() + 0.0002, out);
+        QVERIFY(n >= 1);
+        QVERIFY((out[0].position - lowest).norm() < 1e-12);
+        QVERIFY(std::abs(out[0].depth - 0.0002) < 1e-12);
+        // the other rim points are far above: not within the margin
+        QCOMPARE(n, 1);
+    }
+
+    void deepestPointIsReallyTheDeepest() {
+        // against brute force: sample the part's surface densely for random orientations
+        std::mt19937 rng(5);
+        std::normal_distribution<double> g;
+        for (int trial = 0; trial < 40; ++trial) {
+            const Vector3d axis(g(rng), g(rng), g(rng));
+            const Eigen::Isometry3d pose = rotation(axis, std::abs(g(rng)) * 2);
+            const int part = trial % 4;
+            const model::PartShape& s = model::partShape(part);
+            // lowest point by sampling points inside the part
+            double lowest = 1e9;
+            for (int i = 0; i < 20000; ++i) {
+                Vector3d r(g(rng), g(rng), g(rng));
+                r = r.normalized() * kRho *
+                    std::cbrt(std::uniform_real_distribution<double>(0.9, 1)(rng));
+                bool in = s.cut.dot(r) >= 0;
+                for (const Vector3d& f : s.faceNormals)
+                    in = in && f.dot(r) <= kH;
+                if (in)
+                    lowest = std::min(lowest, (pose * (s.centre + r)).z());
+            }
+            std::array<PlaneContact, 4> out;
+            const double plane = lowest + 0.002;
+            const int n = collidePartWithPlane(part, pose, Vector3d::UnitZ(), plane, out);
+            QVERIFY(n >= 1);
+            double deepest = 0;
+            for (int i = 0; i < n; ++i)
+                deepest = std::max(deepest, out[static_cast<size_t>(i)].depth);
+            // never shallower than the sampled lowest point, and not deeper than the true one
+            QVERIFY2(deepest >= 0.002 - 1e-9, qPrintable(QString::number(deepest)));
+            QVERIFY(deepest < 0.002 + 0.002);
+        }
+    }
+};
+
+QTEST_GUILESS_MAIN(TestPartGeometry)
+#include "test_part_geometry.moc"
