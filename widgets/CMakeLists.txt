@@ -6,4 +6,11 @@ target_link_libraries(roombots_widgets PUBLIC roombots_core roombots_sim
 target_sources(roombots_widgets PRIVATE
   main_window.h main_window.cpp
   module_tree_model.h module_tree_model.cpp
+  design_document.h design_document.cpp
+  orbit_camera.h orbit_camera.cpp
+  face_picker.h face_picker.cpp
+  part_mesh.h part_mesh.cpp
+  assembly_view.h assembly_view.cpp
+  property_panel.h property_panel.cpp
+  attach_panel.h attach_panel.cpp
 )

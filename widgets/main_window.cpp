@@ -1,10 +1,415 @@
 #include "widgets/main_window.h"
 
+#include "core/model/config_xml.h"
+#include "widgets/assembly_view.h"
+#include "widgets/attach_panel.h"
+#include "widgets/design_document.h"
+#include "widgets/module_tree_model.h"
+#include "widgets/property_panel.h"
+
+#include <QAction>
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHeaderView>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPainter>
+#include <QPushButton>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTimer>
+#include <QTreeView>
+
 namespace roombots::widgets {
 
+namespace {
+const char* const kRecentFilesKey = "recentFiles";
+constexpr int kMaxRecentFiles = 8;
+}  // namespace
+
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
-    setWindowTitle(tr("Roombots Studio"));
     resize(1280, 800);
+    document_ = new DesignDocument(this);
+    view_ = new AssemblyView(this);
+    setCentralWidget(view_);
+    createDocks();
+    createActions();
+    statusBar()->showMessage(tr("Click a free face (yellow) to attach a module."));
+
+    // the document drives every view
+    connect(document_, &DesignDocument::designChanged, this, &MainWindow::designChanged);
+    connect(document_, &DesignDocument::modifiedChanged, this, &MainWindow::updateTitle);
+    connect(document_, &DesignDocument::filePathChanged, this, &MainWindow::updateTitle);
+
+    // the 3D view selects
+    connect(view_, &AssemblyView::faceClicked, this, &MainWindow::selectFace);
+    connect(view_, &AssemblyView::moduleClicked, this, &MainWindow::selectModule);
+    connect(view_, &AssemblyView::emptyClicked, this, [this] { selectModule(QString()); });
+
+    // the property panel asks for edits
+    connect(properties_, &PropertyPanel::renameRequested, this,
+            [this](const QString& id, const QString& name) {
+                const auto r = document_->edit(tr("Rename %1").arg(id),
+                                               [&](auto& d) { return d.renameModule(id, name); });
+                reportRefusal(tr("Cannot rename %1").arg(id), r.reason());
+            });
+    connect(properties_, &PropertyPanel::jointRequested, this,
+            [this](const QString& id, int joint, double degrees) {
+                const auto r = document_->edit(
+                    tr("Set %1 J%2 to %3\u00b0").arg(id).arg(joint).arg(degrees),
+                    [&](auto& d) { return d.setJoint(id, joint, degrees); },
+                    QStringLiteral("joint:%1:%2").arg(id).arg(joint));
+                reportRefusal(tr("Cannot move J%1 of %2").arg(joint).arg(id), r.reason());
+            });
+    connect(properties_, &PropertyPanel::rotationRequested, this,
+            [this](const QString& id, int rotation) {
+                const auto r =
+                    document_->edit(tr("Rotate %1 to %2\u00b0").arg(id).arg(rotation * 90),
+                                    [&](auto& d) { return d.setRotation(id, rotation); });
+                reportRefusal(tr("Cannot rotate %1").arg(id), r.reason());
+            });
+    connect(properties_, &PropertyPanel::removeRequested, this, [this](const QString& id) {
+        const auto r =
+            document_->edit(tr("Delete %1").arg(id), [&](auto& d) { return d.removeModule(id); });
+        reportRefusal(tr("Cannot delete %1").arg(id), r.reason());
+    });
+
+    // the attach panel previews and confirms
+    connect(attach_, &AttachPanel::previewChanged, this, &MainWindow::updatePreview);
+    connect(attach_, &AttachPanel::attachRequested, this, &MainWindow::attachSelected);
+    connect(attach_, &AttachPanel::cancelled, this, [this] { selectModule(selectedModule_); });
+
+    designChanged();
+    view_->frameAll();
+    updateTitle();
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::createDocks() {
+    // module tree
+    treeModel_ = new ModuleTreeModel(this);
+    tree_ = new QTreeView(this);
+    tree_->setModel(treeModel_);
+    tree_->setSelectionMode(QAbstractItemView::SingleSelection);
+    tree_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    auto* treeDock = new QDockWidget(tr("Modules"), this);
+    treeDock->setObjectName(QStringLiteral("modulesDock"));
+    treeDock->setWidget(tree_);
+    addDockWidget(Qt::LeftDockWidgetArea, treeDock);
+    connect(tree_->selectionModel(), &QItemSelectionModel::currentChanged, this,
+            [this](const QModelIndex& current) {
+                if (!syncingTree_)
+                    selectModule(treeModel_->moduleId(current));
+            });
+
+    // properties and attach panels
+    properties_ = new PropertyPanel(this);
+    auto* propertiesDock = new QDockWidget(tr("Properties"), this);
+    propertiesDock->setObjectName(QStringLiteral("propertiesDock"));
+    propertiesDock->setWidget(properties_);
+    addDockWidget(Qt::RightDockWidgetArea, propertiesDock);
+    attach_ = new AttachPanel(this);
+    auto* attachDock = new QDockWidget(tr("Attach module"), this);
+    attachDock->setObjectName(QStringLiteral("attachDock"));
+    attachDock->setWidget(attach_);
+    addDockWidget(Qt::RightDockWidgetArea, attachDock);
+
+    // the symmetry view: its place, until the symmetry analysis is available
+    auto* symmetryNote = new QLabel(tr("Symmetry analysis is not available in this build."), this);
+    symmetryNote->setWordWrap(true);
+    symmetryNote->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+    symmetryDock_ = new QDockWidget(tr("Symmetry"), this);
+    symmetryDock_->setObjectName(QStringLiteral("symmetryDock"));
+    symmetryDock_->setWidget(symmetryNote);
+    addDockWidget(Qt::LeftDockWidgetArea, symmetryDock_);
+}
+
+void MainWindow::createActions() {
+    // file menu
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    QAction* newAction = file->addAction(tr("&New"), this, [this] { newDocument(); });
+    newAction->setShortcut(QKeySequence::New);
+    QAction* openAction = file->addAction(tr("&Open\u2026"), this, [this] {
+        const QString path = askOpenFileName();
+        if (!path.isEmpty())
+            openFile(path);
+    });
+    openAction->setShortcut(QKeySequence::Open);
+    recentMenu_ = file->addMenu(tr("Open &Recent"));
+    QAction* saveAction = file->addAction(tr("&Save"), this, [this] { save(); });
+    saveAction->setShortcut(QKeySequence::Save);
+    QAction* saveAsAction = file->addAction(tr("Save &As\u2026"), this, [this] { saveAs(); });
+    saveAsAction->setShortcut(QKeySequence::SaveAs);
+    file->addSeparator();
+    QAction* quitAction = file->addAction(tr("&Quit"), this, &QWidget::close);
+    quitAction->setShortcut(QKeySequence::Quit);
+    updateRecentMenu();
+
+    // edit menu: undo and redo name what they will do
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    QAction* undo = document_->undoStack()->createUndoAction(this, tr("&Undo"));
+    undo->setShortcut(QKeySequence::Undo);
+    QAction* redo = document_->undoStack()->createRedoAction(this, tr("&Redo"));
+    redo->setShortcuts(
+        {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)});
+    edit->addAction(undo);
+    edit->addAction(redo);
+    edit->addSeparator();
+    deleteAction_ = edit->addAction(tr("&Delete Module"), this, [this] {
+        if (!selectedModule_.isEmpty())
+            Q_EMIT properties_->removeRequested(selectedModule_);
+    });
+    deleteAction_->setShortcut(QKeySequence::Delete);
+
+    // view menu
+    QMenu* viewMenu = menuBar()->addMenu(tr("&View"));
+    QAction* frame = viewMenu->addAction(tr("&Frame All"), view_, &AssemblyView::frameAll);
+    frame->setShortcut(Qt::Key_F);
+    viewMenu->addSeparator();
+    for (QDockWidget* dock : findChildren<QDockWidget*>())
+        viewMenu->addAction(dock->toggleViewAction());
+}
+
+void MainWindow::designChanged() {
+    const model::RobotDesign& d = document_->design();
+    treeModel_->setDesign(d);
+    tree_->expandAll();
+    view_->setDesign(d);
+    // keep the selection when it still exists
+    if (!d.module(selectedModule_))
+        selectedModule_.clear();
+    if (selectedFace_ && !d.isFaceFree(selectedModule_, *selectedFace_))
+        selectedFace_.reset();
+    if (selectedFace_)
+        selectFace(selectedModule_, *selectedFace_);
+    else
+        selectModule(selectedModule_);
+}
+
+void MainWindow::selectModule(const QString& id) {
+    selectedModule_ = document_->design().module(id) ? id : QString();
+    selectedFace_.reset();
+    view_->setSelection(selectedModule_, std::nullopt);
+    properties_->showModule(document_->design(), selectedModule_);
+    attach_->setTarget(document_->design(), QString(), model::Face::AmX);
+    view_->setPreview(document_->design(), QString());
+    deleteAction_->setEnabled(properties_->deleteButton()->isEnabled());
+
+    // the tree follows without feeding back
+    syncingTree_ = true;
+    const QModelIndex index = treeModel_->indexOfModule(selectedModule_);
+    if (index.isValid())
+        tree_->setCurrentIndex(index);
+    else
+        tree_->clearSelection();
+    syncingTree_ = false;
+}
+
+void MainWindow::selectFace(const QString& id, model::Face face) {
+    if (!document_->design().isFaceFree(id, face)) {
+        selectModule(id);
+        return;
+    }
+    selectModule(id);
+    selectedFace_ = face;
+    view_->setSelection(id, face);
+    attach_->setTarget(document_->design(), id, face);
+    statusBar()->showMessage(
+        tr("Face %1 of %2: choose the new module's face and rotation, then Attach.")
+            .arg(model::faceName(face), id));
+}
+
+void MainWindow::updatePreview() {
+    QString reason;
+    const auto preview = attach_->previewDesign(document_->design(), &reason);
+    if (preview) {
+        view_->setPreview(*preview, attach_->newId());
+        attach_->setNote(QString());
+    } else {
+        view_->setPreview(document_->design(), QString());
+        attach_->setNote(attach_->hasTarget() ? tr("Not possible: %1").arg(reason) : QString());
+    }
+}
+
+void MainWindow::attachSelected() {
+    if (!attach_->hasTarget())
+        return;
+    const QString parent = attach_->parentModule();
+    const model::Face parentFace = attach_->parentFace();
+    const QString id = attach_->newId();
+    const auto r = document_->edit(
+        tr("Attach %1 to %2 %3").arg(id, parent, model::faceName(parentFace)), [&](auto& d) {
+            return d.addModule(parent, parentFace, id, attach_->childFace(), attach_->rotation(),
+                               attach_->newName());
+        });
+    if (!r.ok()) {
+        reportRefusal(tr("Cannot attach %1").arg(id), r.reason());
+        return;
+    }
+    selectModule(id);
+    statusBar()->showMessage(
+        tr("Attached %1 to face %2 of %3.").arg(id, model::faceName(parentFace), parent));
+}
+
+void MainWindow::reportRefusal(const QString& what, const QString& reason) {
+    if (reason.isEmpty())
+        return;
+    statusBar()->showMessage(QStringLiteral("%1: %2").arg(what, reason));
+    // the panels show the design as it is, not the refused value
+    properties_->showModule(document_->design(), selectedModule_);
+}
+
+void MainWindow::updateTitle() {
+    const QString path = document_->filePath();
+    const QString name = path.isEmpty() ? tr("untitled") : QFileInfo(path).fileName();
+    setWindowTitle(tr("%1[*] \u2014 Roombots Studio").arg(name));
+    setWindowModified(document_->isModified());
+}
+
+bool MainWindow::maybeSave() {
+    if (!document_->isModified())
+        return true;
+    switch (askUnsavedChanges()) {
+        case UnsavedChoice::Save:
+            return save();
+        case UnsavedChoice::Discard:
+            return true;
+        case UnsavedChoice::Cancel:
+        default:
+            return false;
+    }
+}
+
+bool MainWindow::newDocument() {
+    if (!maybeSave())
+        return false;
+    model::RobotConfig config;
+    config.name = QStringLiteral("robot");
+    document_->reset(config, QString());
+    selectModule(QString());
+    view_->frameAll();
+    return true;
+}
+
+bool MainWindow::openFile(const QString& path) {
+    if (!maybeSave())
+        return false;
+    QString error;
+    if (!document_->open(path, &error)) {
+        // the current design stays as it was
+        lastError_ = error;
+        statusBar()->showMessage(tr("Could not open %1").arg(path));
+        showError(tr("Could not open %1").arg(QFileInfo(path).fileName()), error);
+        return false;
+    }
+    addRecentFile(path);
+    selectModule(QString());
+    view_->frameAll();
+    statusBar()->showMessage(tr("Opened %1").arg(path));
+    return true;
+}
+
+bool MainWindow::saveFile(const QString& path) {
+    QString error;
+    if (!document_->save(path, &error)) {
+        lastError_ = error;
+        showError(tr("Could not save %1").arg(QFileInfo(path).fileName()), error);
+        return false;
+    }
+    addRecentFile(path);
+    statusBar()->showMessage(tr("Saved %1").arg(path));
+    return true;
+}
+
+bool MainWindow::save() {
+    if (document_->filePath().isEmpty())
+        return saveAs();
+    return saveFile(document_->filePath());
+}
+
+bool MainWindow::saveAs() {
+    const QString path = askSaveFileName();
+    return !path.isEmpty() && saveFile(path);
+}
+
+QStringList MainWindow::recentFiles() const {
+    return QSettings().value(QLatin1String(kRecentFilesKey)).toStringList();
+}
+
+void MainWindow::addRecentFile(const QString& path) {
+    QStringList files = recentFiles();
+    const QString absolute = QFileInfo(path).absoluteFilePath();
+    files.removeAll(absolute);
+    files.prepend(absolute);
+    while (files.size() > kMaxRecentFiles)
+        files.removeLast();
+    QSettings().setValue(QLatin1String(kRecentFilesKey), files);
+    updateRecentMenu();
+}
+
+void MainWindow::updateRecentMenu() {
+    recentMenu_->clear();
+    const QStringList files = recentFiles();
+    for (const QString& f : files)
+        recentMenu_->addAction(QFileInfo(f).fileName(), this, [this, f] { openFile(f); })
+            ->setToolTip(f);
+    recentMenu_->setEnabled(!files.isEmpty());
+}
+
+MainWindow::UnsavedChoice MainWindow::askUnsavedChanges() {
+    const auto answer = QMessageBox::warning(
+        this, tr("Unsaved changes"), tr("The design has unsaved changes. Save them?"),
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    if (answer == QMessageBox::Save)
+        return UnsavedChoice::Save;
+    if (answer == QMessageBox::Discard)
+        return UnsavedChoice::Discard;
+    return UnsavedChoice::Cancel;
+}
+
+QString MainWindow::askOpenFileName() {
+    return QFileDialog::getOpenFileName(this, tr("Open configuration"), QString(),
+                                        tr("Roombots configurations (*.xml);;All files (*)"));
+}
+
+QString MainWindow::askSaveFileName() {
+    return QFileDialog::getSaveFileName(this, tr("Save configuration"), document_->filePath(),
+                                        tr("Roombots configurations (*.xml)"));
+}
+
+void MainWindow::showError(const QString& title, const QString& text) {
+    QMessageBox::warning(this, title, text);
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+    if (maybeSave())
+        event->accept();
+    else
+        event->ignore();
+}
+
+void MainWindow::saveScreenshot(const QString& path, const std::function<void(bool)>& done) {
+    // the widgets, with the 3D drawing painted where its window sits
+    auto finish = [this, path, done](const QImage& drawing) {
+        QPixmap shot = grab();
+        if (!drawing.isNull()) {
+            QPainter painter(&shot);
+            QRect r = view_->viewportRect();
+            r.moveTopLeft(view_->mapTo(this, r.topLeft()));
+            painter.drawImage(r, drawing);
+        }
+        done(shot.save(path, "PNG"));
+    };
+    if (!view_->isRendering()) {
+        finish(QImage());
+        return;
+    }
+    // give Qt3D a few frames to upload and draw the scene first
+    QTimer::singleShot(1500, this, [this, finish] { view_->captureImage(finish); });
 }
 
 }  // namespace roombots::widgets

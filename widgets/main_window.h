@@ -1,14 +1,113 @@
 #pragma once
-// The Roombots Studio main window.
+// The Roombots Studio main window: the 3D assembly view in the centre, the module tree, the
+// property panel, the attach panel and the symmetry dock around it; File and Edit menus with
+// undo/redo, recent files and an unsaved-changes prompt. Questions to the user go through
+// virtual functions so that tests can answer them.
+
+#include "core/model/module.h"
 
 #include <QMainWindow>
+#include <QStringList>
+#include <functional>
+#include <optional>
+
+class QAction;
+class QDockWidget;
+class QLabel;
+class QMenu;
+class QTreeView;
 
 namespace roombots::widgets {
+
+class AssemblyView;
+class AttachPanel;
+class DesignDocument;
+class ModuleTreeModel;
+class PropertyPanel;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
 public:
+    /// What the user chose when asked about unsaved changes.
+    enum class UnsavedChoice { Save, Discard, Cancel };
+
     explicit MainWindow(QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    /// The edited document (configuration, file, undo stack).
+    DesignDocument* document() const { return document_; }
+    AssemblyView* assemblyView() const { return view_; }
+    QTreeView* moduleTree() const { return tree_; }
+    ModuleTreeModel* moduleTreeModel() const { return treeModel_; }
+    PropertyPanel* propertyPanel() const { return properties_; }
+    AttachPanel* attachPanel() const { return attach_; }
+    /// The dock reserved for the symmetry view.
+    QDockWidget* symmetryDock() const { return symmetryDock_; }
+
+    /// The selected module (empty: none) and face (when a free face was picked).
+    const QString& selectedModule() const { return selectedModule_; }
+    std::optional<model::Face> selectedFace() const { return selectedFace_; }
+    /// Selects a module (empty: none) everywhere: 3D view, tree, property panel.
+    void selectModule(const QString& id);
+    /// Selects a free face of a module and targets the attach panel at it.
+    void selectFace(const QString& id, model::Face face);
+
+    /// Opens path after asking about unsaved changes; on a read error shows the
+    /// "file:line:column: message" text and keeps the current design. Returns success.
+    bool openFile(const QString& path);
+    /// Saves to path (becomes the document's file); shows the error on failure.
+    bool saveFile(const QString& path);
+    /// Starts a new design with one module after asking about unsaved changes.
+    bool newDocument();
+    /// Asks about unsaved changes when there are some; false when the user cancels.
+    bool maybeSave();
+
+    /// The recently opened or saved files, most recent first (kept in QSettings).
+    QStringList recentFiles() const;
+    /// The last error shown to the user.
+    const QString& lastError() const { return lastError_; }
+
+    /// Renders the window with the 3D drawing into a PNG at path, then calls done(ok).
+    void saveScreenshot(const QString& path, const std::function<void(bool)>& done);
+
+protected:
+    /// Asks whether to save unsaved changes (a message box; tests override it).
+    virtual UnsavedChoice askUnsavedChanges();
+    /// Asks for a file to open (a file dialog; tests override it). Empty: cancelled.
+    virtual QString askOpenFileName();
+    /// Asks for a file to save to (a file dialog; tests override it). Empty: cancelled.
+    virtual QString askSaveFileName();
+    /// Shows an error to the user (a message box; tests override it).
+    virtual void showError(const QString& title, const QString& text);
+
+    void closeEvent(QCloseEvent* event) override;
+
+private:
+    void createActions();
+    void createDocks();
+    void designChanged();
+    void updateTitle();
+    void updatePreview();
+    void attachSelected();
+    void reportRefusal(const QString& what, const QString& reason);
+    void addRecentFile(const QString& path);
+    void updateRecentMenu();
+    bool save();
+    bool saveAs();
+
+    DesignDocument* document_ = nullptr;
+    AssemblyView* view_ = nullptr;
+    QTreeView* tree_ = nullptr;
+    ModuleTreeModel* treeModel_ = nullptr;
+    PropertyPanel* properties_ = nullptr;
+    AttachPanel* attach_ = nullptr;
+    QDockWidget* symmetryDock_ = nullptr;
+    QMenu* recentMenu_ = nullptr;
+    QAction* deleteAction_ = nullptr;
+    QString selectedModule_;
+    std::optional<model::Face> selectedFace_;
+    QString lastError_;
+    bool syncingTree_ = false;
 };
 
 }  // namespace roombots::widgets

@@ -1,0 +1,126 @@
+#pragma once
+// AssemblyView: the 3D view of the robot being assembled. Qt3D only draws (parts with their
+// real shape, free connector faces as markers, the selection, a translucent preview of a
+// module about to be attached); clicks are resolved by FacePicker on the core kinematics,
+// so the view works, and can be tested, without a GPU. When OpenGL is missing the view
+// shows a note instead of the drawing and keeps picking and its camera.
+
+#include "core/model/robot_design.h"
+#include "widgets/face_picker.h"
+#include "widgets/orbit_camera.h"
+
+#include <QImage>
+#include <QWidget>
+#include <functional>
+#include <optional>
+
+namespace Qt3DCore {
+class QEntity;
+class QComponent;
+}  // namespace Qt3DCore
+namespace Qt3DExtras {
+class Qt3DWindow;
+}
+namespace Qt3DRender {
+class QGeometryRenderer;
+class QMaterial;
+class QRenderCapture;
+}  // namespace Qt3DRender
+class QLabel;
+
+namespace roombots::widgets {
+
+class AssemblyView : public QWidget {
+    Q_OBJECT
+public:
+    /// A view; it draws with Qt3D only when renderingAvailable().
+    explicit AssemblyView(QWidget* parent = nullptr);
+    ~AssemblyView() override;
+
+    /// Whether this process can draw with OpenGL (false on the offscreen and minimal
+    /// platforms, or when ROOMBOTS_NO_3D is set).
+    static bool renderingAvailable();
+    /// Whether this view draws the robot (Qt3D is running).
+    bool isRendering() const { return window3d_ != nullptr; }
+
+    /// Shows design at its own joint positions.
+    void setDesign(const model::RobotDesign& design);
+    /// Highlights a module (empty: none) and optionally one of its faces.
+    void setSelection(const QString& moduleId, std::optional<model::Face> face);
+    /// Shows module ghostId of preview translucently (the module an attach would add);
+    /// an empty id hides the preview.
+    void setPreview(const model::RobotDesign& preview, const QString& ghostId);
+    /// The module shown as preview, or empty.
+    const QString& previewModule() const { return ghostId_; }
+
+    /// The camera; call cameraChanged() after changing it directly.
+    OrbitCamera& camera() { return camera_; }
+    const OrbitCamera& camera() const { return camera_; }
+    /// Applies the camera to the drawing.
+    void cameraChanged();
+    /// The size of the drawing area in pixels.
+    QSize viewportSize() const;
+    /// The drawing area (3D window container or note) in this widget's coordinates.
+    QRect viewportRect() const;
+    /// Moves the camera so that the whole robot is in view.
+    void frameAll();
+
+    /// Handles a click at a pixel of the drawing area, as the mouse does: emits
+    /// faceClicked for a free face, moduleClicked for a part, emptyClicked otherwise.
+    void clickAt(const QPointF& pixel);
+    /// The picker for the design shown.
+    const FacePicker& picker() const { return picker_; }
+
+    /// Renders the drawing into an image and calls done with it (a null image when the
+    /// view does not render or the capture fails).
+    void captureImage(const std::function<void(const QImage&)>& done);
+
+Q_SIGNALS:
+    /// A free connector face was clicked.
+    void faceClicked(const QString& moduleId, model::Face face);
+    /// A part of a module was clicked (not on a free face).
+    void moduleClicked(const QString& moduleId);
+    /// The click hit nothing.
+    void emptyClicked();
+
+protected:
+    bool eventFilter(QObject* watched, QEvent* event) override;
+    void resizeEvent(QResizeEvent* event) override;
+
+private:
+    void setUp3d();
+    void rebuildScene();
+    Qt3DCore::QEntity* addMesh(Qt3DCore::QEntity* parent, Qt3DRender::QGeometryRenderer* mesh,
+                               Qt3DRender::QMaterial* material, const Eigen::Isometry3d& pose);
+
+    model::RobotDesign design_;
+    FacePicker picker_;
+    QString selectedModule_;
+    std::optional<model::Face> selectedFace_;
+    model::RobotDesign preview_;
+    QString ghostId_;
+    OrbitCamera camera_;
+
+    // drawing (null without OpenGL)
+    Qt3DExtras::Qt3DWindow* window3d_ = nullptr;
+    QWidget* container_ = nullptr;
+    QLabel* note_ = nullptr;
+    Qt3DCore::QEntity* root_ = nullptr;
+    Qt3DCore::QEntity* scene_ = nullptr;
+    Qt3DRender::QRenderCapture* capture_ = nullptr;
+    Qt3DRender::QGeometryRenderer* partMeshes_[4] = {};
+    Qt3DRender::QGeometryRenderer* faceMarker_ = nullptr;
+    Qt3DRender::QMaterial* partMaterials_[4] = {};
+    Qt3DRender::QMaterial* selectedMaterials_[4] = {};
+    Qt3DRender::QMaterial* ghostMaterial_ = nullptr;
+    Qt3DRender::QMaterial* markerMaterial_ = nullptr;
+    Qt3DRender::QMaterial* selectedMarkerMaterial_ = nullptr;
+
+    // mouse gesture state
+    QPointF pressPos_;
+    QPointF lastPos_;
+    Qt::MouseButton pressButton_ = Qt::NoButton;
+    bool dragged_ = false;
+};
+
+}  // namespace roombots::widgets
