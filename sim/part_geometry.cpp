@@ -11,45 +11,63 @@ using Eigen::Vector3d;
 using model::kHalfEdge;
 using model::kSphereRadius;
 
-// whether a point relative to the cube centre is inside the part
-bool inside(const model::PartShape& s, const Vector3d& r) {
-    if (r.squaredNorm() > kSphereRadius * kSphereRadius || s.cut.dot(r) < 0)
-        return false;
-    for (const Vector3d& n : s.faceNormals)
-        if (n.dot(r) > kHalfEdge)
-            return false;
-    return true;
-}
-
-// midpoint-rule integration over a grid of the bounding cube
-PartMass integrate(int part) {
-    const model::PartShape& s = model::partShape(part);
-    constexpr int kCells = 120;
-    const double h = 2 * kSphereRadius / kCells;
+// moments of a region about the cube centre: volume, first moment, second moment r r^T
+struct Moments {
     double volume = 0;
     Vector3d first = Vector3d::Zero();
-    Eigen::Matrix3d second = Eigen::Matrix3d::Zero();  // integral of r r^T
-    for (int i = 0; i < kCells; ++i)
-        for (int j = 0; j < kCells; ++j)
-            for (int k = 0; k < kCells; ++k) {
-                const Vector3d r(-kSphereRadius + (i + 0.5) * h, -kSphereRadius + (j + 0.5) * h,
-                                 -kSphereRadius + (k + 0.5) * h);
-                if (!inside(s, r))
-                    continue;
-                volume += 1;
-                first += r;
-                second += r * r.transpose();
-            }
-    const double cell = h * h * h;
-    PartMass m;
-    m.mass = model::kPartMass;
-    m.volume = volume * cell;
-    const Vector3d c = first / volume;  // relative to the cube centre
-    m.centroid = s.centre + c;
-    // inertia about the centroid: mass/volume * integral(|r|^2 I - r r^T) - parallel axis
-    const Eigen::Matrix3d covariance = second / volume - c * c.transpose();
-    m.inertia = m.mass * (covariance.trace() * Eigen::Matrix3d::Identity() - covariance);
-    return m;
+    Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+};
+
+// the half ball {|r| <= rho, r.m >= 0}: half of the ball's isotropic second moment
+Moments halfBall(const Vector3d& m) {
+    const double r3 = kSphereRadius * kSphereRadius * kSphereRadius;
+    Moments h;
+    h.volume = 2 * M_PI * r3 / 3;
+    h.first = M_PI * r3 * kSphereRadius / 4 * m;  // centroid 3 rho / 8
+    h.second = 2 * M_PI * r3 * kSphereRadius * kSphereRadius / 15 * Eigen::Matrix3d::Identity();
+    return h;
+}
+
+// the cap {|r| <= rho, r.f >= h}, integrated in slices z = r.f from h to rho
+Moments cap(const Vector3d& f) {
+    const double p2 = kSphereRadius * kSphereRadius;
+    // antiderivatives of the slice integrals at z
+    auto area = [p2](double z) { return M_PI * (p2 * z - z * z * z / 3); };  // int pi s^2
+    auto along = [p2](double z) {
+        return M_PI * (p2 * z * z / 2 - z * z * z * z / 4);
+    };  // int z pi s^2
+    auto along2 = [p2](double z) { return M_PI * (p2 * z * z * z / 3 - std::pow(z, 5) / 5); };
+    auto across = [p2](double z) {  // int pi s^4 / 4
+        return M_PI / 4 * (p2 * p2 * z - 2 * p2 * z * z * z / 3 + std::pow(z, 5) / 5);
+    };
+    const double lo = kHalfEdge, hi = kSphereRadius;
+    Moments c;
+    c.volume = area(hi) - area(lo);
+    c.first = (along(hi) - along(lo)) * f;
+    const double a = along2(hi) - along2(lo), b = across(hi) - across(lo);
+    c.second = a * f * f.transpose() + b * (Eigen::Matrix3d::Identity() - f * f.transpose());
+    return c;
+}
+
+// the part is the half ball minus its three caps: the caps lie wholly inside the half ball
+// and do not overlap (their disks are disjoint and on the part's side of the cut)
+PartMass integrate(int part) {
+    const model::PartShape& s = model::partShape(part);
+    Moments m = halfBall(s.cut);
+    for (const Vector3d& f : s.faceNormals) {
+        const Moments c = cap(f);
+        m.volume -= c.volume;
+        m.first -= c.first;
+        m.second -= c.second;
+    }
+    PartMass pm;
+    pm.mass = model::kPartMass;
+    pm.volume = m.volume;
+    const Vector3d c = m.first / m.volume;  // relative to the cube centre
+    pm.centroid = s.centre + c;
+    const Eigen::Matrix3d covariance = m.second / m.volume - c * c.transpose();
+    pm.inertia = pm.mass * (covariance.trace() * Eigen::Matrix3d::Identity() - covariance);
+    return pm;
 }
 
 // contacts on a flat disk (centre, unit normal pointing out of the part, radius, and a rim

@@ -1,6 +1,6 @@
 #pragma once
 // Geometry of one Roombots part for the physics, ODE-free so it can be tested on its own:
-// its mass properties (computed once by numerical integration over the real shape) and its
+// its mass properties (exact, from the half ball minus its three face caps) and its
 // exact contact with a plane (seed section 2.2.2, with the flat-face case done right).
 //
 // The part (core/model/module.h, PartShape) is the ball of radius rho around the cube centre,

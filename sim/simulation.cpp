@@ -9,15 +9,18 @@
 #include <ode/ode.h>
 
 #include <cmath>
+#include <set>
 
 namespace roombots::sim {
 
 namespace {
 
-// part-part collisions use a sphere at each part's centroid: never touching a flush
-// neighbour (adjacent cubes' centroids are >= 0.0836 m apart), so robots cannot pass
-// through themselves or each other, at the price of up to ~2 cm interpenetration first
-constexpr double kProxyRadius = 0.040;  // [m]
+// part-part collisions use an approximation: a sphere of radius 0.054 m at the centre of the
+// part's cube, 1 mm inside the cube's faces, so cubes side by side on the lattice do not
+// touch, and parts meet after at most ~7 mm of interpenetration (the part's radius is
+// 0.061 m). Parts of one module never collide (its mechanics keep them apart), nor parts of
+// one rigid body, nor the four parts of the two cubes joined at a connection.
+constexpr double kProxyRadius = 0.054;  // [m]
 constexpr int kMaxContacts = 8;
 // instability limits
 constexpr double kMaxSpeed = 50.0;   // [m/s]
@@ -55,9 +58,11 @@ struct Simulation::Ode {
     dGeomID ground = nullptr;
     std::vector<dBodyID> bodies;
     std::vector<dJointID> hinges;
-    std::vector<dGeomID> parts;    // part geometries (collide with the ground)
-    std::vector<dGeomID> proxies;  // proxy spheres (collide with each other)
-    std::vector<int> proxyModule;  // module of each proxy
+    std::vector<dGeomID> parts;                         // part geometries (collide with the ground)
+    std::vector<dGeomID> proxies;                       // proxy spheres (collide with each other)
+    std::vector<int> proxyModule;                       // module of each proxy
+    std::vector<int> proxyCube;                         // cube of each proxy: 2 * module + half
+    std::vector<std::pair<size_t, size_t>> proxyPairs;  // the pairs that may collide
     double friction = 1.0;
     double softErp = 0, softCfm = 0;
 
@@ -154,17 +159,18 @@ Simulation::Simulation(const model::RobotConfig& config)
                                         world.translation().z());
             dGeomSetOffsetWorldRotation(g, r);
             o.parts.push_back(g);
-            const Eigen::Vector3d c = world * partMass(ref.part).centroid;
+            const Eigen::Vector3d c = world * model::partShape(ref.part).centre;
             dGeomID sphere = dCreateSphere(nullptr, kProxyRadius);
             dGeomSetBody(sphere, b);
             dGeomSetOffsetWorldPosition(sphere, c.x(), c.y(), c.z());
             o.proxies.push_back(sphere);
             o.proxyModule.push_back(ref.module);
+            o.proxyCube.push_back(2 * ref.module + (ref.part < 2 ? 0 : 1));
         }
         o.bodies.push_back(b);
     }
 
-    // a hinge with a motor per joint
+    // a hinge with a motor per joint (the proxy pairs are chosen once the joints exist)
     const model::ServoSettings& servo = config_.servo;
     servos_.resize(model_.joints.size());
     rawAngles_.assign(model_.joints.size(), 0.0);
@@ -174,13 +180,32 @@ Simulation::Simulation(const model::RobotConfig& config)
         dJointAttach(h, o.bodies[static_cast<size_t>(jm.body1)],
                      o.bodies[static_cast<size_t>(jm.body2)]);
         dJointSetHingeAnchor(h, jm.anchor.x(), jm.anchor.y(), jm.anchor.z());
-        dJointSetHingeAxis(h, jm.axis.x(), jm.axis.y(), jm.axis.z());
+        // ODE measures (and drives) body1 turning about the axis relative to body2; ours is
+        // body2 (the P3 side) relative to body1, so ODE gets the reversed axis
+        dJointSetHingeAxis(h, -jm.axis.x(), -jm.axis.y(), -jm.axis.z());
         dJointSetHingeParam(h, dParamFMax, servo.maxTorque);
         dJointSetHingeParam(h, dParamVel, 0);
         o.hinges.push_back(h);
         servos_[j].angle = jm.initialAngle;
         servos_[j].target = jm.initialAngle;
     }
+    // proxies collide unless in one module, in one body, or in the two cubes of a connection
+    std::set<std::pair<int, int>> joinedCubes;
+    const auto& modules = config_.design.modules();
+    for (size_t i = 0; i < modules.size(); ++i)
+        if (const auto& c = modules[i].connection) {
+            const int a = 2 * config_.design.indexOf(c->parent) + model::halfOfFace(c->parentFace);
+            const int b = 2 * static_cast<int>(i) + model::halfOfFace(c->childFace);
+            joinedCubes.insert({std::min(a, b), std::max(a, b)});
+        }
+    for (size_t a = 0; a < o.proxies.size(); ++a)
+        for (size_t b = a + 1; b < o.proxies.size(); ++b) {
+            const int ca = o.proxyCube[a], cb = o.proxyCube[b];
+            if (o.proxyModule[a] != o.proxyModule[b] &&
+                dGeomGetBody(o.proxies[a]) != dGeomGetBody(o.proxies[b]) &&
+                !joinedCubes.count({std::min(ca, cb), std::max(ca, cb)}))
+                o.proxyPairs.emplace_back(a, b);
+        }
 }
 
 Simulation::~Simulation() = default;
@@ -221,21 +246,13 @@ void Simulation::physicsStep() {
             o.addContact(found[i], dGeomGetBody(g), nullptr);
         contacts += n;
     }
-    // parts of different bodies against each other: proxy spheres, not within one module
-    // and not across a joint
-    for (size_t a = 0; a < o.proxies.size(); ++a)
-        for (size_t b = a + 1; b < o.proxies.size(); ++b) {
-            if (o.proxyModule[a] == o.proxyModule[b])
-                continue;
-            dBodyID ba = dGeomGetBody(o.proxies[a]);
-            dBodyID bb = dGeomGetBody(o.proxies[b]);
-            if (ba == bb || dAreConnectedExcluding(ba, bb, dJointTypeContact))
-                continue;
-            const int n = dCollide(o.proxies[a], o.proxies[b], 1, found, sizeof(dContactGeom));
-            for (int i = 0; i < n; ++i)
-                o.addContact(found[i], ba, bb);
-            contacts += n;
-        }
+    // parts of different bodies against each other: proxy spheres
+    for (const auto& [a, b] : o.proxyPairs) {
+        const int n = dCollide(o.proxies[a], o.proxies[b], 1, found, sizeof(dContactGeom));
+        for (int i = 0; i < n; ++i)
+            o.addContact(found[i], dGeomGetBody(o.proxies[a]), dGeomGetBody(o.proxies[b]));
+        contacts += n;
+    }
     dWorldQuickStep(o.world, timeStep_);
     dJointGroupEmpty(o.contacts);
     lastContacts_ = contacts;

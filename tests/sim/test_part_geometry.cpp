@@ -38,6 +38,41 @@ private Q_SLOTS:
                      qPrintable(QString::number(partMass(k).volume)));
     }
 
+    void massPropertiesMatchNumericalIntegration() {
+        // an independent midpoint-rule integration over a grid of the bounding cube
+        for (int k = 0; k < model::kPartCount; ++k) {
+            const model::PartShape& s = model::partShape(k);
+            constexpr int n = 100;
+            const double h = 2 * kRho / n;
+            double volume = 0;
+            Vector3d first = Vector3d::Zero();
+            Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j)
+                    for (int l = 0; l < n; ++l) {
+                        const Vector3d r(-kRho + (i + 0.5) * h, -kRho + (j + 0.5) * h,
+                                         -kRho + (l + 0.5) * h);
+                        bool in = r.norm() <= kRho && s.cut.dot(r) >= 0;
+                        for (const Vector3d& f : s.faceNormals)
+                            in = in && f.dot(r) <= kH;
+                        if (!in)
+                            continue;
+                        volume += 1;
+                        first += r;
+                        second += r * r.transpose();
+                    }
+            const Vector3d c = first / volume;
+            const Eigen::Matrix3d cov = second / volume - c * c.transpose();
+            const Eigen::Matrix3d inertia =
+                model::kPartMass * (cov.trace() * Eigen::Matrix3d::Identity() - cov);
+            const PartMass& m = partMass(k);
+            QVERIFY(std::abs(volume * h * h * h / m.volume - 1) < 5e-3);
+            QVERIFY(((s.centre + c) - m.centroid).norm() < 2e-4);
+            QVERIFY2((inertia - m.inertia).norm() < 1e-2 * m.inertia.norm(),
+                     qPrintable(QString::number((inertia - m.inertia).norm() / m.inertia.norm())));
+        }
+    }
+
     void centroidAndInertiaAreSymmetric() {
         for (int k = 0; k < model::kPartCount; ++k) {
             const PartMass& m = partMass(k);

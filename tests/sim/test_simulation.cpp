@@ -113,6 +113,101 @@ private Q_SLOTS:
         QVERIFY(fastest > model::kServoMaxSpeed * 0.5);  // it did run at the limit for a while
     }
 
+    void partsOfDifferentModulesDoNotPassThroughEachOther() {
+        // find, by kinematics, the joint angle of a second module that brings one of its cubes
+        // closest to one of the first module's; then drive it there in the physics: the parts
+        // collide, so the joint stops short and the cubes stay further apart
+        struct Case {
+            model::RobotDesign design{QStringLiteral("m0")};
+            int joint = 0;
+            int degrees = 0;
+            double nearest = 1e9;
+        } best;
+        for (model::Face pf : model::allFaces())
+            for (model::Face cf : {model::Face::AmX, model::Face::AmY, model::Face::AmZ})
+                for (int rot = 0; rot < 4; ++rot) {
+                    model::RobotDesign d(QStringLiteral("m0"));
+                    model::RootPose pose;
+                    pose.z = 0.3;
+                    d.setRootPose(pose);
+                    if (!d.addModule(QStringLiteral("m0"), pf, QStringLiteral("m1"), cf, rot).ok())
+                        continue;
+                    for (int joint = 0; joint < 3; ++joint)
+                        for (int deg = 10; deg < 360; deg += 10) {
+                            model::JointAngles angles = model::designJointAngles(d);
+                            angles[1][size_t(joint)] = deg * M_PI / 180;
+                            const auto target = model::forwardKinematics(d, angles);
+                            for (const auto& a : model::cubeCentres(target[0]))
+                                for (const auto& b : model::cubeCentres(target[1]))
+                                    if ((a - b).norm() < best.nearest)
+                                        best = {d, joint, deg, (a - b).norm()};
+                        }
+                }
+        QVERIFY(best.nearest < 0.1);  // the balls of the two cubes (radius 0.061 m) would overlap
+        model::RobotConfig c;
+        c.design = best.design;
+        roombots::cpg::NetworkSpec net;
+        roombots::cpg::NeuronSpec n;
+        n.id = QStringLiteral("n");
+        n.module = QStringLiteral("m1");
+        n.joint = best.joint;
+        n.servoOffset = best.degrees;
+        for (const char* p : {"frequency", "amplitude", "offset"})
+            n.params[QLatin1String(p)].value = 0.0;
+        net.neurons.push_back(n);
+        QVERIFY(c.design.setNetwork(net).ok());
+        c.simulation.gravity = 0;  // floating: only the joint moves things
+        sim::Simulation s(c);
+        double closest = 1e9;
+        for (int i = 0; i < 300; ++i) {
+            s.step();
+            const auto parts = s.partPoses();
+            for (const auto& a : model::cubeCentres(parts[0]))
+                for (const auto& b : model::cubeCentres(parts[1]))
+                    closest = std::min(closest, (a - b).norm());
+        }
+        QVERIFY2(
+            std::abs(s.servos()[size_t(3 + best.joint)].angle - best.degrees * M_PI / 180) > 0.05,
+            "the joint reached a target where the modules overlap");
+        QVERIFY2(closest > best.nearest + 0.01,
+                 qPrintable(QStringLiteral("%1 vs %2").arg(closest).arg(best.nearest)));
+    }
+
+    void jointSignsFollowTheKinematics() {
+        // each joint driven to +50 degrees in a floating module: the parts end where the
+        // kinematics puts them at +50 degrees (relative to P0)
+        for (int joint = 0; joint < 3; ++joint) {
+            model::RobotConfig c;
+            model::RobotDesign d(QStringLiteral("m"));
+            model::RootPose pose;
+            pose.z = 1;
+            d.setRootPose(pose);
+            roombots::cpg::NetworkSpec net;
+            roombots::cpg::NeuronSpec n;
+            n.id = QStringLiteral("n");
+            n.module = QStringLiteral("m");
+            n.joint = joint;
+            n.servoOffset = 50;
+            for (const char* p : {"frequency", "amplitude", "offset"})
+                n.params[QLatin1String(p)].value = 0.0;
+            net.neurons.push_back(n);
+            QVERIFY(d.setNetwork(net).ok());
+            c.design = d;
+            c.simulation.gravity = 0;
+            sim::Simulation s(c);
+            for (int i = 0; i < 100; ++i)
+                s.step();
+            QVERIFY(std::abs(s.servos()[size_t(joint)].angle - 50 * M_PI / 180) < 1e-3);
+            const auto parts = s.partPoses()[0];
+            std::array<double, 3> q{0, 0, 0};
+            q[size_t(joint)] = 50 * M_PI / 180;
+            const model::PartPoses expected = model::modulePartPoses(0, parts[0], q);
+            for (int k = 1; k < 4; ++k)
+                QVERIFY2((parts[size_t(k)].matrix() - expected[size_t(k)].matrix()).norm() < 5e-3,
+                         qPrintable(QStringLiteral("joint %1 part %2").arg(joint).arg(k)));
+        }
+    }
+
     void deterministic() {
         // same config twice, and in parallel threads: bit-identical trajectories
         const model::RobotConfig c = loadConfig("quadruped.xml");
