@@ -1,5 +1,6 @@
 #include "core/model/config_xml.h"
 
+#include "core/cpg/network.h"
 #include "core/util/atomic_file.h"
 
 #include <QFile>
@@ -715,6 +716,16 @@ ConfigReadResult parseConfig(const QByteArray& data, const QString& fileName) {
             ctx.error(*at, why);
         } else {
             config.design = *built;
+            // the CPG must build: parameter names and values for its model, at the neuron
+            try {
+                cpg::Network network(config.design.network());
+            } catch (const Error& e) {
+                const Node* at = reader.cpgNode ? reader.cpgNode : tree;
+                for (const auto& [id, node] : reader.where.neurons)
+                    if (e.message().contains(QStringLiteral("'%1'").arg(id)))
+                        at = node;
+                ctx.error(*at, e.message());
+            }
         }
     }
     if (ctx.failed()) {

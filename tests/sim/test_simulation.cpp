@@ -208,6 +208,37 @@ private Q_SLOTS:
         }
     }
 
+    void pidIntegralActsWithoutProportionalGain() {
+        // with kp = 0 only the integral term can move the joint: a PID servo still reaches its
+        // target, a P servo with the same kp does not move at all
+        auto finalAngle = [](const QString& controller) {
+            model::RootPose pose;
+            pose.z = 1;
+            model::RobotConfig c = loneModule(pose);
+            roombots::cpg::NetworkSpec net;
+            roombots::cpg::NeuronSpec n;
+            n.id = QStringLiteral("n");
+            n.module = QStringLiteral("m");
+            n.joint = 1;
+            n.servoOffset = 30;
+            for (const char* p : {"frequency", "amplitude", "offset"})
+                n.params[QLatin1String(p)].value = 0.0;
+            net.neurons.push_back(n);
+            c.design.setNetwork(net);
+            c.simulation.gravity = 0;
+            c.servo.controller = controller;
+            c.servo.kp = 0;
+            c.servo.ki = 20;
+            c.servo.kd = 0.5;
+            sim::Simulation s(c);
+            for (int i = 0; i < 300; ++i)
+                s.step();
+            return s.servos()[1].angle;
+        };
+        QVERIFY(std::abs(finalAngle(QStringLiteral("pid")) - 30 * M_PI / 180) < 0.02);
+        QVERIFY(std::abs(finalAngle(QStringLiteral("p"))) < 1e-6);
+    }
+
     void deterministic() {
         // same config twice, and in parallel threads: bit-identical trajectories
         const model::RobotConfig c = loadConfig("quadruped.xml");

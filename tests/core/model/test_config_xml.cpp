@@ -193,6 +193,25 @@ private Q_SLOTS:
             << "t.xml:2:|entity declarations";
         QTest::newRow("no module tree")
             << QByteArray("<roombot_config version=\"1\"/>") << "t.xml:1:|needs a <module_tree>";
+        QTest::newRow("unknown neuron parameter")
+            << minimal(
+                   "<neuron_list><neuron id=\"n\" joint=\"0\"><param name=\"colour\" "
+                   "value=\"1\"/></neuron>"
+                   "</neuron_list>")
+            << "t.xml:4:|'colour'";
+        QTest::newRow("negative frequency")
+            << minimal(
+                   "<neuron_list>\n<neuron id=\"n\" joint=\"0\"><param name=\"frequency\" "
+                   "value=\"-2\"/></neuron>"
+                   "</neuron_list>")
+            << "t.xml:5:|frequency";
+        QTest::newRow("unknown cpg model")
+            << QByteArray(
+                   "<roombot_config version=\"1\"><module_tree>\n<cpg model=\"spiking\"/>"
+                   "<module id=\"m\"><neuron_list><neuron id=\"n\" "
+                   "joint=\"0\"/></neuron_list></module>"
+                   "</module_tree></roombot_config>")
+            << "t.xml:|spiking";
         QTest::newRow("pose on child") << minimal(
                                               "<module id=\"c\"><pose/><connection "
                                               "parent_face=\"A-x\" face=\"A-x\"/></module>")
