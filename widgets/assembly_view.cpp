@@ -262,6 +262,10 @@ QSize AssemblyView::viewportSize() const {
     return r.isEmpty() ? QSize(640, 480) : r.size();
 }
 
+QWidget* AssemblyView::viewportWidget() const {
+    return container_ ? container_ : static_cast<QWidget*>(note_);
+}
+
 QRect AssemblyView::viewportRect() const {
     const QWidget* area = container_ ? container_ : static_cast<QWidget*>(note_);
     return area ? area->geometry() : rect();

@@ -50,6 +50,10 @@ public:
     /// Shows module ghostId of preview translucently (the module an attach would add);
     /// an empty id hides the preview.
     void setPreview(const model::RobotDesign& preview, const QString& ghostId);
+    /// The highlighted module, or empty.
+    const QString& selectedModule() const { return selectedModule_; }
+    /// The highlighted face, if any.
+    std::optional<model::Face> selectedFace() const { return selectedFace_; }
     /// The module shown as preview, or empty.
     const QString& previewModule() const { return ghostId_; }
 
@@ -60,6 +64,8 @@ public:
     void cameraChanged();
     /// The size of the drawing area in pixels.
     QSize viewportSize() const;
+    /// The widget that receives the mouse: the 3D window's container, or the note.
+    QWidget* viewportWidget() const;
     /// The drawing area (3D window container or note) in this widget's coordinates.
     QRect viewportRect() const;
     /// Moves the camera so that the whole robot is in view.

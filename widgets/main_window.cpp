@@ -271,7 +271,7 @@ void MainWindow::updateTitle() {
 }
 
 bool MainWindow::maybeSave() {
-    if (!document_->isModified())
+    if (!document_->isModified() || batchMode_)
         return true;
     switch (askUnsavedChanges()) {
         case UnsavedChoice::Save:
@@ -303,7 +303,10 @@ bool MainWindow::openFile(const QString& path) {
         // the current design stays as it was
         lastError_ = error;
         statusBar()->showMessage(tr("Could not open %1").arg(path));
-        showError(tr("Could not open %1").arg(QFileInfo(path).fileName()), error);
+        if (batchMode_)
+            qWarning("%s", qPrintable(error));
+        else
+            showError(tr("Could not open %1").arg(QFileInfo(path).fileName()), error);
         return false;
     }
     addRecentFile(path);
@@ -405,11 +408,15 @@ void MainWindow::saveScreenshot(const QString& path, const std::function<void(bo
         done(shot.save(path, "PNG"));
     };
     if (!view_->isRendering()) {
-        finish(QImage());
+        // still from the event loop, so that done may quit it
+        QTimer::singleShot(0, this, [finish] { finish(QImage()); });
         return;
     }
-    // give Qt3D a few frames to upload and draw the scene first
-    QTimer::singleShot(1500, this, [this, finish] { view_->captureImage(finish); });
+    // give Qt3D time to upload and draw the scene, and keep the second of two captures so
+    // that at least one whole frame was drawn before
+    QTimer::singleShot(1000, this, [this, finish] {
+        view_->captureImage([this, finish](const QImage&) { view_->captureImage(finish); });
+    });
 }
 
 }  // namespace roombots::widgets

@@ -67,6 +67,10 @@ public:
     /// The last error shown to the user.
     const QString& lastError() const { return lastError_; }
 
+    /// In batch mode (e.g. --screenshot) nothing asks: errors go to the log and unsaved
+    /// changes are discarded.
+    void setBatchMode(bool on) { batchMode_ = on; }
+
     /// Renders the window with the 3D drawing into a PNG at path, then calls done(ok).
     void saveScreenshot(const QString& path, const std::function<void(bool)>& done);
 
@@ -108,6 +112,7 @@ private:
     std::optional<model::Face> selectedFace_;
     QString lastError_;
     bool syncingTree_ = false;
+    bool batchMode_ = false;
 };
 
 }  // namespace roombots::widgets

@@ -27,14 +27,13 @@ int main(int argc, char** argv) {
 
     // the window, with the file when one is given
     roombots::widgets::MainWindow window;
+    window.setBatchMode(parser.isSet(screenshot));
     const QStringList files = parser.positionalArguments();
     const bool opened = files.isEmpty() || window.openFile(files.first());
     window.show();
     if (parser.isSet(screenshot)) {
-        if (!opened) {
-            std::fprintf(stderr, "%s\n", qPrintable(window.lastError()));
+        if (!opened)
             return 1;
-        }
         window.saveScreenshot(parser.value(screenshot), [](bool ok) {
             if (!ok)
                 std::fprintf(stderr, "could not write the screenshot\n");

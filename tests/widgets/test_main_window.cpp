@@ -1,0 +1,340 @@
+// The assembly editor driven as a user drives it: clicking faces in the 3D view, choosing
+// the new module's face and rotation, setting joints and rotations in the property panel,
+// undo/redo, saving, opening broken files and closing with unsaved changes.
+#include "core/model/config_xml.h"
+#include "widgets/assembly_view.h"
+#include "widgets/attach_panel.h"
+#include "widgets/design_document.h"
+#include "widgets/main_window.h"
+#include "widgets/module_tree_model.h"
+#include "widgets/property_panel.h"
+
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QStatusBar>
+#include <QTemporaryDir>
+#include <QTreeView>
+#include <QtTest>
+#include <cmath>
+#include <deque>
+
+using namespace roombots;
+using widgets::MainWindow;
+
+namespace {
+
+// a main window whose questions the test answers
+class ScriptedWindow : public MainWindow {
+public:
+    std::deque<UnsavedChoice> unsavedAnswers;
+    int unsavedQuestions = 0;
+    QString saveFileName;
+    QStringList errors;
+
+protected:
+    UnsavedChoice askUnsavedChanges() override {
+        ++unsavedQuestions;
+        if (unsavedAnswers.empty())
+            return UnsavedChoice::Cancel;
+        const UnsavedChoice c = unsavedAnswers.front();
+        unsavedAnswers.pop_front();
+        return c;
+    }
+    QString askOpenFileName() override { return QString(); }
+    QString askSaveFileName() override { return saveFileName; }
+    void showError(const QString& title, const QString& text) override {
+        errors << title + QLatin1Char('\n') + text;
+    }
+};
+
+// points the camera at a face from outside along its normal, then clicks the middle of the
+// view with the mouse
+void clickFace(MainWindow& w, const QString& id, model::Face face) {
+    widgets::AssemblyView* view = w.assemblyView();
+    const model::RobotDesign& d = w.document()->design();
+    const Eigen::Isometry3d pose =
+        model::facePose(view->picker().poses()[static_cast<size_t>(d.indexOf(id))], face);
+    const Eigen::Vector3d n = pose.linear().col(2);
+    widgets::OrbitCamera& cam = view->camera();
+    cam.target = pose.translation();
+    cam.distance = 0.6;
+    cam.azimuth = std::atan2(n.y(), n.x()) * 180 / M_PI;
+    cam.elevation = std::clamp(std::asin(n.z()) * 180 / M_PI, -80.0, 80.0);
+    view->cameraChanged();
+    QWidget* target = view->viewportWidget();
+    const QSize size = view->viewportSize();
+    QTest::mouseClick(target, Qt::LeftButton, Qt::NoModifier,
+                      QPoint(size.width() / 2, size.height() / 2));
+}
+
+// the structure of a design: per module (in order) name, joints, parent index and connection
+struct ModuleShape {
+    QString name;
+    std::array<double, 3> joints;
+    int parent;
+    int parentFace, childFace, rotation;
+    bool operator==(const ModuleShape& o) const {
+        return name == o.name && joints == o.joints && parent == o.parent &&
+               parentFace == o.parentFace && childFace == o.childFace && rotation == o.rotation;
+    }
+};
+std::vector<ModuleShape> shapeOf(const model::RobotDesign& d) {
+    std::vector<ModuleShape> s;
+    for (int i = 0; i < d.moduleCount(); ++i) {
+        const model::Module& m = d.modules()[static_cast<size_t>(i)];
+        ModuleShape ms{m.name, m.joints, d.parentIndex(i), -1, -1, -1};
+        if (m.connection) {
+            ms.parentFace = static_cast<int>(m.connection->parentFace);
+            ms.childFace = static_cast<int>(m.connection->childFace);
+            ms.rotation = m.connection->rotation;
+        }
+        s.push_back(ms);
+    }
+    return s;
+}
+
+model::RobotDesign quadruped() {
+    const auto r = model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml"));
+    return r.config ? r.config->design : model::RobotDesign();
+}
+
+void selectInTree(MainWindow& w, const QString& id) {
+    QTreeView* tree = w.moduleTree();
+    const QModelIndex index = w.moduleTreeModel()->indexOfModule(id);
+    QVERIFY(index.isValid());
+    tree->scrollTo(index);
+    QTest::mouseClick(tree->viewport(), Qt::LeftButton, Qt::NoModifier,
+                      tree->visualRect(index).center());
+}
+
+}  // namespace
+
+class TestMainWindow : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void initTestCase() {
+        QStandardPaths::setTestModeEnabled(true);
+        QSettings().clear();
+    }
+
+    void buildsTheQuadrupedByClicking() {
+        ScriptedWindow w;
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QUndoStack* undo = w.document()->undoStack();
+        std::vector<model::RobotDesign> steps{w.document()->design()};
+        auto record = [&] {
+            steps.push_back(w.document()->design());
+            QCOMPARE(undo->count(), static_cast<int>(steps.size()) - 1);
+            QCOMPARE(undo->index(), undo->count());
+        };
+        const QString root = w.document()->design().modules()[0].id;
+        widgets::PropertyPanel* props = w.propertyPanel();
+        widgets::AttachPanel* attach = w.attachPanel();
+
+        // the body: selected in the tree, renamed, hips and thorax set
+        selectInTree(w, root);
+        QCOMPARE(w.selectedModule(), root);
+        QCOMPARE(w.assemblyView()->selectedModule(), root);
+        QCOMPARE(props->moduleId(), root);
+        props->nameEdit()->selectAll();
+        QTest::keyClicks(props->nameEdit(), QStringLiteral("Body"));
+        QTest::keyClick(props->nameEdit(), Qt::Key_Return);
+        QCOMPARE(w.document()->design().modules()[0].name, QStringLiteral("Body"));
+        record();
+        const double bodyJoints[3] = {60, 180, -60};
+        for (int j = 0; j < 3; ++j) {
+            props->jointSpinBox(j)->setValue(bodyJoints[j]);
+            QCOMPARE(w.document()->design().modules()[0].joints[static_cast<size_t>(j)],
+                     bodyJoints[j]);
+            QCOMPARE(props->jointSlider(j)->value(), static_cast<int>(bodyJoints[j]));
+            record();
+        }
+        QVERIFY(undo->undoText().contains(QStringLiteral("J2")));
+
+        // four legs, each by clicking the body's free face and choosing face A-y at 270 deg;
+        // the last one is attached at 0 deg and turned afterwards in the property panel
+        const struct {
+            const char* id;
+            model::Face face;
+            const char* name;
+        } legs[] = {{"leg_a", model::Face::AmX, "Leg on body A-x"},
+                    {"leg_b", model::Face::ApY, "Leg on body A+y"},
+                    {"leg_c", model::Face::BmY, "Leg on body B-y"},
+                    {"leg_d", model::Face::BpX, "Leg on body B+x"}};
+        for (const auto& leg : legs) {
+            const QString id = QString::fromLatin1(leg.id);
+            const bool last = id == QLatin1String("leg_d");
+            clickFace(w, root, leg.face);
+            QCOMPARE(w.selectedModule(), root);
+            QVERIFY(w.selectedFace());
+            QCOMPARE(*w.selectedFace(), leg.face);
+            QCOMPARE(w.assemblyView()->selectedFace(), std::optional<model::Face>(leg.face));
+            QVERIFY(attach->isEnabled());
+            QCOMPARE(attach->parentFace(), leg.face);
+            attach->faceBox()->setCurrentIndex(attach->faceBox()->findText(QStringLiteral("A-y")));
+            attach->rotationBox()->setCurrentIndex(last ? 0 : 3);
+            attach->idEdit()->setText(id);
+            attach->nameEdit()->setText(QString::fromLatin1(leg.name));
+            // the preview shows the new module before anything is added
+            QCOMPARE(w.assemblyView()->previewModule(), id);
+            QCOMPARE(w.document()->design().module(id), nullptr);
+            QTest::mouseClick(attach->attachButton(), Qt::LeftButton);
+            QVERIFY2(w.document()->design().module(id),
+                     qPrintable(w.statusBar()->currentMessage()));
+            QVERIFY(w.assemblyView()->previewModule().isEmpty());
+            QCOMPARE(w.selectedModule(), id);
+            QCOMPARE(w.moduleTreeModel()->moduleId(w.moduleTree()->currentIndex()), id);
+            QVERIFY(undo->undoText().contains(id));
+            record();
+            if (last) {
+                props->rotationBox()->setCurrentIndex(3);
+                QCOMPARE(w.document()->design().module(id)->connection->rotation, 3);
+                record();
+            }
+        }
+        // a face in use is no longer free: clicking it selects the module in front
+        clickFace(w, root, model::Face::AmX);
+        QCOMPARE(w.selectedModule(), QStringLiteral("leg_a"));
+        QVERIFY(!w.selectedFace() || w.selectedModule() != root);
+
+        // a refused attach (the id is taken) says why in the status bar and changes nothing
+        clickFace(w, root, model::Face::AmZ);
+        QCOMPARE(w.selectedFace(), std::optional<model::Face>(model::Face::AmZ));
+        attach->idEdit()->setText(QStringLiteral("leg_a"));
+        QVERIFY(!attach->noteLabel()->text().isEmpty());
+        QTest::mouseClick(attach->attachButton(), Qt::LeftButton);
+        QVERIFY(w.statusBar()->currentMessage().contains(QStringLiteral("leg_a")));
+        QCOMPARE(w.document()->design(), steps.back());
+        QCOMPARE(undo->count(), static_cast<int>(steps.size()) - 1);
+
+        // the result is the seed's quadruped
+        QVERIFY(shapeOf(w.document()->design()) == shapeOf(quadruped()));
+
+        // undo every step back to the start, then redo every step
+        for (int i = static_cast<int>(steps.size()) - 2; i >= 0; --i) {
+            undo->undo();
+            QCOMPARE(w.document()->design(), steps[static_cast<size_t>(i)]);
+            QCOMPARE(w.moduleTreeModel()->design(), steps[static_cast<size_t>(i)]);
+        }
+        QVERIFY(!w.document()->isModified());
+        for (size_t i = 1; i < steps.size(); ++i) {
+            undo->redo();
+            QCOMPARE(w.document()->design(), steps[i]);
+        }
+        QVERIFY(w.document()->isModified());
+
+        // saved and read back, it has the quadruped's modules, connections and joints
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        w.saveFileName = dir.filePath(QStringLiteral("built.xml"));
+        QTest::keyClick(&w, Qt::Key_S, Qt::ControlModifier);
+        QTRY_VERIFY(!w.document()->isModified());
+        QCOMPARE(w.document()->filePath(), w.saveFileName);
+        QCOMPARE(w.recentFiles().value(0), QFileInfo(w.saveFileName).absoluteFilePath());
+        const auto saved = model::readConfigFile(w.saveFileName);
+        QVERIFY2(saved.config, qPrintable(saved.errorText()));
+        QVERIFY(shapeOf(saved.config->design) == shapeOf(quadruped()));
+        QCOMPARE(w.unsavedQuestions, 0);
+    }
+
+    void treeAndViewSelectTogether() {
+        ScriptedWindow w;
+        w.show();
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        selectInTree(w, QStringLiteral("leg_c"));
+        QCOMPARE(w.assemblyView()->selectedModule(), QStringLiteral("leg_c"));
+        QCOMPARE(w.propertyPanel()->moduleId(), QStringLiteral("leg_c"));
+        // a click on a used face of the body hits leg_a in front of it
+        clickFace(w, QStringLiteral("body"), model::Face::AmX);
+        QCOMPARE(w.assemblyView()->selectedModule(), QStringLiteral("leg_a"));
+        QCOMPARE(w.moduleTreeModel()->moduleId(w.moduleTree()->currentIndex()),
+                 QStringLiteral("leg_a"));
+        // deleting from the panel removes the subtree, undo brings it back
+        QTest::mouseClick(w.propertyPanel()->deleteButton(), Qt::LeftButton);
+        QCOMPARE(w.document()->design().module(QStringLiteral("leg_a")), nullptr);
+        QVERIFY(w.selectedModule().isEmpty());
+        w.document()->undoStack()->undo();
+        QCOMPARE(w.document()->design(), quadruped());
+    }
+
+    void brokenFileShowsTheErrorAndKeepsTheDesign() {
+        QTemporaryDir dir;
+        const QString broken = dir.filePath(QStringLiteral("broken.xml"));
+        QFile f(broken);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(
+            "<?xml version=\"1.0\"?>\n<roombot_config version=\"1\" name=\"x\">\n"
+            "  <module_tree>\n    <module id=\"a\">\n      <joints j0=\"abc\"/>\n"
+            "    </module>\n  </module_tree>\n</roombot_config>\n");
+        f.close();
+
+        ScriptedWindow w;
+        w.show();
+        const QString good = QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml");
+        QVERIFY(w.openFile(good));
+        const model::RobotDesign before = w.document()->design();
+        QVERIFY(!w.openFile(broken));
+        QCOMPARE(w.errors.size(), 1);
+        QVERIFY2(QRegularExpression(QStringLiteral("broken\\.xml:\\d+:\\d+: "))
+                     .match(w.errors[0])
+                     .hasMatch(),
+                 qPrintable(w.errors[0]));
+        QVERIFY(w.lastError().contains(QStringLiteral("broken.xml:")));
+        QCOMPARE(w.document()->design(), before);
+        QCOMPARE(w.document()->filePath(), good);
+        QVERIFY(!w.document()->isModified());
+        QCOMPARE(w.recentFiles().value(0), QFileInfo(good).absoluteFilePath());
+    }
+
+    void closingWithUnsavedChangesAsks() {
+        ScriptedWindow w;
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        // unmodified: closes without a question
+        {
+            ScriptedWindow clean;
+            clean.show();
+            QVERIFY(clean.close());
+            QCOMPARE(clean.unsavedQuestions, 0);
+        }
+        const QString root = w.document()->design().modules()[0].id;
+        w.selectModule(root);
+        w.propertyPanel()->jointSpinBox(1)->setValue(90);
+        QVERIFY(w.document()->isModified());
+        QVERIFY(w.isWindowModified());
+
+        // cancel keeps the window and the edit
+        w.unsavedAnswers = {MainWindow::UnsavedChoice::Cancel};
+        QVERIFY(!w.close());
+        QCOMPARE(w.unsavedQuestions, 1);
+        QVERIFY(w.isVisible());
+        QCOMPARE(w.document()->design().modules()[0].joints[1], 90.0);
+
+        // New asks too; save writes the file first
+        QTemporaryDir dir;
+        w.saveFileName = dir.filePath(QStringLiteral("kept.xml"));
+        w.unsavedAnswers = {MainWindow::UnsavedChoice::Save};
+        QVERIFY(w.newDocument());
+        QCOMPARE(w.unsavedQuestions, 2);
+        const auto kept = model::readConfigFile(w.saveFileName);
+        QVERIFY(kept.config);
+        QCOMPARE(kept.config->design.modules()[0].joints[1], 90.0);
+        QCOMPARE(w.document()->design().moduleCount(), 1);
+        QCOMPARE(w.document()->design().modules()[0].joints[1], 0.0);
+
+        // discard closes
+        w.selectModule(w.document()->design().modules()[0].id);
+        w.propertyPanel()->jointSpinBox(0)->setValue(120);
+        w.unsavedAnswers = {MainWindow::UnsavedChoice::Discard};
+        QVERIFY(w.close());
+        QCOMPARE(w.unsavedQuestions, 3);
+    }
+};
+
+QTEST_MAIN(TestMainWindow)
+#include "test_main_window.moc"
