@@ -71,6 +71,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
                                     [&](auto& d) { return d.setRotation(id, rotation); });
                 reportRefusal(tr("Cannot rotate %1").arg(id), r.reason());
             });
+    connect(properties_, &PropertyPanel::rootPoseRequested, this,
+            [this](const model::RootPose& pose) {
+                const auto r = document_->edit(
+                    tr("Move the root module"), [&](auto& d) { return d.setRootPose(pose); },
+                    QStringLiteral("rootPose"));
+                reportRefusal(tr("Cannot move the root module"), r.reason());
+            });
     connect(properties_, &PropertyPanel::removeRequested, this, [this](const QString& id) {
         const auto r =
             document_->edit(tr("Delete %1").arg(id), [&](auto& d) { return d.removeModule(id); });

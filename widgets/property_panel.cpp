@@ -60,6 +60,36 @@ PropertyPanel::PropertyPanel(QWidget* parent) : QWidget(parent) {
         if (!updating_ && !id_.isEmpty() && r >= 0)
             Q_EMIT rotationRequested(id_, r);
     });
+    // the root's pose in the world
+    const QString poseNames[6] = {tr("x:"),    tr("y:"),     tr("z:"),
+                                  tr("Roll:"), tr("Pitch:"), tr("Yaw:")};
+    for (int i = 0; i < 6; ++i) {
+        pose_[i] = new QDoubleSpinBox(this);
+        pose_[i]->setKeyboardTracking(false);
+        if (i < 3) {
+            pose_[i]->setRange(-100, 100);
+            pose_[i]->setDecimals(3);
+            pose_[i]->setSingleStep(0.01);
+            pose_[i]->setSuffix(QStringLiteral(" m"));
+        } else {
+            pose_[i]->setRange(-360, 360);
+            pose_[i]->setDecimals(4);
+            pose_[i]->setSuffix(QStringLiteral("\u00b0"));
+        }
+        form->addRow(tr("Root %1").arg(poseNames[i]), pose_[i]);
+        connect(pose_[i], qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] {
+            if (updating_ || id_.isEmpty())
+                return;
+            model::RootPose p;
+            p.x = pose_[0]->value();
+            p.y = pose_[1]->value();
+            p.z = pose_[2]->value();
+            p.roll = pose_[3]->value();
+            p.pitch = pose_[4]->value();
+            p.yaw = pose_[5]->value();
+            Q_EMIT rootPoseRequested(p);
+        });
+    }
     delete_ = new QPushButton(tr("&Delete module"), this);
     form->addRow(QString(), delete_);
     connect(delete_, &QPushButton::clicked, this, [this] {
@@ -92,6 +122,12 @@ void PropertyPanel::showModule(const model::RobotDesign& design, const QString& 
         rotation_->setCurrentIndex(0);
     }
     rotation_->setEnabled(m && m->connection);
+    const model::RootPose& p = design.rootPose();
+    const double pose[6] = {p.x, p.y, p.z, p.roll, p.pitch, p.yaw};
+    for (int i = 0; i < 6; ++i) {
+        pose_[i]->setValue(m && !m->connection ? pose[i] : 0.0);
+        pose_[i]->setEnabled(m && !m->connection);
+    }
     delete_->setEnabled(m && m->connection);
     updating_ = false;
 }

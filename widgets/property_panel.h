@@ -32,6 +32,8 @@ public:
     QDoubleSpinBox* jointSpinBox(int joint) const { return spins_[joint]; }
     QComboBox* rotationBox() const { return rotation_; }
     QPushButton* deleteButton() const { return delete_; }
+    /// Root pose fields: x, y, z [m], roll, pitch, yaw [deg] (enabled for the root only).
+    QDoubleSpinBox* poseSpinBox(int i) const { return pose_[i]; }
 
 Q_SIGNALS:
     /// The user renamed the module.
@@ -40,6 +42,8 @@ Q_SIGNALS:
     void jointRequested(const QString& id, int joint, double degrees);
     /// The user chose another rotation (0..3 quarter turns) of the module's connection.
     void rotationRequested(const QString& id, int rotation);
+    /// The user changed the root module's pose.
+    void rootPoseRequested(const model::RootPose& pose);
     /// The user asked to delete the module and its subtree.
     void removeRequested(const QString& id);
 
@@ -52,6 +56,7 @@ private:
     QLabel* connection_ = nullptr;
     QComboBox* rotation_ = nullptr;
     QPushButton* delete_ = nullptr;
+    QDoubleSpinBox* pose_[6] = {};
     bool updating_ = false;
 };
 

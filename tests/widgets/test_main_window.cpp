@@ -97,6 +97,13 @@ std::vector<ModuleShape> shapeOf(const model::RobotDesign& d) {
     return s;
 }
 
+// root poses equal to the precision of the pose fields
+bool samePose(const model::RootPose& a, const model::RootPose& b) {
+    const double d[6] = {a.x - b.x,       a.y - b.y,         a.z - b.z,
+                         a.roll - b.roll, a.pitch - b.pitch, a.yaw - b.yaw};
+    return std::all_of(std::begin(d), std::end(d), [](double v) { return std::abs(v) < 1e-3; });
+}
+
 model::RobotDesign quadruped() {
     const auto r = model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml"));
     return r.config ? r.config->design : model::RobotDesign();
@@ -155,6 +162,13 @@ private Q_SLOTS:
             record();
         }
         QVERIFY(undo->undoText().contains(QStringLiteral("J2")));
+        // the root pose: one undo step however many fields change
+        const double pose[6] = {0, 0, 0.2, -135, -19.4712, 45};
+        for (int i = 0; i < 6; ++i)
+            props->poseSpinBox(i)->setValue(pose[i]);
+        QCOMPARE(w.document()->design().rootPose().z, 0.2);
+        QCOMPARE(w.document()->design().rootPose().yaw, 45.0);
+        record();
 
         // four legs, each by clicking the body's free face and choosing face A-y at 270 deg;
         // the last one is attached at 0 deg and turned afterwards in the property panel
@@ -212,8 +226,9 @@ private Q_SLOTS:
         QCOMPARE(w.document()->design(), steps.back());
         QCOMPARE(undo->count(), static_cast<int>(steps.size()) - 1);
 
-        // the result is the seed's quadruped
+        // the result is the seed's quadruped, placed as in the file
         QVERIFY(shapeOf(w.document()->design()) == shapeOf(quadruped()));
+        QVERIFY(samePose(w.document()->design().rootPose(), quadruped().rootPose()));
 
         // undo every step back to the start, then redo every step
         for (int i = static_cast<int>(steps.size()) - 2; i >= 0; --i) {
@@ -239,6 +254,7 @@ private Q_SLOTS:
         const auto saved = model::readConfigFile(w.saveFileName);
         QVERIFY2(saved.config, qPrintable(saved.errorText()));
         QVERIFY(shapeOf(saved.config->design) == shapeOf(quadruped()));
+        QVERIFY(samePose(saved.config->design.rootPose(), quadruped().rootPose()));
         QCOMPARE(w.unsavedQuestions, 0);
     }
 
