@@ -1,0 +1,173 @@
+#pragma once
+// OptimizerServer (seed 2.3): an optim::Evaluator whose evaluations run on workers connected
+// over TCP, and optionally on local threads as well. runOptimization() drives it like the
+// thread pool; serveOptimization() also streams progress to observers and announces the end.
+//
+// Nothing is lost or counted twice: a job lives in the server until its first result comes
+// back; a lost worker's jobs, and jobs past their time-out, go back to the front of the queue;
+// later or repeated results of a job are ignored. The server's network work happens inside
+// collect() (and finish()), in the thread that drives the optimization.
+
+#include "core/net/connection.h"
+#include "core/optim/evaluator.h"
+#include "core/optim/run.h"
+
+#include <QHostAddress>
+#include <QObject>
+#include <QTcpServer>
+#include <QTimer>
+#include <deque>
+#include <map>
+#include <memory>
+#include <set>
+#include <vector>
+
+class QEventLoop;
+
+namespace roombots::net {
+
+/// Settings of an OptimizerServer. Times in milliseconds.
+struct ServerSettings {
+    /// Address to listen on; loopback unless told otherwise.
+    QHostAddress bindAddress = QHostAddress::LocalHost;
+    /// Port to listen on; 0 picks a free one (see OptimizerServer::port()).
+    quint16 port = 0;
+    /// Shared secret clients must prove; empty means no secret (only allowed on loopback).
+    QByteArray secret;
+    /// Largest frame accepted from a client [bytes].
+    qint64 maxFrameBytes = kDefaultMaxFrameBytes;
+    /// A client must complete the handshake within this time or is dropped.
+    int handshakeTimeoutMs = 10000;
+    /// Period of the heartbeats sent to clients.
+    int heartbeatMs = 2000;
+    /// A client silent (no frame, not even a heartbeat answer) for this long is dropped.
+    int peerTimeoutMs = 30000;
+    /// A job not answered within this time is handed out again to another worker (the first
+    /// result wins; the late worker's thread counts as busy until it answers).
+    int jobTimeoutMs = 600000;
+    /// How often time-outs are checked.
+    int housekeepingMs = 100;
+    /// While local threads are busy, how often collect() looks at them.
+    int localPollMs = 2;
+};
+
+/// Counters of what happened on a server, for logs and tests.
+struct ServerStats {
+    qint64 jobsSent = 0;         ///< jobs handed to remote workers (re-sends included)
+    qint64 jobsLocal = 0;        ///< jobs run on the local threads
+    qint64 jobsRequeued = 0;     ///< jobs put back in the queue (lost worker or time-out)
+    qint64 resultsIgnored = 0;   ///< results for jobs already answered or unknown
+    qint64 clientsRejected = 0;  ///< connections dropped before or at authentication
+    qint64 workersLost = 0;      ///< authenticated workers that went away mid-run
+    qint64 observersJoined = 0;  ///< observers that were welcomed
+};
+
+/// The optimizer server: hands the candidates submitted to it out to connected workers (and
+/// local threads), and returns their results from collect(). Not thread-safe: use it from the
+/// thread that created it, which must have a Qt event dispatcher (QCoreApplication or QThread).
+class OptimizerServer : public QObject, public optim::Evaluator {
+    Q_OBJECT
+public:
+    /// A server for the run of config (bytes sent to every worker, e.g. the XML file).
+    /// settings.secret empty is refused unless binding to a loopback address.
+    OptimizerServer(QByteArray config, ServerSettings settings, QObject* parent = nullptr);
+    ~OptimizerServer() override;
+
+    /// Starts listening. Throws roombots::Error when the address cannot be bound, or when
+    /// there is no secret on a non-loopback address.
+    void listen();
+    /// The port listened on (after listen()).
+    quint16 port() const;
+    /// The settings.
+    const ServerSettings& settings() const { return settings_; }
+
+    /// Also evaluates on local, at most maxJobs jobs at a time (e.g. a ThreadPoolEvaluator of
+    /// maxJobs threads). Call before the run.
+    void setLocalEvaluator(std::unique_ptr<optim::Evaluator> local, int maxJobs);
+
+    // optim::Evaluator
+    void submit(const std::vector<optim::Candidate>& candidates) override;
+    std::vector<optim::EvaluationResult> collect(int timeoutMs) override;
+    int outstanding() const override;
+    int cancel() override;
+
+    /// Sends row to the observers (and keeps it for observers that join later).
+    void publish(const optim::LogRow& row);
+    /// Announces the end of the run to every client, flushes (waiting up to flushMs) and
+    /// closes the connections; workers then stop.
+    void finish(const RunSummary& summary, int flushMs = 2000);
+
+    /// Authenticated workers connected now.
+    int workerCount() const;
+    /// Threads of the authenticated workers connected now.
+    int remoteThreads() const;
+    /// Counters so far.
+    const ServerStats& stats() const { return stats_; }
+
+    /// Serves events for up to ms milliseconds (e.g. to let workers join before a run, or in
+    /// tests); collect() does this by itself.
+    void processEventsFor(int ms);
+
+Q_SIGNALS:
+    /// A worker or observer authenticated (name as the client gave it, role, threads).
+    void clientJoined(const QString& name, roombots::net::Role role, int threads);
+    /// An authenticated client went away; requeued counts the jobs put back.
+    void clientLeft(const QString& name, const QString& reason, int requeued);
+    /// A connection was dropped before or at authentication (address, reason).
+    void clientRejected(const QString& address, const QString& reason);
+    /// A job passed its time-out and was handed out again.
+    void jobTimedOut(quint64 id, const QString& worker);
+
+private:
+    struct Peer;
+    struct Job {
+        optim::Candidate candidate;
+        Peer* peer = nullptr;  // nullptr: local
+        qint64 deadlineMs = 0;
+    };
+
+    void onNewConnection();
+    void onMessage(Peer* peer, const Message& m);
+    void onClosed(Peer* peer, const QString& reason);
+    void authenticate(Peer* peer, const Message& m);
+    void onResult(const optim::EvaluationResult& r, Peer* from);
+    void housekeeping();
+    void dispatch();
+    bool requeue(quint64 id, const Peer* from);
+    void pollLocal(int timeoutMs);
+    void wake();
+    Peer* freestWorker() const;
+
+    QByteArray config_;
+    QByteArray configHash_;
+    ServerSettings settings_;
+    QTcpServer listener_;
+    QTimer housekeepingTimer_;
+    QElapsedTimer clock_;
+    qint64 lastHeartbeatMs_ = 0;
+    std::vector<std::unique_ptr<Peer>> peers_;
+
+    // jobs: unanswered ids, the queue, the jobs out, the results ready
+    std::set<quint64> unanswered_;
+    std::deque<optim::Candidate> queue_;
+    std::map<quint64, Job> running_;
+    std::vector<optim::EvaluationResult> results_;
+
+    // local evaluation
+    std::unique_ptr<optim::Evaluator> local_;
+    int localSlots_ = 0;
+    int localBusy_ = 0;
+
+    std::vector<optim::LogRow> history_;
+    ServerStats stats_;
+    QEventLoop* waiting_ = nullptr;
+    bool finished_ = false;
+};
+
+/// runOptimization() on server, publishing each log row to the observers and announcing the
+/// end (server.finish()) when the run is over.
+optim::RunResult serveOptimization(optim::Optimizer& optimizer, OptimizerServer& server,
+                                   const optim::RunCallbacks& callbacks = {},
+                                   const optim::RunOptions& options = {});
+
+}  // namespace roombots::net

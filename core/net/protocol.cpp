@@ -1,0 +1,382 @@
+#include "core/net/protocol.h"
+
+#include "core/util/error.h"
+
+#include <QCoreApplication>
+#include <QCryptographicHash>
+#include <QDataStream>
+#include <QFile>
+#include <QHostInfo>
+#include <QMessageAuthenticationCode>
+#include <QRandomGenerator>
+#include <QtEndian>
+
+namespace roombots::net {
+
+namespace {
+
+// --------------------------------------------------------------------------------------------
+// fields with a length: written as quint32 length + raw bytes, read only when that many bytes
+// are really left (a lying length never makes the reader allocate)
+
+void writeBlob(QDataStream& out, const QByteArray& bytes) {
+    out << static_cast<quint32>(bytes.size());
+    out.writeRawData(bytes.constData(), bytes.size());
+}
+
+bool readBlob(QDataStream& in, QByteArray* bytes) {
+    quint32 n = 0;
+    in >> n;
+    if (in.status() != QDataStream::Ok || n > static_cast<quint64>(in.device()->bytesAvailable()))
+        return false;
+    bytes->resize(static_cast<int>(n));
+    return in.readRawData(bytes->data(), static_cast<int>(n)) == static_cast<int>(n);
+}
+
+void writeText(QDataStream& out, const QString& text) {
+    writeBlob(out, text.toUtf8());
+}
+
+bool readText(QDataStream& in, QString* text) {
+    QByteArray bytes;
+    if (!readBlob(in, &bytes))
+        return false;
+    *text = QString::fromUtf8(bytes);
+    return true;
+}
+
+void writeVector(QDataStream& out, const Eigen::VectorXd& v) {
+    out << static_cast<quint32>(v.size());
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+        out << v[i];
+}
+
+bool readVector(QDataStream& in, Eigen::VectorXd* v) {
+    quint32 n = 0;
+    in >> n;
+    if (in.status() != QDataStream::Ok ||
+        static_cast<quint64>(n) * 8 > static_cast<quint64>(in.device()->bytesAvailable()))
+        return false;
+    v->resize(n);
+    for (quint32 i = 0; i < n; ++i)
+        in >> (*v)[i];
+    return in.status() == QDataStream::Ok;
+}
+
+Message ofType(MessageType type) {
+    Message m;
+    m.type = type;
+    return m;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------------
+// message constructors
+
+Message serverHello(const QByteArray& nonce) {
+    Message m = ofType(MessageType::ServerHello);
+    m.nonce = nonce;
+    return m;
+}
+
+Message hello(Role role, const QByteArray& nonce, const QByteArray& proof, int threads,
+              const QString& name, const QByteArray& cachedConfigHash) {
+    Message m = ofType(MessageType::Hello);
+    m.role = role;
+    m.nonce = nonce;
+    m.proof = proof;
+    m.threads = threads;
+    m.name = name;
+    m.configHash = cachedConfigHash;
+    return m;
+}
+
+Message welcome(const QByteArray& proof, const QByteArray& configHash, const QByteArray& config,
+                int heartbeatMs) {
+    Message m = ofType(MessageType::Welcome);
+    m.proof = proof;
+    m.configHash = configHash;
+    m.config = config;
+    m.heartbeatMs = heartbeatMs;
+    return m;
+}
+
+Message job(const optim::Candidate& candidate) {
+    Message m = ofType(MessageType::Job);
+    m.id = candidate.id;
+    m.x = candidate.x;
+    return m;
+}
+
+Message result(const optim::EvaluationResult& result) {
+    Message m = ofType(MessageType::Result);
+    m.id = result.id;
+    m.evaluation = result.evaluation;
+    return m;
+}
+
+Message ping() {
+    return ofType(MessageType::Ping);
+}
+Message pong() {
+    return ofType(MessageType::Pong);
+}
+
+Message progress(const optim::LogRow& row) {
+    Message m = ofType(MessageType::Progress);
+    m.row = row;
+    return m;
+}
+
+Message finished(const RunSummary& summary) {
+    Message m = ofType(MessageType::Finished);
+    m.summary = summary;
+    return m;
+}
+
+Message refused(const QString& reason) {
+    Message m = ofType(MessageType::Refused);
+    m.reason = reason;
+    return m;
+}
+
+// ------------------------------------------------------------------------------------------------
+// encoding
+
+QByteArray encodeFrame(const Message& m) {
+    QByteArray payload;
+    {
+        QDataStream out(&payload, QIODevice::WriteOnly);
+        out.setVersion(QDataStream::Qt_5_15);
+        // header
+        out << kFrameMagic << kProtocolVersion << static_cast<quint8>(m.type);
+        // fields of the type
+        switch (m.type) {
+            case MessageType::ServerHello:
+                writeBlob(out, m.nonce);
+                break;
+            case MessageType::Hello:
+                out << static_cast<quint8>(m.role) << m.threads;
+                writeBlob(out, m.nonce);
+                writeBlob(out, m.proof);
+                writeText(out, m.name);
+                writeBlob(out, m.configHash);
+                break;
+            case MessageType::Welcome:
+                out << m.heartbeatMs;
+                writeBlob(out, m.proof);
+                writeBlob(out, m.configHash);
+                writeBlob(out, m.config);
+                break;
+            case MessageType::Job:
+                out << m.id;
+                writeVector(out, m.x);
+                break;
+            case MessageType::Result:
+                out << m.id << m.evaluation.ok << m.evaluation.value;
+                writeText(out, m.evaluation.error);
+                break;
+            case MessageType::Ping:
+            case MessageType::Pong:
+                break;
+            case MessageType::Progress:
+                out << m.row.iteration << m.row.evaluations << m.row.best << m.row.mean
+                    << m.row.spread << m.row.failures;
+                writeVector(out, m.row.bestX);
+                break;
+            case MessageType::Finished:
+                out << m.summary.evaluations << m.summary.bestValue;
+                writeText(out, m.summary.stopReason);
+                break;
+            case MessageType::Refused:
+                writeText(out, m.reason);
+                break;
+        }
+    }
+    // length prefix
+    QByteArray frame(4, Qt::Uninitialized);
+    qToBigEndian<quint32>(static_cast<quint32>(payload.size()), frame.data());
+    return frame + payload;
+}
+
+std::optional<Message> decodePayload(const QByteArray& payload, QString* why) {
+    QDataStream in(payload);
+    in.setVersion(QDataStream::Qt_5_15);
+    auto fail = [why](const QString& text) -> std::optional<Message> {
+        if (why)
+            *why = text;
+        return std::nullopt;
+    };
+    // header
+    quint32 magic = 0;
+    quint16 version = 0;
+    quint8 type = 0;
+    in >> magic >> version >> type;
+    if (in.status() != QDataStream::Ok || magic != kFrameMagic)
+        return fail(QStringLiteral("not a roombots frame"));
+    if (version != kProtocolVersion)
+        return fail(QStringLiteral("protocol version %1 (this build speaks %2)")
+                        .arg(version)
+                        .arg(kProtocolVersion));
+    Message m;
+    m.type = static_cast<MessageType>(type);
+    bool ok = true;
+    // fields of the type
+    switch (m.type) {
+        case MessageType::ServerHello:
+            ok = readBlob(in, &m.nonce);
+            break;
+        case MessageType::Hello: {
+            quint8 role = 0;
+            in >> role >> m.threads;
+            m.role = static_cast<Role>(role);
+            ok = (role == quint8(Role::Worker) || role == quint8(Role::Observer)) &&
+                 readBlob(in, &m.nonce) && readBlob(in, &m.proof) && readText(in, &m.name) &&
+                 readBlob(in, &m.configHash);
+            break;
+        }
+        case MessageType::Welcome:
+            in >> m.heartbeatMs;
+            ok = readBlob(in, &m.proof) && readBlob(in, &m.configHash) && readBlob(in, &m.config);
+            break;
+        case MessageType::Job:
+            in >> m.id;
+            ok = readVector(in, &m.x);
+            break;
+        case MessageType::Result:
+            in >> m.id >> m.evaluation.ok >> m.evaluation.value;
+            ok = readText(in, &m.evaluation.error);
+            break;
+        case MessageType::Ping:
+        case MessageType::Pong:
+            break;
+        case MessageType::Progress:
+            in >> m.row.iteration >> m.row.evaluations >> m.row.best >> m.row.mean >>
+                m.row.spread >> m.row.failures;
+            ok = readVector(in, &m.row.bestX);
+            break;
+        case MessageType::Finished:
+            in >> m.summary.evaluations >> m.summary.bestValue;
+            ok = readText(in, &m.summary.stopReason);
+            break;
+        case MessageType::Refused:
+            ok = readText(in, &m.reason);
+            break;
+        default:
+            return fail(QStringLiteral("unknown frame type %1").arg(type));
+    }
+    if (!ok || in.status() != QDataStream::Ok)
+        return fail(QStringLiteral("malformed frame (type %1)").arg(type));
+    if (!in.atEnd())
+        return fail(QStringLiteral("trailing bytes in frame (type %1)").arg(type));
+    return m;
+}
+
+FrameReader::Status FrameReader::next(Message* message, QString* why) {
+    if (failed_) {
+        if (why)
+            *why = QStringLiteral("stream already failed");
+        return Status::Error;
+    }
+    if (buffer_.size() < 4)
+        return Status::NeedMore;
+    // the length, checked before waiting for the payload
+    const quint32 length = qFromBigEndian<quint32>(buffer_.constData());
+    if (static_cast<qint64>(length) > maxFrameBytes_) {
+        failed_ = true;
+        if (why)
+            *why = QStringLiteral("frame of %1 bytes exceeds the maximum of %2")
+                       .arg(length)
+                       .arg(maxFrameBytes_);
+        return Status::Error;
+    }
+    if (buffer_.size() - 4 < static_cast<qint64>(length))
+        return Status::NeedMore;
+    // the payload
+    const QByteArray payload = buffer_.mid(4, static_cast<int>(length));
+    buffer_.remove(0, 4 + static_cast<int>(length));
+    std::optional<Message> m = decodePayload(payload, why);
+    if (!m) {
+        failed_ = true;
+        return Status::Error;
+    }
+    *message = std::move(*m);
+    return Status::Frame;
+}
+
+// ------------------------------------------------------------------------------------------------
+// authentication
+
+QByteArray makeNonce() {
+    QByteArray nonce(kNonceBytes, Qt::Uninitialized);
+    for (int i = 0; i < kNonceBytes; i += 4) {
+        const quint32 r = QRandomGenerator::system()->generate();
+        for (int k = 0; k < 4 && i + k < kNonceBytes; ++k)
+            nonce[i + k] = static_cast<char>((r >> (8 * k)) & 0xff);
+    }
+    return nonce;
+}
+
+QByteArray configHash(const QByteArray& config) {
+    return QCryptographicHash::hash(config, QCryptographicHash::Sha256);
+}
+
+QByteArray clientProof(const QByteArray& secret, Role role, const QByteArray& serverNonce,
+                       const QByteArray& clientNonce) {
+    QMessageAuthenticationCode mac(QCryptographicHash::Sha256, secret);
+    mac.addData(QByteArrayLiteral("roombots-client"));
+    mac.addData(QByteArray(1, static_cast<char>(role)));
+    mac.addData(serverNonce);
+    mac.addData(clientNonce);
+    return mac.result();
+}
+
+QByteArray serverProof(const QByteArray& secret, const QByteArray& serverNonce,
+                       const QByteArray& clientNonce) {
+    QMessageAuthenticationCode mac(QCryptographicHash::Sha256, secret);
+    mac.addData(QByteArrayLiteral("roombots-server"));
+    mac.addData(clientNonce);
+    mac.addData(serverNonce);
+    return mac.result();
+}
+
+bool sameProof(const QByteArray& a, const QByteArray& b) {
+    if (a.size() != b.size())
+        return false;
+    // no early exit: the time does not tell how many bytes matched
+    unsigned char diff = 0;
+    for (int i = 0; i < a.size(); ++i)
+        diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+    return diff == 0;
+}
+
+QByteArray readTokenFile(const QString& path) {
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly))
+        throw Error(
+            QStringLiteral("%1: cannot read the token file (%2)").arg(path, f.errorString()));
+    const QByteArray token = f.read(64 * 1024).trimmed();
+    if (token.isEmpty())
+        throw Error(QStringLiteral("%1: the token file is empty").arg(path));
+    return token;
+}
+
+QString defaultClientName() {
+    return QStringLiteral("%1:%2")
+        .arg(QHostInfo::localHostName())
+        .arg(QCoreApplication::applicationPid());
+}
+
+void registerMetaTypes() {
+    static const bool registered = [] {
+        qRegisterMetaType<RunSummary>("roombots::net::RunSummary");
+        qRegisterMetaType<Message>("roombots::net::Message");
+        qRegisterMetaType<optim::LogRow>("roombots::optim::LogRow");
+        qRegisterMetaType<Role>("roombots::net::Role");
+        return true;
+    }();
+    (void)registered;
+}
+
+}  // namespace roombots::net

@@ -1,0 +1,181 @@
+// The frame protocol: every message survives encoding, bad frames are rejected without
+// crashing or buffering more than the maximum, and the proofs depend on secret and challenges.
+#include "core/net/protocol.h"
+#include "core/util/error.h"
+
+#include <QtEndian>
+#include <QtTest>
+
+using namespace roombots;
+using namespace roombots::net;
+
+namespace {
+
+// the payload of a frame (without its length)
+QByteArray payloadOf(const QByteArray& frame) {
+    return frame.mid(4);
+}
+
+Message roundTrip(const Message& m) {
+    FrameReader reader;
+    reader.append(encodeFrame(m));
+    Message back;
+    QString why;
+    if (reader.next(&back, &why) != FrameReader::Status::Frame)
+        qWarning() << why;
+    return back;
+}
+
+QByteArray lengthPrefix(quint32 n) {
+    QByteArray b(4, Qt::Uninitialized);
+    qToBigEndian<quint32>(n, b.data());
+    return b;
+}
+
+}  // namespace
+
+class TestProtocol : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void messagesRoundTrip() {
+        const QByteArray nonce = makeNonce();
+        QCOMPARE(nonce.size(), kNonceBytes);
+        Message h = roundTrip(hello(Role::Observer, nonce, "proof", 3, "host:1", "hash"));
+        QCOMPARE(h.type, MessageType::Hello);
+        QCOMPARE(h.role, Role::Observer);
+        QCOMPARE(h.nonce, nonce);
+        QCOMPARE(h.proof, QByteArray("proof"));
+        QCOMPARE(h.threads, 3);
+        QCOMPARE(h.name, QStringLiteral("host:1"));
+        QCOMPARE(h.configHash, QByteArray("hash"));
+
+        const Message w = roundTrip(welcome("p", "h", "<xml/>", 1500));
+        QCOMPARE(w.type, MessageType::Welcome);
+        QCOMPARE(w.config, QByteArray("<xml/>"));
+        QCOMPARE(w.heartbeatMs, 1500);
+
+        optim::Candidate c{42, Eigen::Vector3d(1.5, -2.0, 1e-300)};
+        const Message j = roundTrip(job(c));
+        QCOMPARE(j.type, MessageType::Job);
+        QCOMPARE(j.id, quint64(42));
+        QVERIFY(j.x == c.x);
+
+        const Message r = roundTrip(result({7, optim::Evaluation::failure("boom")}));
+        QCOMPARE(r.id, quint64(7));
+        QVERIFY(!r.evaluation.ok);
+        QCOMPARE(r.evaluation.error, QStringLiteral("boom"));
+
+        optim::LogRow row;
+        row.iteration = 3;
+        row.evaluations = 30;
+        row.best = 0.25;
+        row.mean = std::numeric_limits<double>::quiet_NaN();
+        row.spread = 0.5;
+        row.failures = 2;
+        row.bestX = Eigen::Vector2d(0.1, 0.2);
+        const Message p = roundTrip(progress(row));
+        QCOMPARE(p.type, MessageType::Progress);
+        QVERIFY(p.row == row);
+
+        const Message f = roundTrip(finished({"iterations", 60, 0.125}));
+        QCOMPARE(f.summary.stopReason, QStringLiteral("iterations"));
+        QCOMPARE(f.summary.evaluations, qint64(60));
+        QCOMPARE(f.summary.bestValue, 0.125);
+        QCOMPARE(roundTrip(refused("no")).reason, QStringLiteral("no"));
+        QCOMPARE(roundTrip(ping()).type, MessageType::Ping);
+        QCOMPARE(roundTrip(pong()).type, MessageType::Pong);
+    }
+
+    void framesSplitAndJoined() {
+        // two frames arriving byte by byte
+        const QByteArray bytes = encodeFrame(job({1, Eigen::Vector2d(1, 2)})) + encodeFrame(ping());
+        FrameReader reader;
+        Message m;
+        QString why;
+        int frames = 0;
+        for (char b : bytes) {
+            reader.append(QByteArray(1, b));
+            while (reader.next(&m, &why) == FrameReader::Status::Frame)
+                ++frames;
+        }
+        QCOMPARE(frames, 2);
+        QCOMPARE(m.type, MessageType::Ping);
+        QCOMPARE(reader.buffered(), qint64(0));
+    }
+
+    void oversizedLengthRejectedAtOnce() {
+        FrameReader reader(1024);
+        reader.append(lengthPrefix(0x7fffffff));
+        Message m;
+        QString why;
+        QCOMPARE(reader.next(&m, &why), FrameReader::Status::Error);
+        QVERIFY(why.contains(QStringLiteral("exceeds")));
+        // and the stream stays failed
+        reader.append(encodeFrame(ping()));
+        QCOMPARE(reader.next(&m, &why), FrameReader::Status::Error);
+    }
+
+    void malformedPayloadsRejected() {
+        QString why;
+        // garbage, truncated, trailing bytes, other version, unknown type, lying lengths
+        QVERIFY(!decodePayload("garbage garbage", &why));
+        const QByteArray jobPayload = payloadOf(encodeFrame(job({3, Eigen::Vector3d(1, 2, 3)})));
+        QVERIFY(decodePayload(jobPayload, &why));
+        QVERIFY(!decodePayload(jobPayload.left(jobPayload.size() - 1), &why));
+        QVERIFY(!decodePayload(jobPayload + "x", &why));
+        QVERIFY(why.contains(QStringLiteral("trailing")));
+        QByteArray otherVersion = jobPayload;
+        otherVersion[5] = static_cast<char>(kProtocolVersion + 1);
+        QVERIFY(!decodePayload(otherVersion, &why));
+        QVERIFY(why.contains(QStringLiteral("version")));
+        QByteArray unknownType = payloadOf(encodeFrame(ping()));
+        unknownType[6] = static_cast<char>(99);
+        QVERIFY(!decodePayload(unknownType, &why));
+        // a vector claiming 2^32-1 elements in a short frame
+        QByteArray lying = jobPayload.left(7 + 8) + lengthPrefix(0xffffffff);
+        QVERIFY(!decodePayload(lying, &why));
+        QByteArray lyingText =
+            payloadOf(encodeFrame(refused("x"))).left(7) + lengthPrefix(1u << 30);
+        QVERIFY(!decodePayload(lyingText, &why));
+        // a reader turns them into an error
+        FrameReader reader;
+        reader.append(lengthPrefix(5) + "abcde");
+        Message m;
+        QCOMPARE(reader.next(&m, &why), FrameReader::Status::Error);
+    }
+
+    void proofsNeedTheSecretAndTheChallenges() {
+        const QByteArray s = makeNonce(), c = makeNonce();
+        QVERIFY(s != c);
+        const QByteArray proof = clientProof("secret", Role::Worker, s, c);
+        QCOMPARE(proof.size(), 32);
+        QVERIFY(sameProof(proof, clientProof("secret", Role::Worker, s, c)));
+        QVERIFY(!sameProof(proof, clientProof("Secret", Role::Worker, s, c)));
+        QVERIFY(!sameProof(proof, clientProof("secret", Role::Observer, s, c)));
+        QVERIFY(!sameProof(proof, clientProof("secret", Role::Worker, c, s)));
+        // the server's proof differs from the client's (no reflection)
+        QVERIFY(!sameProof(serverProof("secret", s, c), proof));
+        QVERIFY(!sameProof(proof, proof.left(31)));
+        // the secret itself never appears in a hello
+        const QByteArray frame = encodeFrame(hello(Role::Worker, c, proof, 1, "n", ""));
+        QVERIFY(!frame.contains("secret"));
+    }
+
+    void tokenFile() {
+        QTemporaryDir dir;
+        const QString path = dir.filePath(QStringLiteral("token"));
+        QFile f(path);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("  s3cr3t\n");
+        f.close();
+        QCOMPARE(readTokenFile(path), QByteArray("s3cr3t"));
+        QVERIFY_EXCEPTION_THROWN(readTokenFile(dir.filePath(QStringLiteral("missing"))), Error);
+        QFile empty(dir.filePath(QStringLiteral("empty")));
+        QVERIFY(empty.open(QIODevice::WriteOnly));
+        empty.close();
+        QVERIFY_EXCEPTION_THROWN(readTokenFile(empty.fileName()), Error);
+    }
+};
+
+QTEST_GUILESS_MAIN(TestProtocol)
+#include "test_protocol.moc"
