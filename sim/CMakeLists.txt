@@ -10,3 +10,8 @@ target_sources(roombots_sim PRIVATE
   simulation.h simulation.cpp
   gait_evaluation.h gait_evaluation.cpp
 )
+# exporters: Webots world, URDF, MJCF (sim/export/)
+target_sources(roombots_sim PRIVATE
+  export/exporters.h export/exporters.cpp
+  export/export_wbt.cpp export/export_urdf.cpp export/export_mjcf.cpp
+)
