@@ -493,6 +493,11 @@ CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s)
         throw Error(
             QStringLiteral("no joint of this robot qualifies for a neuron (seed Fig. "
                            "4.3 rules): connect at least two modules"));
+    // neurons in the file's order: by module, as the module tree lists them
+    std::stable_sort(net.neurons.begin(), net.neurons.end(),
+                     [&](const NeuronSpec& x, const NeuronSpec& y) {
+                         return posed->indexOf(x.module) < posed->indexOf(y.module);
+                     });
     const model::EditResult r = posed->setNetwork(net);
     if (!r.ok())
         throw Error(QStringLiteral("the designed CPG is invalid: %1").arg(r.reason()));
