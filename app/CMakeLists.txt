@@ -9,6 +9,7 @@ target_sources(roombots_cli PRIVATE
   cli/cmd_info.cpp
   cli/cmd_simulate.cpp
   cli/cmd_optimize.cpp
+  cli/cmd_export.cpp
 )
 add_executable(roombots cli/main.cpp)
 target_compile_definitions(roombots PRIVATE ROOMBOTS_VERSION="${PROJECT_VERSION}")

@@ -15,6 +15,7 @@ const std::vector<Command>& commands() {
         {"optimize",
          "optimize a gait (or a standard test function) with PSO, CMA-ES, Powell, random",
          runOptimize},
+        {"export", "export the robot as a Webots world, URDF or MuJoCo MJCF", runExport},
     };
     return all;
 }

@@ -25,5 +25,6 @@ int runValidate(const QStringList& args);
 int runInfo(const QStringList& args);
 int runSimulate(const QStringList& args);
 int runOptimize(const QStringList& args);
+int runExport(const QStringList& args);
 
 }  // namespace roombots::cli

@@ -1,0 +1,118 @@
+// `roombots export` as a user runs it: every example in every format, to standard output and
+// to a file, and the errors a user can make.
+#include <QDir>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+namespace {
+
+struct Run {
+    int exitCode = -1;
+    QByteArray out;
+    QString err;
+};
+
+Run roombots(const QStringList& args) {
+    QProcess p;
+    p.start(QStringLiteral(ROOMBOTS_CLI), args);
+    Run r;
+    if (!p.waitForFinished(120000)) {
+        p.kill();
+        p.waitForFinished();
+        return r;
+    }
+    r.exitCode = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2;
+    r.out = p.readAllStandardOutput();
+    r.err = QString::fromUtf8(p.readAllStandardError());
+    return r;
+}
+
+QString config(const QString& name) {
+    return QStringLiteral(ROOMBOTS_CONFIGS_DIR "/") + name;
+}
+
+}  // namespace
+
+class TestCliExport : public QObject {
+    Q_OBJECT
+
+private slots:
+    // standard output and -o give the same bytes, in the format asked for
+    void everyConfigEveryFormat() {
+        QTemporaryDir dir;
+        const QStringList files = QDir(QStringLiteral(ROOMBOTS_CONFIGS_DIR))
+                                      .entryList({QStringLiteral("*.xml")}, QDir::Files);
+        QVERIFY(files.size() >= 5);
+        for (const QString& f : files)
+            for (const QString& format :
+                 {QStringLiteral("wbt"), QStringLiteral("urdf"), QStringLiteral("mjcf")}) {
+                const Run toStdout = roombots(
+                    {QStringLiteral("export"), config(f), QStringLiteral("--format"), format});
+                QVERIFY2(toStdout.exitCode == 0, qPrintable(toStdout.err));
+                const QString path = dir.filePath(f + QLatin1Char('.') + format);
+                const Run toFile =
+                    roombots({QStringLiteral("export"), config(f), QStringLiteral("--format"),
+                              format, QStringLiteral("-o"), path});
+                QVERIFY2(toFile.exitCode == 0, qPrintable(toFile.err));
+                QVERIFY(toFile.out.isEmpty());
+                QFile written(path);
+                QVERIFY(written.open(QIODevice::ReadOnly));
+                QCOMPARE(written.readAll(), toStdout.out);
+                if (format == QLatin1String("wbt"))
+                    QVERIFY(toStdout.out.startsWith("#VRML_SIM R2023b utf8"));
+                else if (format == QLatin1String("urdf"))
+                    QVERIFY(toStdout.out.contains("<robot name="));
+                else
+                    QVERIFY(toStdout.out.contains("<mujoco model="));
+            }
+    }
+
+    void unknownFormat() {
+        const Run r = roombots({QStringLiteral("export"), config(QStringLiteral("single.xml")),
+                                QStringLiteral("--format"), QStringLiteral("sdf")});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY(r.out.isEmpty());
+        QVERIFY2(r.err.contains(QLatin1String("unknown format 'sdf'")) &&
+                     r.err.contains(QLatin1String("wbt, urdf, mjcf")),
+                 qPrintable(r.err));
+    }
+
+    void missingFormatOrFile() {
+        Run r = roombots({QStringLiteral("export"), config(QStringLiteral("single.xml"))});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY(r.err.contains(QLatin1String("--format")));
+        r = roombots(
+            {QStringLiteral("export"), QStringLiteral("--format"), QStringLiteral("urdf")});
+        QCOMPARE(r.exitCode, 2);
+        r = roombots({QStringLiteral("export"), QStringLiteral("/nonexistent/robot.xml"),
+                      QStringLiteral("--format"), QStringLiteral("urdf")});
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY(r.err.contains(QLatin1String("/nonexistent/robot.xml")));
+    }
+
+    // a broken file is reported at its location and nothing is written
+    void badConfigWritesNothing() {
+        QTemporaryDir dir;
+        const QString bad = dir.filePath(QStringLiteral("bad.xml"));
+        QFile f(bad);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("<roombot_config version=\"1\"><module_tree>");
+        f.close();
+        const QString out = dir.filePath(QStringLiteral("out.urdf"));
+        const Run r = roombots({QStringLiteral("export"), bad, QStringLiteral("--format"),
+                                QStringLiteral("urdf"), QStringLiteral("-o"), out});
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.err.contains(QLatin1String("bad.xml:")), qPrintable(r.err));
+        QVERIFY(!QFile::exists(out));
+    }
+
+    void listedInHelp() {
+        const Run r = roombots({QStringLiteral("--help")});
+        QCOMPARE(r.exitCode, 0);
+        QVERIFY(r.out.contains("export"));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestCliExport)
+#include "test_cli_export.moc"
