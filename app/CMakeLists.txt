@@ -9,6 +9,8 @@ target_sources(roombots_cli PRIVATE
   cli/cmd_info.cpp
   cli/cmd_simulate.cpp
   cli/cmd_optimize.cpp
+  cli/cmd_analyze.cpp
+  cli/cmd_design_cpg.cpp
   cli/cmd_export.cpp
 )
 add_executable(roombots cli/main.cpp)

@@ -16,6 +16,10 @@ const std::vector<Command>& commands() {
          "optimize a gait (or a standard test function) with PSO, CMA-ES, Powell, random",
          runOptimize},
         {"export", "export the robot as a Webots world, URDF or MuJoCo MJCF", runExport},
+        {"analyze", "structure analysis: root, body/effector, symmetries, symmetric posture",
+         runAnalyze},
+        {"design-cpg", "generate a CPG from the structure (legs, gait template, symmetries)",
+         runDesignCpg},
     };
     return all;
 }

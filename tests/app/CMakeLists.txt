@@ -7,3 +7,5 @@ roombots_add_test(test_cli_sim SOURCES test_cli_sim.cpp LIBS Qt5::Core LABELS ap
 add_dependencies(test_cli_sim roombots)
 roombots_add_test(test_cli_export SOURCES test_cli_export.cpp LIBS Qt5::Core LABELS app)
 add_dependencies(test_cli_export roombots)
+roombots_add_test(test_cli_symmetry SOURCES test_cli_symmetry.cpp LIBS Qt5::Core LABELS app)
+add_dependencies(test_cli_symmetry roombots)
