@@ -9,6 +9,9 @@ target_sources(roombots_cli PRIVATE
   cli/cmd_info.cpp
   cli/cmd_simulate.cpp
   cli/cmd_optimize.cpp
+  cli/optimize_common.h cli/optimize_common.cpp
+  cli/cmd_serve.cpp
+  cli/cmd_work.cpp
   cli/cmd_analyze.cpp
   cli/cmd_design_cpg.cpp
   cli/cmd_export.cpp

@@ -25,6 +25,8 @@ int runValidate(const QStringList& args);
 int runInfo(const QStringList& args);
 int runSimulate(const QStringList& args);
 int runOptimize(const QStringList& args);
+int runServe(const QStringList& args);
+int runWork(const QStringList& args);
 int runAnalyze(const QStringList& args);
 int runDesignCpg(const QStringList& args);
 int runExport(const QStringList& args);

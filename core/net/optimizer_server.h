@@ -97,6 +97,8 @@ public:
     /// closes the connections; workers then stop.
     void finish(const RunSummary& summary, int flushMs = 2000);
 
+    /// True once finish() was called.
+    bool isFinished() const { return finished_; }
     /// Authenticated workers connected now.
     int workerCount() const;
     /// Threads of the authenticated workers connected now.
