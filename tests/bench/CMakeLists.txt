@@ -17,6 +17,7 @@ endfunction()
 # one line per benchmark program
 roombots_add_benchmark(bench_cpg SOURCES bench_cpg.cpp LIBS roombots_core)
 roombots_add_benchmark(bench_optim SOURCES bench_optim.cpp LIBS roombots_core)
+roombots_add_benchmark(bench_symmetry SOURCES bench_symmetry.cpp LIBS roombots_core)
 
 # our optimizers side by side with pagmo2's, when it is installed (apt-get install libpagmo-dev)
 find_package(Pagmo QUIET)
