@@ -9,3 +9,5 @@ roombots_add_test(test_cli_export SOURCES test_cli_export.cpp LIBS Qt5::Core LAB
 add_dependencies(test_cli_export roombots)
 roombots_add_test(test_cli_symmetry SOURCES test_cli_symmetry.cpp LIBS Qt5::Core LABELS app)
 add_dependencies(test_cli_symmetry roombots)
+roombots_add_test(test_cli_net SOURCES test_cli_net.cpp LIBS roombots_core LABELS app)
+add_dependencies(test_cli_net roombots)
