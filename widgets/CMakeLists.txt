@@ -13,4 +13,5 @@ target_sources(roombots_widgets PRIVATE
   assembly_view.h assembly_view.cpp
   property_panel.h property_panel.cpp
   attach_panel.h attach_panel.cpp
+  symmetry_panel.h symmetry_panel.cpp
 )

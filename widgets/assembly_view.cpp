@@ -158,6 +158,8 @@ void AssemblyView::setUp3d() {
         partMaterials_[k] = makePhong(kPartColours[k], root_);
         selectedMaterials_[k] = makePhong(kSelectedColours[k], root_);
     }
+    bodyMaterial_ = makePhong(QColor(136, 138, 133), root_);
+    effectorMaterial_ = makePhong(QColor(173, 127, 168), root_);
     faceMarker_ = makeRenderer(buildDiskMesh(model::flatDiskRadius() * 0.75), root_);
     markerMaterial_ = makePhong(QColor(252, 233, 79), root_);
     selectedMarkerMaterial_ = makePhong(QColor(204, 0, 0), root_);
@@ -174,6 +176,8 @@ void AssemblyView::setUp3d() {
 void AssemblyView::setDesign(const model::RobotDesign& design) {
     design_ = design;
     picker_ = FacePicker(design_);
+    if (effector_.size() != static_cast<size_t>(design_.moduleCount()))
+        effector_.clear();
     if (!design_.module(selectedModule_)) {
         selectedModule_.clear();
         selectedFace_.reset();
@@ -184,6 +188,16 @@ void AssemblyView::setDesign(const model::RobotDesign& design) {
 void AssemblyView::setSelection(const QString& moduleId, std::optional<model::Face> face) {
     selectedModule_ = design_.module(moduleId) ? moduleId : QString();
     selectedFace_ = selectedModule_.isEmpty() ? std::nullopt : face;
+    rebuildScene();
+}
+
+void AssemblyView::setRoles(const std::vector<bool>& effector) {
+    effector_ = effector;
+    rebuildScene();
+}
+
+void AssemblyView::setHighlight(const QStringList& ids) {
+    highlighted_ = ids;
     rebuildScene();
 }
 
@@ -216,10 +230,18 @@ void AssemblyView::rebuildScene() {
     for (int i = 0; i < design_.moduleCount(); ++i) {
         const model::Module& m = design_.modules()[static_cast<size_t>(i)];
         const bool selected = m.id == selectedModule_;
+        const bool highlighted = selected || highlighted_.contains(m.id);
         const model::PartPoses& p = poses[static_cast<size_t>(i)];
-        for (int k = 0; k < model::kPartCount; ++k)
-            addMesh(scene_, partMeshes_[k], selected ? selectedMaterials_[k] : partMaterials_[k],
-                    p[static_cast<size_t>(k)]);
+        // selection first, then roles when known, else two colours per half-module
+        const bool byRole = effector_.size() == static_cast<size_t>(design_.moduleCount());
+        for (int k = 0; k < model::kPartCount; ++k) {
+            Qt3DRender::QMaterial* material = partMaterials_[k];
+            if (highlighted)
+                material = selectedMaterials_[k];
+            else if (byRole)
+                material = effector_[static_cast<size_t>(i)] ? effectorMaterial_ : bodyMaterial_;
+            addMesh(scene_, partMeshes_[k], material, p[static_cast<size_t>(k)]);
+        }
         // free faces as markers just above the surface
         for (model::Face f : model::allFaces()) {
             if (!design_.isFaceFree(m.id, f))

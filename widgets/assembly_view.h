@@ -10,6 +10,7 @@
 #include "widgets/orbit_camera.h"
 
 #include <QImage>
+#include <QStringList>
 #include <QWidget>
 #include <functional>
 #include <optional>
@@ -50,6 +51,13 @@ public:
     /// Shows module ghostId of preview translucently (the module an attach would add);
     /// an empty id hides the preview.
     void setPreview(const model::RobotDesign& preview, const QString& ghostId);
+    /// Colours modules by role (by module index, true: effector); empty restores the part
+    /// colours.
+    void setRoles(const std::vector<bool>& effector);
+    /// Highlights these modules besides the selection (e.g. a symmetric pair).
+    void setHighlight(const QStringList& ids);
+    /// The modules highlighted besides the selection.
+    const QStringList& highlighted() const { return highlighted_; }
     /// The highlighted module, or empty.
     const QString& selectedModule() const { return selectedModule_; }
     /// The highlighted face, if any.
@@ -106,6 +114,8 @@ private:
     model::RobotDesign preview_;
     QString ghostId_;
     OrbitCamera camera_;
+    std::vector<bool> effector_;
+    QStringList highlighted_;
 
     // drawing (null without OpenGL)
     Qt3DExtras::Qt3DWindow* window3d_ = nullptr;
@@ -119,6 +129,8 @@ private:
     Qt3DRender::QMaterial* partMaterials_[4] = {};
     Qt3DRender::QMaterial* selectedMaterials_[4] = {};
     Qt3DRender::QMaterial* ghostMaterial_ = nullptr;
+    Qt3DRender::QMaterial* bodyMaterial_ = nullptr;
+    Qt3DRender::QMaterial* effectorMaterial_ = nullptr;
     Qt3DRender::QMaterial* markerMaterial_ = nullptr;
     Qt3DRender::QMaterial* selectedMarkerMaterial_ = nullptr;
 

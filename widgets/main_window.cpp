@@ -6,6 +6,7 @@
 #include "widgets/design_document.h"
 #include "widgets/module_tree_model.h"
 #include "widgets/property_panel.h"
+#include "widgets/symmetry_panel.h"
 
 #include <QAction>
 #include <QCloseEvent>
@@ -89,6 +90,29 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(attach_, &AttachPanel::attachRequested, this, &MainWindow::attachSelected);
     connect(attach_, &AttachPanel::cancelled, this, [this] { selectModule(selectedModule_); });
 
+    // the symmetry view colours, highlights and applies its posture
+    connect(symmetry_, &SymmetryPanel::rolesChanged, view_, &AssemblyView::setRoles);
+    connect(symmetry_, &SymmetryPanel::pairSelected, this,
+            [this](const QString& a, const QString& b) {
+                view_->setHighlight(a.isEmpty() ? QStringList() : QStringList{a, b});
+            });
+    connect(symmetry_, &SymmetryPanel::applyPostureRequested, this,
+            [this](const std::vector<std::array<double, 3>>& joints) {
+                const auto r =
+                    document_->edit(tr("Apply the most symmetric posture"), [&](auto& d) {
+                        if (joints.size() != static_cast<size_t>(d.moduleCount()))
+                            return model::EditResult::refused(tr("the design changed"));
+                        for (int i = 0; i < d.moduleCount(); ++i) {
+                            const QString id = d.modules()[static_cast<size_t>(i)].id;
+                            const auto ok = d.setJoints(id, joints[static_cast<size_t>(i)]);
+                            if (!ok.ok())
+                                return ok;
+                        }
+                        return model::EditResult::done();
+                    });
+                reportRefusal(tr("Cannot apply the posture"), r.reason());
+            });
+
     designChanged();
     view_->frameAll();
     updateTitle();
@@ -125,13 +149,11 @@ void MainWindow::createDocks() {
     attachDock->setWidget(attach_);
     addDockWidget(Qt::RightDockWidgetArea, attachDock);
 
-    // the symmetry view: its place, until the symmetry analysis is available
-    auto* symmetryNote = new QLabel(tr("Symmetry analysis is not available in this build."), this);
-    symmetryNote->setWordWrap(true);
-    symmetryNote->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+    // the symmetry view
+    symmetry_ = new SymmetryPanel(this);
     symmetryDock_ = new QDockWidget(tr("Symmetry"), this);
     symmetryDock_->setObjectName(QStringLiteral("symmetryDock"));
-    symmetryDock_->setWidget(symmetryNote);
+    symmetryDock_->setWidget(symmetry_);
     addDockWidget(Qt::LeftDockWidgetArea, symmetryDock_);
 }
 
@@ -186,6 +208,8 @@ void MainWindow::designChanged() {
     treeModel_->setDesign(d);
     tree_->expandAll();
     view_->setDesign(d);
+    symmetry_->setDesign(d);
+    view_->setHighlight({});
     // keep the selection when it still exists
     if (!d.module(selectedModule_))
         selectedModule_.clear();

@@ -24,6 +24,7 @@ class AttachPanel;
 class DesignDocument;
 class ModuleTreeModel;
 class PropertyPanel;
+class SymmetryPanel;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -41,7 +42,8 @@ public:
     ModuleTreeModel* moduleTreeModel() const { return treeModel_; }
     PropertyPanel* propertyPanel() const { return properties_; }
     AttachPanel* attachPanel() const { return attach_; }
-    /// The dock reserved for the symmetry view.
+    /// The symmetry view and its dock.
+    SymmetryPanel* symmetryPanel() const { return symmetry_; }
     QDockWidget* symmetryDock() const { return symmetryDock_; }
 
     /// The selected module (empty: none) and face (when a free face was picked).
@@ -105,6 +107,7 @@ private:
     ModuleTreeModel* treeModel_ = nullptr;
     PropertyPanel* properties_ = nullptr;
     AttachPanel* attach_ = nullptr;
+    SymmetryPanel* symmetry_ = nullptr;
     QDockWidget* symmetryDock_ = nullptr;
     QMenu* recentMenu_ = nullptr;
     QAction* deleteAction_ = nullptr;

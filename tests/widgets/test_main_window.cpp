@@ -8,11 +8,13 @@
 #include "widgets/main_window.h"
 #include "widgets/module_tree_model.h"
 #include "widgets/property_panel.h"
+#include "widgets/symmetry_panel.h"
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
+#include <QListWidget>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QStatusBar>
@@ -276,6 +278,45 @@ private Q_SLOTS:
         QVERIFY(w.selectedModule().isEmpty());
         w.document()->undoStack()->undo();
         QCOMPARE(w.document()->design(), quadruped());
+    }
+
+    void symmetryViewAnalysesAndAppliesThePosture() {
+        ScriptedWindow w;
+        w.show();
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        // the hips out of their symmetric posture first
+        w.selectModule(QStringLiteral("body"));
+        w.propertyPanel()->jointSpinBox(0)->setValue(10);
+        const model::RobotDesign bent = w.document()->design();
+
+        widgets::SymmetryPanel* panel = w.symmetryPanel();
+        QVERIFY(!panel->applyButton()->isEnabled());
+        QTest::mouseClick(panel->analyseButton(), Qt::LeftButton);
+        QVERIFY(panel->analysis());
+        const auto& a = *panel->analysis();
+        QCOMPARE(a.tree.role[0], symmetry::Role::Body);
+        for (int i = 1; i < 5; ++i)
+            QCOMPARE(a.tree.role[static_cast<size_t>(i)], symmetry::Role::Effector);
+        QVERIFY(panel->generatorList()->count() > 0);
+        QVERIFY(panel->pairList()->count() > 0);
+
+        // selecting a pair highlights both of its modules
+        panel->pairList()->setCurrentRow(0);
+        const symmetry::PairSymmetry& p = a.symmetricPairs[0];
+        const QStringList pair{bent.modules()[static_cast<size_t>(p.a)].id,
+                               bent.modules()[static_cast<size_t>(p.b)].id};
+        QCOMPARE(w.assemblyView()->highlighted(), pair);
+
+        // applying the posture is one undoable edit that makes the hips symmetric
+        const int steps = w.document()->undoStack()->count();
+        QTest::mouseClick(panel->applyButton(), Qt::LeftButton);
+        QCOMPARE(w.document()->undoStack()->count(), steps + 1);
+        const auto& body = w.document()->design().modules()[0].joints;
+        QVERIFY2(std::abs(body[2] + body[0]) < 1.0, qPrintable(QString::number(body[0])));
+        QVERIFY(!(w.document()->design() == bent));
+        QVERIFY(!panel->analysis());  // stale after the edit
+        w.document()->undoStack()->undo();
+        QCOMPARE(w.document()->design(), bent);
     }
 
     void brokenFileShowsTheErrorAndKeepsTheDesign() {
