@@ -29,6 +29,9 @@ public:
     /// Aborts at once (no flush) with reason; closed() follows.
     void abort(const QString& reason);
 
+    /// Changes the largest frame accepted from now on.
+    void setMaxFrameBytes(qint64 maxFrameBytes) { reader_.setMaxFrameBytes(maxFrameBytes); }
+
     /// True until closed() was emitted.
     bool isOpen() const { return open_; }
     /// Milliseconds since a frame was last received (or since the connection was made).

@@ -192,7 +192,9 @@ void OptimizerServer::onNewConnection() {
     while (QTcpSocket* socket = listener_.nextPendingConnection()) {
         auto peer = std::make_unique<Peer>();
         Peer* p = peer.get();
-        p->connection = new Connection(socket, settings_.maxFrameBytes, this);
+        // small frames until it has authenticated
+        p->connection = new Connection(
+            socket, std::min(settings_.maxFrameBytes, kHandshakeMaxFrameBytes), this);
         p->serverNonce = makeNonce();
         connect(p->connection, &Connection::messageReceived, this,
                 [this, p](const Message& m) { onMessage(p, m); });
@@ -245,6 +247,7 @@ void OptimizerServer::authenticate(Peer* peer, const Message& m) {
         return;
     }
     peer->authenticated = true;
+    peer->connection->setMaxFrameBytes(settings_.maxFrameBytes);
     peer->role = m.role;
     peer->threads = m.role == Role::Worker ? m.threads : 0;
     peer->name = m.name.left(200);

@@ -21,6 +21,8 @@ constexpr quint16 kProtocolVersion = 1;
 constexpr quint32 kFrameMagic = 0x52424e50;
 /// Default largest accepted frame payload [bytes].
 constexpr qint64 kDefaultMaxFrameBytes = 16 * 1024 * 1024;
+/// Largest frame accepted from a client before it has authenticated [bytes].
+constexpr qint64 kHandshakeMaxFrameBytes = 64 * 1024;
 /// Length of the random challenges [bytes].
 constexpr int kNonceBytes = 32;
 
@@ -114,6 +116,9 @@ public:
     /// The next complete frame into message (Frame), NeedMore when incomplete, or Error with
     /// why set (oversized length or malformed payload; the stream is then unusable).
     Status next(Message* message, QString* why);
+
+    /// Changes the largest accepted payload (e.g. raised after authentication).
+    void setMaxFrameBytes(qint64 maxFrameBytes) { maxFrameBytes_ = maxFrameBytes; }
 
     /// Bytes buffered and not yet consumed.
     qint64 buffered() const { return buffer_.size(); }

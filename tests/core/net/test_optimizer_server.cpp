@@ -240,7 +240,8 @@ private Q_SLOTS:
         for (QTcpSocket* s : {&garbage, &oversized, &silent})
             QVERIFY(s->waitForConnected(10000));
         garbage.write(lengthPrefix(12) + "hello world!");
-        oversized.write(lengthPrefix(0xfffffff0) + "xxxx");
+        // (100 KiB is fine after authentication, too much before)
+        oversized.write(lengthPrefix(100 * 1024) + "xxxx");
         // a Worker with the wrong token gives up (retrying would not help)
         WorkerSettings wrong = workerSettings(server.port());
         wrong.secret = "guess";
