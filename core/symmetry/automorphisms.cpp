@@ -58,6 +58,9 @@ AutomorphismGroup solve(bliss::Graph& g, int modules,
     c.modules = modules;
     c.halves = halves;
     c.turnedInPlace.assign(halves.size(), false);
+    // component recursion off: bliss 0.73 leaks its component buffers (Partition::cr_init),
+    // and trees of a few hundred vertices do not need it
+    g.set_component_recursion(false);
     bliss::Stats stats;
     g.find_automorphisms(stats, &collect, &c);
     AutomorphismGroup group;
