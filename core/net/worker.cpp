@@ -156,6 +156,7 @@ void Worker::onClosed(const QString& reason) {
     // queued jobs of this connection are dropped; running ones finish and are discarded
     if (pool_)
         pool_->cancel();
+    inFlight_.clear();
     connection_->disconnect(this);
     connection_->deleteLater();
     connection_ = nullptr;
