@@ -14,4 +14,6 @@ target_sources(roombots_widgets PRIVATE
   property_panel.h property_panel.cpp
   attach_panel.h attach_panel.cpp
   symmetry_panel.h symmetry_panel.cpp
+  simulation_worker.h simulation_worker.cpp
+  simulation_panel.h simulation_panel.cpp
 )

@@ -176,6 +176,7 @@ void AssemblyView::setUp3d() {
 void AssemblyView::setDesign(const model::RobotDesign& design) {
     design_ = design;
     picker_ = FacePicker(design_);
+    livePoses_.clear();
     if (effector_.size() != static_cast<size_t>(design_.moduleCount()))
         effector_.clear();
     if (!design_.module(selectedModule_)) {
@@ -183,6 +184,32 @@ void AssemblyView::setDesign(const model::RobotDesign& design) {
         selectedFace_.reset();
     }
     rebuildScene();
+}
+
+void AssemblyView::setLivePoses(const std::vector<model::PartPoses>& poses) {
+    // the same modules: move the parts without rebuilding the scene
+    const bool same = livePoses_.size() == poses.size() &&
+                      partTransforms_.size() == poses.size() * model::kPartCount;
+    livePoses_ = poses;
+    if (!same) {
+        rebuildScene();
+        return;
+    }
+    for (size_t i = 0; i < poses.size(); ++i)
+        for (int k = 0; k < model::kPartCount; ++k)
+            partTransforms_[i * model::kPartCount + static_cast<size_t>(k)]->setMatrix(
+                toMatrix(poses[i][static_cast<size_t>(k)]));
+}
+
+void AssemblyView::clearLivePoses() {
+    if (livePoses_.empty())
+        return;
+    livePoses_.clear();
+    rebuildScene();
+}
+
+const std::vector<model::PartPoses>& AssemblyView::shownPoses() const {
+    return livePoses_.empty() ? picker_.poses() : livePoses_;
 }
 
 void AssemblyView::setSelection(const QString& moduleId, std::optional<model::Face> face) {
@@ -226,7 +253,10 @@ void AssemblyView::rebuildScene() {
     // the scene is small: rebuild it whole
     delete scene_;
     scene_ = new Qt3DCore::QEntity(root_);
-    const auto& poses = picker_.poses();
+    partTransforms_.clear();
+    // live poses that no longer fit the design are not drawn
+    const bool live = livePoses_.size() == static_cast<size_t>(design_.moduleCount());
+    const auto& poses = live ? livePoses_ : picker_.poses();
     for (int i = 0; i < design_.moduleCount(); ++i) {
         const model::Module& m = design_.modules()[static_cast<size_t>(i)];
         const bool selected = m.id == selectedModule_;
@@ -240,11 +270,13 @@ void AssemblyView::rebuildScene() {
                 material = selectedMaterials_[k];
             else if (byRole)
                 material = effector_[static_cast<size_t>(i)] ? effectorMaterial_ : bodyMaterial_;
-            addMesh(scene_, partMeshes_[k], material, p[static_cast<size_t>(k)]);
+            Qt3DCore::QEntity* part =
+                addMesh(scene_, partMeshes_[k], material, p[static_cast<size_t>(k)]);
+            partTransforms_.push_back(part->componentsOfType<Qt3DCore::QTransform>().front());
         }
-        // free faces as markers just above the surface
+        // free faces as markers just above the surface (not while simulating)
         for (model::Face f : model::allFaces()) {
-            if (!design_.isFaceFree(m.id, f))
+            if (live || !design_.isFaceFree(m.id, f))
                 continue;
             const bool faceSelected = selected && selectedFace_ == f;
             Eigen::Isometry3d pose = model::facePose(p, f);
@@ -254,7 +286,7 @@ void AssemblyView::rebuildScene() {
         }
     }
     // the preview module, translucent
-    const int ghost = ghostId_.isEmpty() ? -1 : preview_.indexOf(ghostId_);
+    const int ghost = ghostId_.isEmpty() || live ? -1 : preview_.indexOf(ghostId_);
     if (ghost >= 0) {
         const auto ghostPoses = model::forwardKinematics(preview_);
         for (int k = 0; k < model::kPartCount; ++k)

@@ -17,6 +17,7 @@
 
 namespace Qt3DCore {
 class QEntity;
+class QTransform;
 class QComponent;
 }  // namespace Qt3DCore
 namespace Qt3DExtras {
@@ -46,6 +47,15 @@ public:
 
     /// Shows design at its own joint positions.
     void setDesign(const model::RobotDesign& design);
+    /// Draws the modules at these part poses (by module index, e.g. a simulation snapshot)
+    /// instead of the design's posture, without face markers or preview.
+    void setLivePoses(const std::vector<model::PartPoses>& poses);
+    /// Draws the design's own posture again.
+    void clearLivePoses();
+    /// Whether live poses are drawn.
+    bool showsLivePoses() const { return !livePoses_.empty(); }
+    /// The part poses drawn: the live ones when set, else the design's.
+    const std::vector<model::PartPoses>& shownPoses() const;
     /// Highlights a module (empty: none) and optionally one of its faces.
     void setSelection(const QString& moduleId, std::optional<model::Face> face);
     /// Shows module ghostId of preview translucently (the module an attach would add);
@@ -116,6 +126,8 @@ private:
     OrbitCamera camera_;
     std::vector<bool> effector_;
     QStringList highlighted_;
+    std::vector<model::PartPoses> livePoses_;
+    std::vector<Qt3DCore::QTransform*> partTransforms_;  // by 4 * module + part
 
     // drawing (null without OpenGL)
     Qt3DExtras::Qt3DWindow* window3d_ = nullptr;

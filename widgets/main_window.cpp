@@ -6,6 +6,7 @@
 #include "widgets/design_document.h"
 #include "widgets/module_tree_model.h"
 #include "widgets/property_panel.h"
+#include "widgets/simulation_panel.h"
 #include "widgets/symmetry_panel.h"
 
 #include <QAction>
@@ -113,6 +114,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
                 reportRefusal(tr("Cannot apply the posture"), r.reason());
             });
 
+    // the simulation view draws its snapshots in the 3D view
+    connect(simulation_, &SimulationPanel::posesChanged, view_, &AssemblyView::setLivePoses);
+    connect(simulation_, &SimulationPanel::designShown, view_, &AssemblyView::clearLivePoses);
+
     designChanged();
     view_->frameAll();
     updateTitle();
@@ -155,6 +160,13 @@ void MainWindow::createDocks() {
     symmetryDock_->setObjectName(QStringLiteral("symmetryDock"));
     symmetryDock_->setWidget(symmetry_);
     addDockWidget(Qt::LeftDockWidgetArea, symmetryDock_);
+
+    // the live simulation
+    simulation_ = new SimulationPanel(this);
+    simulationDock_ = new QDockWidget(tr("Simulation"), this);
+    simulationDock_->setObjectName(QStringLiteral("simulationDock"));
+    simulationDock_->setWidget(simulation_);
+    addDockWidget(Qt::BottomDockWidgetArea, simulationDock_);
 }
 
 void MainWindow::createActions() {
@@ -209,6 +221,7 @@ void MainWindow::designChanged() {
     tree_->expandAll();
     view_->setDesign(d);
     symmetry_->setDesign(d);
+    simulation_->setConfig(document_->config());
     view_->setHighlight({});
     // keep the selection when it still exists
     if (!d.module(selectedModule_))
@@ -420,10 +433,13 @@ void MainWindow::showError(const QString& title, const QString& text) {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-    if (maybeSave())
-        event->accept();
-    else
+    if (!maybeSave()) {
         event->ignore();
+        return;
+    }
+    // the workers stop before the window goes
+    simulation_->shutDown();
+    event->accept();
 }
 
 void MainWindow::saveScreenshot(const QString& path, const std::function<void(bool)>& done) {

@@ -24,6 +24,7 @@ class AttachPanel;
 class DesignDocument;
 class ModuleTreeModel;
 class PropertyPanel;
+class SimulationPanel;
 class SymmetryPanel;
 
 class MainWindow : public QMainWindow {
@@ -45,6 +46,9 @@ public:
     /// The symmetry view and its dock.
     SymmetryPanel* symmetryPanel() const { return symmetry_; }
     QDockWidget* symmetryDock() const { return symmetryDock_; }
+    /// The live simulation view and its dock.
+    SimulationPanel* simulationPanel() const { return simulation_; }
+    QDockWidget* simulationDock() const { return simulationDock_; }
 
     /// The selected module (empty: none) and face (when a free face was picked).
     const QString& selectedModule() const { return selectedModule_; }
@@ -109,6 +113,8 @@ private:
     AttachPanel* attach_ = nullptr;
     SymmetryPanel* symmetry_ = nullptr;
     QDockWidget* symmetryDock_ = nullptr;
+    SimulationPanel* simulation_ = nullptr;
+    QDockWidget* simulationDock_ = nullptr;
     QMenu* recentMenu_ = nullptr;
     QAction* deleteAction_ = nullptr;
     QString selectedModule_;

@@ -1,0 +1,126 @@
+#pragma once
+// SimulationPanel: the live simulation view. Play, pause, step and reset a SimulationWorker
+// running in its own thread at real time, x4 or as fast as possible; plot the chosen joint's
+// neuron output, servo target and servo angle against time (the seed's Fig. 3.4/3.5) and
+// the distance covered by the centre of mass (Qt Charts). The part poses of every snapshot
+// go out by posesChanged() for the 3D view; reset goes back to the design.
+
+#include "core/model/config.h"
+#include "core/model/kinematics.h"
+#include "widgets/simulation_worker.h"
+
+#include <QWidget>
+#include <optional>
+
+class QComboBox;
+class QLabel;
+class QPushButton;
+class QThread;
+
+namespace QtCharts {
+class QChartView;
+class QLineSeries;
+class QValueAxis;
+}  // namespace QtCharts
+
+namespace roombots::widgets {
+
+class SimulationPanel : public QWidget {
+    Q_OBJECT
+public:
+    /// Speeds offered, in the order of speedBox(): x1, x4, as fast as possible.
+    enum class Speed { RealTime, Times4, Fastest };
+
+    /// A panel with its worker thread started (no configuration loaded yet).
+    explicit SimulationPanel(QWidget* parent = nullptr);
+    /// Stops the worker and waits for its thread.
+    ~SimulationPanel() override;
+
+    /// The configuration to simulate: builds a new simulation (paused, time 0) and goes
+    /// back to the design.
+    void setConfig(const model::RobotConfig& config);
+    /// The configuration simulated.
+    const model::RobotConfig& config() const { return config_; }
+
+    /// Plays, pauses, does one control step, or rebuilds the simulation at time 0.
+    void play();
+    void pause();
+    void step();
+    void reset();
+    /// Sets the speed of play.
+    void setSpeed(Speed speed);
+    /// Chooses the joint (3 * module + joint) whose traces are plotted; clears the traces.
+    void setTraceJoint(int joint);
+
+    /// Stops the worker and waits for its thread (closing the window); the panel stays
+    /// inert afterwards.
+    void shutDown();
+    /// Whether the worker thread runs.
+    bool isWorkerRunning() const;
+    /// Whether the simulation plays (as last reported by the worker).
+    bool isPlaying() const { return playing_; }
+    /// Whether the view should show the simulation (false: the design).
+    bool isShowingSimulation() const { return showing_; }
+    /// The last snapshot received from the current simulation.
+    const std::optional<SimulationSnapshot>& lastSnapshot() const { return last_; }
+    /// The last error reported by the worker.
+    const QString& lastError() const { return lastError_; }
+
+    /// The trace series: neuron output, servo target and servo angle of the chosen joint
+    /// [deg] and the distance covered [m], all against simulated time [s].
+    QtCharts::QLineSeries* outputSeries() const { return output_; }
+    QtCharts::QLineSeries* targetSeries() const { return target_; }
+    QtCharts::QLineSeries* angleSeries() const { return angle_; }
+    QtCharts::QLineSeries* distanceSeries() const { return distance_; }
+
+    /// The widgets, for tests and keyboard users.
+    QPushButton* playButton() const { return play_; }
+    QPushButton* stepButton() const { return step_; }
+    QPushButton* resetButton() const { return reset_; }
+    QComboBox* speedBox() const { return speed_; }
+    QComboBox* jointBox() const { return joint_; }
+
+Q_SIGNALS:
+    /// New part poses of the simulated robot (by module index) to draw.
+    void posesChanged(const std::vector<roombots::model::PartPoses>& poses);
+    /// The view should show the design again (after a reset or a new configuration).
+    void designShown();
+    /// A snapshot was received and plotted.
+    void snapshotReceived(const roombots::widgets::SimulationSnapshot& snapshot);
+
+private:
+    void receive(const SimulationSnapshot& snapshot);
+    void clearTraces();
+    void fillJointBox();
+    void updateStatus();
+
+    model::RobotConfig config_;
+    QThread* thread_ = nullptr;
+    SimulationWorker* worker_ = nullptr;
+    bool playing_ = false;
+    bool showing_ = false;
+    bool awaitingLoad_ = false;
+    int traceJoint_ = -1;
+    std::optional<SimulationSnapshot> last_;
+    QString lastError_;
+    double yMin_ = 0, yMax_ = 0, dMax_ = 0;
+
+    QPushButton* play_ = nullptr;
+    QPushButton* step_ = nullptr;
+    QPushButton* reset_ = nullptr;
+    QComboBox* speed_ = nullptr;
+    QComboBox* joint_ = nullptr;
+    QLabel* status_ = nullptr;
+    QtCharts::QChartView* traceView_ = nullptr;
+    QtCharts::QChartView* distanceView_ = nullptr;
+    QtCharts::QLineSeries* output_ = nullptr;
+    QtCharts::QLineSeries* target_ = nullptr;
+    QtCharts::QLineSeries* angle_ = nullptr;
+    QtCharts::QLineSeries* distance_ = nullptr;
+    QtCharts::QValueAxis* traceX_ = nullptr;
+    QtCharts::QValueAxis* traceY_ = nullptr;
+    QtCharts::QValueAxis* distanceX_ = nullptr;
+    QtCharts::QValueAxis* distanceY_ = nullptr;
+};
+
+}  // namespace roombots::widgets
