@@ -100,6 +100,7 @@ Simulation::Simulation(const model::RobotConfig& config)
     odeRandomSeed = 0;
     const model::SimulationSettings& s = config_.simulation;
     timeStep_ = s.timeStep;
+    exactSolver_ = s.solver == QLatin1String("exact");
     physicsSteps_ = std::max(1, static_cast<int>(std::lround(s.controlStep / s.timeStep)));
 
     // the CPG, and which neuron drives which joint
@@ -253,7 +254,10 @@ void Simulation::physicsStep() {
             o.addContact(found[i], dGeomGetBody(o.proxies[a]), dGeomGetBody(o.proxies[b]));
         contacts += n;
     }
-    dWorldQuickStep(o.world, timeStep_);
+    if (exactSolver_)
+        dWorldStep(o.world, timeStep_);
+    else
+        dWorldQuickStep(o.world, timeStep_);
     dJointGroupEmpty(o.contacts);
     lastContacts_ = contacts;
     contactSum_ += contacts;

@@ -90,6 +90,7 @@ private:
     std::vector<ServoState> servos_;
     std::vector<double> rawAngles_;  // last hinge angles from ODE, for unwrapping
     double timeStep_ = 0.002;
+    bool exactSolver_ = false;
     int physicsSteps_ = 5;
     double time_ = 0;
     int lastContacts_ = 0;

@@ -18,14 +18,16 @@ struct SimulationSettings {
     double settleTime = 0.0;    ///< time before the distance is measured [s]
     double gravity = 9.81;      ///< magnitude of gravity, pointing down [m/s^2]
     double friction = 1.0;      ///< Coulomb friction coefficient with the ground and between parts
-    int solverIterations = 20;  ///< iterations of ODE's QuickStep solver
-    double contactStiffness = 1e5;  ///< ground and part contacts as springs [N/m]
-    double contactDamping = 750;    ///< and dampers [N s/m]
+    QString solver = QStringLiteral("quickstep");  ///< "quickstep" (iterative) or "exact" (ODE's
+                                                   ///< dWorldStep LCP: slow, for validation)
+    int solverIterations = 20;                     ///< iterations of ODE's QuickStep solver
+    double contactStiffness = 1e5;                 ///< ground and part contacts as springs [N/m]
+    double contactDamping = 750;                   ///< and dampers [N s/m]
 
     friend bool operator==(const SimulationSettings& a, const SimulationSettings& b) {
         return a.duration == b.duration && a.timeStep == b.timeStep &&
                a.controlStep == b.controlStep && a.settleTime == b.settleTime &&
-               a.gravity == b.gravity && a.friction == b.friction &&
+               a.gravity == b.gravity && a.friction == b.friction && a.solver == b.solver &&
                a.solverIterations == b.solverIterations &&
                a.contactStiffness == b.contactStiffness && a.contactDamping == b.contactDamping;
     }

@@ -578,13 +578,14 @@ void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     checkChildren(ctx, n, {});
     Attributes a(ctx, n,
                  {"duration", "time_step", "control_step", "settle_time", "gravity", "friction",
-                  "solver_iterations", "contact_stiffness", "contact_damping"});
+                  "solver", "solver_iterations", "contact_stiffness", "contact_damping"});
     s.duration = a.number("duration", s.duration, 1e-3, 1e5);
     s.timeStep = a.number("time_step", s.timeStep, 1e-5, 0.1);
     s.controlStep = a.number("control_step", s.controlStep, 1e-5, 1.0);
     s.settleTime = a.number("settle_time", s.settleTime, 0, 1e5);
     s.gravity = a.number("gravity", s.gravity, 0, 100);
     s.friction = a.number("friction", s.friction, 0, 100);
+    s.solver = a.choice("solver", s.solver, {QStringLiteral("quickstep"), QStringLiteral("exact")});
     s.solverIterations =
         static_cast<int>(a.integer("solver_iterations", s.solverIterations, 1, 10000));
     if (s.settleTime >= s.duration)
@@ -883,6 +884,7 @@ QByteArray writeConfig(const RobotConfig& config) {
     w.writeAttribute(QStringLiteral("settle_time"), num(s.settleTime));
     w.writeAttribute(QStringLiteral("gravity"), num(s.gravity));
     w.writeAttribute(QStringLiteral("friction"), num(s.friction));
+    w.writeAttribute(QStringLiteral("solver"), s.solver);
     w.writeAttribute(QStringLiteral("solver_iterations"), QString::number(s.solverIterations));
     w.writeAttribute(QStringLiteral("contact_stiffness"), num(s.contactStiffness));
     w.writeAttribute(QStringLiteral("contact_damping"), num(s.contactDamping));
