@@ -16,4 +16,5 @@ target_sources(roombots_widgets PRIVATE
   symmetry_panel.h symmetry_panel.cpp
   simulation_worker.h simulation_worker.cpp
   simulation_panel.h simulation_panel.cpp
+  optimization_panel.h optimization_panel.cpp
 )

@@ -1,10 +1,13 @@
 #include "widgets/main_window.h"
 
 #include "core/model/config_xml.h"
+#include "core/util/error.h"
+#include "sim/gait_evaluation.h"
 #include "widgets/assembly_view.h"
 #include "widgets/attach_panel.h"
 #include "widgets/design_document.h"
 #include "widgets/module_tree_model.h"
+#include "widgets/optimization_panel.h"
 #include "widgets/property_panel.h"
 #include "widgets/simulation_panel.h"
 #include "widgets/symmetry_panel.h"
@@ -118,6 +121,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(simulation_, &SimulationPanel::posesChanged, view_, &AssemblyView::setLivePoses);
     connect(simulation_, &SimulationPanel::designShown, view_, &AssemblyView::clearLivePoses);
 
+    // the optimization view's best parameters go to the design or the simulation
+    connect(optimization_, &OptimizationPanel::applyBestRequested, this,
+            &MainWindow::applyParameters);
+    connect(optimization_, &OptimizationPanel::watchBestRequested, this,
+            &MainWindow::watchParameters);
+
     designChanged();
     view_->frameAll();
     updateTitle();
@@ -167,6 +176,15 @@ void MainWindow::createDocks() {
     simulationDock_->setObjectName(QStringLiteral("simulationDock"));
     simulationDock_->setWidget(simulation_);
     addDockWidget(Qt::BottomDockWidgetArea, simulationDock_);
+
+    // the optimization, in a tab beside the simulation
+    optimization_ = new OptimizationPanel(this);
+    optimizationDock_ = new QDockWidget(tr("Optimization"), this);
+    optimizationDock_->setObjectName(QStringLiteral("optimizationDock"));
+    optimizationDock_->setWidget(optimization_);
+    addDockWidget(Qt::BottomDockWidgetArea, optimizationDock_);
+    tabifyDockWidget(simulationDock_, optimizationDock_);
+    simulationDock_->raise();
 }
 
 void MainWindow::createActions() {
@@ -222,6 +240,7 @@ void MainWindow::designChanged() {
     view_->setDesign(d);
     symmetry_->setDesign(d);
     simulation_->setConfig(document_->config());
+    optimization_->setConfig(document_->config());
     view_->setHighlight({});
     // keep the selection when it still exists
     if (!d.module(selectedModule_))
@@ -297,6 +316,43 @@ void MainWindow::attachSelected() {
     selectModule(id);
     statusBar()->showMessage(
         tr("Attached %1 to face %2 of %3.").arg(id, model::faceName(parentFace), parent));
+}
+
+void MainWindow::applyParameters(const Eigen::VectorXd& parameters) {
+    // the parameters set into the design's open parameters, as one undoable edit
+    const auto r = document_->edit(tr("Apply the best gait"), [&](model::RobotDesign& d) {
+        model::RobotConfig config = document_->config();
+        config.design = d;
+        try {
+            if (sim::parameterSpace(config).size() != parameters.size())
+                return model::EditResult::refused(tr("the open parameters changed"));
+            d = sim::withParameters(config, parameters).design;
+        } catch (const Error& e) {
+            return model::EditResult::refused(e.message());
+        }
+        return model::EditResult::done();
+    });
+    reportRefusal(tr("Cannot apply the best gait"), r.reason());
+    if (r.ok())
+        statusBar()->showMessage(tr("Applied the best gait to the design."));
+}
+
+void MainWindow::watchParameters(const Eigen::VectorXd& parameters) {
+    // the design with these parameters, playing in the simulation view
+    try {
+        const model::RobotConfig& config = document_->config();
+        if (sim::parameterSpace(config).size() != parameters.size()) {
+            reportRefusal(tr("Cannot watch the best gait"), tr("the open parameters changed"));
+            return;
+        }
+        simulation_->setConfig(sim::withParameters(config, parameters));
+    } catch (const Error& e) {
+        reportRefusal(tr("Cannot watch the best gait"), e.message());
+        return;
+    }
+    simulationDock_->show();
+    simulationDock_->raise();
+    simulation_->play();
 }
 
 void MainWindow::reportRefusal(const QString& what, const QString& reason) {
@@ -439,6 +495,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     }
     // the workers stop before the window goes
     simulation_->shutDown();
+    optimization_->shutDown();
     event->accept();
 }
 

@@ -23,6 +23,7 @@ class AssemblyView;
 class AttachPanel;
 class DesignDocument;
 class ModuleTreeModel;
+class OptimizationPanel;
 class PropertyPanel;
 class SimulationPanel;
 class SymmetryPanel;
@@ -49,6 +50,9 @@ public:
     /// The live simulation view and its dock.
     SimulationPanel* simulationPanel() const { return simulation_; }
     QDockWidget* simulationDock() const { return simulationDock_; }
+    /// The optimization view and its dock.
+    OptimizationPanel* optimizationPanel() const { return optimization_; }
+    QDockWidget* optimizationDock() const { return optimizationDock_; }
 
     /// The selected module (empty: none) and face (when a free face was picked).
     const QString& selectedModule() const { return selectedModule_; }
@@ -99,6 +103,8 @@ private:
     void updateTitle();
     void updatePreview();
     void attachSelected();
+    void applyParameters(const Eigen::VectorXd& parameters);
+    void watchParameters(const Eigen::VectorXd& parameters);
     void reportRefusal(const QString& what, const QString& reason);
     void addRecentFile(const QString& path);
     void updateRecentMenu();
@@ -115,6 +121,8 @@ private:
     QDockWidget* symmetryDock_ = nullptr;
     SimulationPanel* simulation_ = nullptr;
     QDockWidget* simulationDock_ = nullptr;
+    OptimizationPanel* optimization_ = nullptr;
+    QDockWidget* optimizationDock_ = nullptr;
     QMenu* recentMenu_ = nullptr;
     QAction* deleteAction_ = nullptr;
     QString selectedModule_;

@@ -1,0 +1,220 @@
+// The optimization view driven as a user drives it: a short PSO run (5 particles) on the quadruped
+// with 1-s evaluations fills the chart while the event loop keeps running; Stop stops it; a run
+// stopped with a checkpoint resumes where it stopped; "Apply best" is one undoable edit and
+// "Watch best gait" plays the best parameters in the simulation view.
+#include "core/model/config_xml.h"
+#include "sim/gait_evaluation.h"
+#include "widgets/design_document.h"
+#include "widgets/main_window.h"
+#include "widgets/optimization_panel.h"
+#include "widgets/simulation_panel.h"
+
+#include <QComboBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QtCharts/QLineSeries>
+#include <QtTest>
+
+using namespace roombots;
+using widgets::MainWindow;
+using widgets::OptimizationPanel;
+
+namespace {
+
+// generous safety net for runs on a loaded machine [ms]
+constexpr int kRunTimeout = 240000;
+
+// opens the quadruped with evaluations of 1 s and sets up a small PSO run
+void setUp(MainWindow& w, int iterations) {
+    const auto r = model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml"));
+    QVERIFY(r.config);
+    model::RobotConfig config = *r.config;
+    config.simulation.duration = 1.0;
+    w.document()->reset(config, QString());
+    OptimizationPanel* opt = w.optimizationPanel();
+    opt->algorithmBox()->setCurrentText(QStringLiteral("pso"));
+    QVERIFY(opt->setSetting(QStringLiteral("swarm_size"), QStringLiteral("5")));
+    opt->iterationsBox()->setValue(iterations);
+    opt->threadsBox()->setValue(2);
+}
+
+}  // namespace
+
+class TestOptimizationPanel : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+    // the settings table holds the algorithm's settings, without the ones the panel sets
+    void settingsComeFromTheAlgorithm() {
+        MainWindow w;
+        setUp(w, 2);
+        OptimizationPanel* opt = w.optimizationPanel();
+        opt->algorithmBox()->setCurrentText(QStringLiteral("cmaes"));
+        QStringList names;
+        for (int row = 0; row < opt->settingsTable()->rowCount(); ++row)
+            names << opt->settingsTable()->item(row, 0)->text();
+        QVERIFY(!names.contains(QStringLiteral("swarm_size")));
+        QVERIFY(!names.contains(QStringLiteral("max_iterations")));
+        opt->algorithmBox()->setCurrentText(QStringLiteral("pso"));
+        QVERIFY(opt->setSetting(QStringLiteral("swarm_size"), QStringLiteral("5")));
+        // an invalid value is refused with a message naming it
+        QVERIFY(opt->setSetting(QStringLiteral("swarm_size"), QStringLiteral("many")));
+        QVERIFY(!opt->start());
+        QVERIFY(!opt->isRunning());
+        QVERIFY2(opt->lastError().contains(QStringLiteral("swarm_size")),
+                 qPrintable(opt->lastError()));
+    }
+
+    // a short run fills the chart while the event loop runs; apply best is undoable
+    void shortRunFillsTheChartAndAppliesTheBest() {
+        MainWindow w;
+        setUp(w, 3);
+        OptimizationPanel* opt = w.optimizationPanel();
+        QSignalSpy rows(opt, &OptimizationPanel::iterationShown);
+        QSignalSpy finished(opt, &OptimizationPanel::runFinished);
+        // a timer of the GUI thread counts its ticks during the run; rows shown while the
+        // run goes on are live updates
+        int ticks = 0;
+        QTimer timer;
+        connect(&timer, &QTimer::timeout, [&ticks] { ++ticks; });
+        timer.start(5);
+        int liveRows = 0;
+        connect(opt, &OptimizationPanel::iterationShown, [&liveRows, opt] {
+            if (opt->isRunning())
+                ++liveRows;
+        });
+
+        opt->startButton()->click();
+        QVERIFY(opt->isRunning());
+        QVERIFY(!opt->startButton()->isEnabled());
+        QVERIFY(opt->stopButton()->isEnabled());
+        QTRY_VERIFY_WITH_TIMEOUT(opt->bestSeries()->count() >= 1, kRunTimeout);
+        const int ticksAtFirstRow = ticks;
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeout);
+        QVERIFY(!opt->isRunning());
+        QVERIFY(!opt->wasCancelled());
+        QCOMPARE(opt->stopReason(), QStringLiteral("iterations"));
+
+        // one point per iteration, the best never worse, the loop ran meanwhile
+        QCOMPARE(rows.count(), 3);
+        QCOMPARE(opt->bestSeries()->count(), 3);
+        QCOMPARE(opt->meanSeries()->count(), 3);
+        for (int i = 0; i < 3; ++i)
+            QCOMPARE(opt->bestSeries()->at(i).x(), double(i + 1));
+        QVERIFY(opt->bestSeries()->at(2).y() <= opt->bestSeries()->at(0).y());
+        QVERIFY(ticksAtFirstRow > 0);
+        QCOMPARE(liveRows, 3);
+        QVERIFY(opt->progressLabel()->text().contains(QStringLiteral("evaluations/s")));
+
+        // the best parameters in the table
+        const int n = sim::parameterSpace(w.document()->config()).size();
+        QCOMPARE(opt->bestTable()->rowCount(), n);
+        QCOMPARE(opt->bestTable()->item(0, 0)->text(), opt->parameterNames().first());
+        QCOMPARE(opt->bestParameters().size(), n);
+
+        // apply best: the design takes the parameters, and undo brings it back
+        const model::RobotDesign before = w.document()->design();
+        QVERIFY(opt->applyButton()->isEnabled());
+        opt->applyButton()->click();
+        QVERIFY(!(w.document()->design() == before));
+        const model::RobotConfig expected =
+            sim::withParameters(w.document()->config(), opt->bestParameters());
+        QCOMPARE(w.document()->design(), expected.design);
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+        w.document()->undoStack()->undo();
+        QCOMPARE(w.document()->design(), before);
+        w.document()->undoStack()->redo();
+        QCOMPARE(w.document()->design(), expected.design);
+    }
+
+    // stop ends the run early and the workers with it
+    void stopStopsTheRun() {
+        MainWindow w;
+        setUp(w, 1000);
+        OptimizationPanel* opt = w.optimizationPanel();
+        QSignalSpy finished(opt, &OptimizationPanel::runFinished);
+        QVERIFY2(opt->start(), qPrintable(opt->lastError()));
+        QTRY_VERIFY_WITH_TIMEOUT(opt->bestSeries()->count() >= 1, kRunTimeout);
+        opt->stopButton()->click();
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeout);
+        QVERIFY(!opt->isRunning());
+        QVERIFY(opt->wasCancelled());
+        QVERIFY(opt->rows().size() < 1000);
+        const int points = opt->bestSeries()->count();
+        QTest::qWait(300);
+        QCOMPARE(opt->bestSeries()->count(), points);
+        QVERIFY(opt->startButton()->isEnabled());
+    }
+
+    // a stopped run with a checkpoint goes on from it to its last iteration
+    void resumeFromCheckpoint() {
+        QTemporaryDir dir;
+        MainWindow w;
+        setUp(w, 3);
+        OptimizationPanel* opt = w.optimizationPanel();
+        QSignalSpy finished(opt, &OptimizationPanel::runFinished);
+        opt->checkpointEdit()->setText(dir.filePath(QStringLiteral("run.ckpt")));
+        QVERIFY2(opt->start(), qPrintable(opt->lastError()));
+        QTRY_VERIFY_WITH_TIMEOUT(opt->rows().size() >= 1, kRunTimeout);
+        opt->stop();
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeout);
+        QVERIFY(QFile::exists(dir.filePath(QStringLiteral("run.ckpt"))));
+        const size_t done = opt->rows().size();
+
+        // resuming shows the saved curve and completes the run
+        QVERIFY(opt->resume());
+        QVERIFY(opt->bestSeries()->count() >= 1);
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 2, kRunTimeout);
+        QVERIFY(!opt->wasCancelled());
+        QCOMPARE(opt->rows().size(), size_t(3));
+        QVERIFY(done <= 3);
+        for (int i = 0; i < 3; ++i)
+            QCOMPARE(opt->rows()[size_t(i)].iteration, qint64(i + 1));
+
+        // a missing checkpoint is an error, not a run
+        opt->checkpointEdit()->setText(dir.filePath(QStringLiteral("missing.ckpt")));
+        QVERIFY(!opt->resume());
+        QVERIFY(!opt->isRunning());
+        QVERIFY(!opt->lastError().isEmpty());
+    }
+
+    // watch best gait: the simulation view plays the best parameters
+    void watchBestPlaysTheBestGait() {
+        MainWindow w;
+        setUp(w, 1);
+        OptimizationPanel* opt = w.optimizationPanel();
+        QSignalSpy finished(opt, &OptimizationPanel::runFinished);
+        QVERIFY2(opt->start(), qPrintable(opt->lastError()));
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeout);
+        opt->watchButton()->click();
+        const model::RobotConfig best =
+            sim::withParameters(w.document()->config(), opt->bestParameters());
+        QCOMPARE(w.simulationPanel()->config(), best);
+        QTRY_VERIFY_WITH_TIMEOUT(
+            w.simulationPanel()->lastSnapshot() && w.simulationPanel()->lastSnapshot()->steps > 0,
+            kRunTimeout);
+        // the design itself is unchanged
+        QCOMPARE(w.document()->undoStack()->count(), 0);
+    }
+
+    // closing the window during a run stops it
+    void closingStopsTheRun() {
+        MainWindow w;
+        setUp(w, 1000);
+        w.show();
+        OptimizationPanel* opt = w.optimizationPanel();
+        QVERIFY2(opt->start(), qPrintable(opt->lastError()));
+        QVERIFY(opt->isRunning());
+        QVERIFY(w.close());
+        QVERIFY(!opt->isRunning());
+    }
+};
+
+QTEST_MAIN(TestOptimizationPanel)
+#include "test_optimization_panel.moc"
