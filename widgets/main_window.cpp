@@ -5,6 +5,7 @@
 #include "sim/gait_evaluation.h"
 #include "widgets/assembly_view.h"
 #include "widgets/attach_panel.h"
+#include "widgets/cpg_editor.h"
 #include "widgets/design_document.h"
 #include "widgets/module_tree_model.h"
 #include "widgets/optimization_panel.h"
@@ -121,6 +122,28 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(simulation_, &SimulationPanel::posesChanged, view_, &AssemblyView::setLivePoses);
     connect(simulation_, &SimulationPanel::designShown, view_, &AssemblyView::clearLivePoses);
 
+    // the CPG editor asks for link edits
+    connect(cpg_, &CpgEditor::linkParamRequested, this,
+            [this](const QString& child, const QString& from, const QString& name,
+                   const cpg::ParamSpec& spec) {
+                const auto r = document_->edit(
+                    tr("Set %1 of the link %2 \u2192 %3").arg(name, from, child), [&](auto& d) {
+                        if (spec.open && !(spec.min < spec.max))
+                            return model::EditResult::refused(
+                                tr("an open parameter needs min below max"));
+                        cpg::NetworkSpec network = d.network();
+                        for (cpg::NeuronSpec& neuron : network.neurons)
+                            if (neuron.id == child)
+                                for (cpg::LinkSpec& link : neuron.links)
+                                    if (link.from == from) {
+                                        link.params[name] = spec;
+                                        return d.setNetwork(network);
+                                    }
+                        return model::EditResult::refused(tr("there is no such link"));
+                    });
+                reportRefusal(tr("Cannot edit the link %1 \u2192 %2").arg(from, child), r.reason());
+            });
+
     // the optimization view's best parameters go to the design or the simulation
     connect(optimization_, &OptimizationPanel::applyBestRequested, this,
             &MainWindow::applyParameters);
@@ -184,6 +207,14 @@ void MainWindow::createDocks() {
     optimizationDock_->setWidget(optimization_);
     addDockWidget(Qt::BottomDockWidgetArea, optimizationDock_);
     tabifyDockWidget(simulationDock_, optimizationDock_);
+
+    // the CPG graph, in a tab too
+    cpg_ = new CpgEditor(this);
+    cpgDock_ = new QDockWidget(tr("CPG"), this);
+    cpgDock_->setObjectName(QStringLiteral("cpgDock"));
+    cpgDock_->setWidget(cpg_);
+    addDockWidget(Qt::BottomDockWidgetArea, cpgDock_);
+    tabifyDockWidget(optimizationDock_, cpgDock_);
     simulationDock_->raise();
 }
 
@@ -241,6 +272,7 @@ void MainWindow::designChanged() {
     symmetry_->setDesign(d);
     simulation_->setConfig(document_->config());
     optimization_->setConfig(document_->config());
+    cpg_->setDesign(d);
     view_->setHighlight({});
     // keep the selection when it still exists
     if (!d.module(selectedModule_))

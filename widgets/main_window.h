@@ -23,6 +23,7 @@ class AssemblyView;
 class AttachPanel;
 class DesignDocument;
 class ModuleTreeModel;
+class CpgEditor;
 class OptimizationPanel;
 class PropertyPanel;
 class SimulationPanel;
@@ -50,6 +51,9 @@ public:
     /// The live simulation view and its dock.
     SimulationPanel* simulationPanel() const { return simulation_; }
     QDockWidget* simulationDock() const { return simulationDock_; }
+    /// The CPG editor and its dock.
+    CpgEditor* cpgEditor() const { return cpg_; }
+    QDockWidget* cpgDock() const { return cpgDock_; }
     /// The optimization view and its dock.
     OptimizationPanel* optimizationPanel() const { return optimization_; }
     QDockWidget* optimizationDock() const { return optimizationDock_; }
@@ -123,6 +127,8 @@ private:
     QDockWidget* simulationDock_ = nullptr;
     OptimizationPanel* optimization_ = nullptr;
     QDockWidget* optimizationDock_ = nullptr;
+    CpgEditor* cpg_ = nullptr;
+    QDockWidget* cpgDock_ = nullptr;
     QMenu* recentMenu_ = nullptr;
     QAction* deleteAction_ = nullptr;
     QString selectedModule_;
