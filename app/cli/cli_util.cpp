@@ -45,6 +45,15 @@ int parseOrExit(QCommandLineParser& parser, const QStringList& args, const QStri
     return -1;
 }
 
+bool expectOneFile(const QCommandLineParser& parser, const QStringList& args) {
+    if (parser.positionalArguments().size() == 1)
+        return true;
+    err() << args.value(0) << ": expected one FILE\nRun '" << args.value(0)
+          << " --help' for usage.\n";
+    err().flush();
+    return false;
+}
+
 void printJson(const QJsonObject& obj) {
     out() << QJsonDocument(obj).toJson(QJsonDocument::Indented);
     out().flush();

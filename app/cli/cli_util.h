@@ -15,6 +15,10 @@ QTextStream& err();
 /// Returns -1 to go on, otherwise the exit code to return (0 after --help, 2 after an error).
 int parseOrExit(QCommandLineParser& parser, const QStringList& args, const QString& description);
 
+/// Whether the command got exactly one positional argument; prints "<command>: expected one
+/// FILE" and the usage hint otherwise.
+bool expectOneFile(const QCommandLineParser& parser, const QStringList& args);
+
 /// Prints obj as indented JSON on standard output.
 void printJson(const QJsonObject& obj);
 

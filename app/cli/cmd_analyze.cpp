@@ -57,11 +57,8 @@ int runAnalyze(const QStringList& args) {
                        "module pairs and the body posture that makes them most symmetric."));
     if (exit >= 0)
         return exit;
-    if (parser.positionalArguments().size() != 1) {
-        err() << args.value(0) << ": expected one FILE\nRun '" << args.value(0)
-              << " --help' for usage.\n";
+    if (!expectOneFile(parser, args))
         return 2;
-    }
     bool ok = true;
     symmetry::PostureSettings settings;
     settings.tolerance = numberOption(parser, QStringLiteral("tolerance"), 0, 180, &ok);

@@ -32,11 +32,8 @@ int runDesignCpg(const QStringList& args) {
                        "Writes the configuration with the new CPG and its open parameters."));
     if (exit >= 0)
         return exit;
-    if (parser.positionalArguments().size() != 1) {
-        err() << args.value(0) << ": expected one FILE\nRun '" << args.value(0)
-              << " --help' for usage.\n";
+    if (!expectOneFile(parser, args))
         return 2;
-    }
     symmetry::CpgDesignSettings settings;
     settings.gait = parser.value(gait);
     if (!symmetry::cpgGaitNames().contains(settings.gait)) {

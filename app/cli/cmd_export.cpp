@@ -31,11 +31,8 @@ int runExport(const QStringList& args) {
                        "rigid bodies and the servo limits."));
     if (exit >= 0)
         return exit;
-    if (parser.positionalArguments().size() != 1) {
-        err() << args.value(0) << ": expected one FILE\nRun '" << args.value(0)
-              << " --help' for usage.\n";
+    if (!expectOneFile(parser, args))
         return 2;
-    }
     if (!parser.isSet(format)) {
         err() << args.value(0) << ": --format is required ("
               << sim::exportFormatNames().join(QLatin1Char('|')) << ")\n";

@@ -34,11 +34,8 @@ int runInfo(const QStringList& args) {
                                    "connected, joints, neurons and open parameters."));
     if (exit >= 0)
         return exit;
-    if (parser.positionalArguments().size() != 1) {
-        err() << args.value(0) << ": expected one FILE\nRun '" << args.value(0)
-              << " --help' for usage.\n";
+    if (!expectOneFile(parser, args))
         return 2;
-    }
     const QString file = parser.positionalArguments().first();
     const model::ConfigReadResult r = model::readConfigFile(file);
     if (!r.config) {

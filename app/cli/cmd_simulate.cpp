@@ -78,11 +78,8 @@ int runSimulate(const QStringList& args) {
                                    "and the real-time factor."));
     if (exit >= 0)
         return exit;
-    if (parser.positionalArguments().size() != 1) {
-        err() << args.value(0) << ": expected one FILE\nRun '" << args.value(0)
-              << " --help' for usage.\n";
+    if (!expectOneFile(parser, args))
         return 2;
-    }
     bool ok = true;
     const double seconds = parser.isSet(duration)
                                ? numberOption(parser, QStringLiteral("duration"), 1e-3, 1e5, &ok)
