@@ -2,12 +2,12 @@
 
 #include <QCheckBox>
 #include <QDoubleSpinBox>
-#include <QFormLayout>
 #include <QGraphicsEllipseItem>
 #include <QGraphicsPathItem>
 #include <QGraphicsScene>
 #include <QGraphicsSimpleTextItem>
 #include <QGraphicsView>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
@@ -38,7 +38,7 @@ CpgEditor::CpgEditor(QWidget* parent) : QWidget(parent) {
     scene_ = new QGraphicsScene(this);
     view_ = new QGraphicsView(scene_, this);
     view_->setRenderHint(QPainter::Antialiasing);
-    view_->setMinimumSize(300, 240);
+    view_->setMinimumSize(200, 100);
 
     // the selected link's phase bias
     title_ = new QLabel(tr("Select a link"), this);
@@ -53,14 +53,18 @@ CpgEditor::CpgEditor(QWidget* parent) : QWidget(parent) {
     share_ = new QLineEdit(this);
     share_->setPlaceholderText(tr("share group (empty: own parameter)"));
     apply_ = new QPushButton(tr("Apply"), this);
-    auto* form = new QFormLayout;
-    form->addRow(title_);
-    form->addRow(tr("Phase bias:"), bias_);
-    form->addRow(open_);
-    form->addRow(tr("Min:"), min_);
-    form->addRow(tr("Max:"), max_);
-    form->addRow(tr("Share:"), share_);
-    form->addRow(apply_);
+    auto* form = new QGridLayout;
+    form->addWidget(title_, 0, 0, 1, 4);
+    form->addWidget(new QLabel(tr("Phase bias:"), this), 1, 0);
+    form->addWidget(bias_, 1, 1);
+    form->addWidget(open_, 1, 2, 1, 2);
+    form->addWidget(new QLabel(tr("Min:"), this), 2, 0);
+    form->addWidget(min_, 2, 1);
+    form->addWidget(new QLabel(tr("Max:"), this), 2, 2);
+    form->addWidget(max_, 2, 3);
+    form->addWidget(new QLabel(tr("Share:"), this), 3, 0);
+    form->addWidget(share_, 3, 1, 1, 3);
+    form->addWidget(apply_, 4, 3);
     auto* side = new QVBoxLayout;
     side->addLayout(form);
     side->addStretch(1);

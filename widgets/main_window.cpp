@@ -193,7 +193,9 @@ void MainWindow::createDocks() {
     symmetryDock_->setWidget(symmetry_);
     addDockWidget(Qt::LeftDockWidgetArea, symmetryDock_);
 
-    // the live simulation
+    // the live simulation, below the 3D view only
+    setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
+    setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
     simulation_ = new SimulationPanel(this);
     simulationDock_ = new QDockWidget(tr("Simulation"), this);
     simulationDock_->setObjectName(QStringLiteral("simulationDock"));
@@ -216,6 +218,8 @@ void MainWindow::createDocks() {
     addDockWidget(Qt::BottomDockWidgetArea, cpgDock_);
     tabifyDockWidget(optimizationDock_, cpgDock_);
     simulationDock_->raise();
+    // the 3D view keeps most of the height
+    resizeDocks({simulationDock_}, {200}, Qt::Vertical);
 }
 
 void MainWindow::createActions() {

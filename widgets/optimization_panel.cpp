@@ -8,7 +8,7 @@
 #include "sim/gait_evaluation.h"
 
 #include <QComboBox>
-#include <QFormLayout>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -68,12 +68,17 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     settings_->setHorizontalHeaderLabels({tr("Setting"), tr("Value")});
     settings_->horizontalHeader()->setStretchLastSection(true);
     settings_->verticalHeader()->hide();
-    auto* form = new QFormLayout;
-    form->addRow(tr("Algorithm:"), algorithm_);
-    form->addRow(tr("Iterations:"), iterations_);
-    form->addRow(tr("Threads:"), threads_);
-    form->addRow(tr("Seed:"), seed_);
-    form->addRow(tr("Checkpoint:"), checkpoint_);
+    auto* form = new QGridLayout;
+    form->addWidget(new QLabel(tr("Algorithm:"), this), 0, 0);
+    form->addWidget(algorithm_, 0, 1);
+    form->addWidget(new QLabel(tr("Iterations:"), this), 0, 2);
+    form->addWidget(iterations_, 0, 3);
+    form->addWidget(new QLabel(tr("Threads:"), this), 1, 0);
+    form->addWidget(threads_, 1, 1);
+    form->addWidget(new QLabel(tr("Seed:"), this), 1, 2);
+    form->addWidget(seed_, 1, 3);
+    form->addWidget(new QLabel(tr("Checkpoint:"), this), 2, 0);
+    form->addWidget(checkpoint_, 2, 1, 1, 3);
 
     // the buttons
     start_ = new QPushButton(tr("Start"), this);
@@ -81,17 +86,23 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     resume_ = new QPushButton(tr("Resume"), this);
     apply_ = new QPushButton(tr("Apply best"), this);
     watch_ = new QPushButton(tr("Watch best gait"), this);
-    auto* buttons = new QHBoxLayout;
-    for (QPushButton* b : {start_, stop_, resume_, apply_, watch_})
-        buttons->addWidget(b);
+    auto* buttons = new QGridLayout;
+    buttons->addWidget(start_, 0, 0);
+    buttons->addWidget(stop_, 0, 1);
+    buttons->addWidget(resume_, 0, 2);
+    buttons->addWidget(apply_, 1, 0);
+    buttons->addWidget(watch_, 1, 1, 1, 2);
 
     // the chart and the best parameters
     best_ = new QLineSeries(this);
     best_->setName(tr("best"));
     mean_ = new QLineSeries(this);
     mean_->setName(tr("mean"));
+    // compact: the title as tool tip, the legend on the right
     auto* chart = new QChart;
-    chart->setTitle(tr("Objective 1/(1+D) per iteration"));
+    chart->setToolTip(tr("Objective 1/(1+D) per iteration"));
+    chart->setMargins(QMargins(2, 2, 2, 2));
+    chart->legend()->setAlignment(Qt::AlignRight);
     x_ = new QValueAxis(chart);
     x_->setTitleText(tr("iteration"));
     x_->setLabelFormat(QStringLiteral("%d"));
@@ -108,7 +119,7 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     }
     chart_ = new QChartView(chart, this);
     chart_->setRenderHint(QPainter::Antialiasing);
-    chart_->setMinimumHeight(180);
+    chart_->setMinimumHeight(100);
     bestTable_ = new QTableWidget(0, 2, this);
     bestTable_->setHorizontalHeaderLabels({tr("Parameter"), tr("Best value")});
     bestTable_->horizontalHeader()->setStretchLastSection(true);
@@ -119,11 +130,13 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     auto* left = new QVBoxLayout;
     left->addLayout(form);
     left->addWidget(settings_, 1);
+    auto* results = new QHBoxLayout;
+    results->addWidget(chart_, 2);
+    results->addWidget(bestTable_, 1);
     auto* right = new QVBoxLayout;
     right->addLayout(buttons);
-    right->addWidget(chart_, 2);
+    right->addLayout(results, 1);
     right->addWidget(progress_);
-    right->addWidget(bestTable_, 1);
     auto* layout = new QHBoxLayout(this);
     layout->addLayout(left, 1);
     layout->addLayout(right, 2);

@@ -23,11 +23,17 @@ constexpr double kTraceWindow = 20.0;
 // a chart with time on x, the given series, and its two axes
 QChartView* makeChart(const QString& title, const std::vector<QLineSeries*>& series, QValueAxis** x,
                       QValueAxis** y, const QString& yTitle, QWidget* parent) {
+    // compact: the title as tool tip, the legend on the right
     auto* chart = new QChart;
-    chart->setTitle(title);
+    chart->setToolTip(title);
+    chart->setMargins(QMargins(2, 2, 2, 2));
+    chart->legend()->setAlignment(Qt::AlignRight);
+    chart->legend()->setVisible(series.size() > 1);
     *x = new QValueAxis(chart);
     (*x)->setTitleText(QObject::tr("time [s]"));
     (*x)->setRange(0, kTraceWindow);
+    (*x)->setLabelFormat(QStringLiteral("%.0f"));
+    (*x)->setTickCount(5);
     *y = new QValueAxis(chart);
     (*y)->setTitleText(yTitle);
     chart->addAxis(*x, Qt::AlignBottom);
@@ -39,7 +45,7 @@ QChartView* makeChart(const QString& title, const std::vector<QLineSeries*>& ser
     }
     auto* view = new QChartView(chart, parent);
     view->setRenderHint(QPainter::Antialiasing);
-    view->setMinimumHeight(160);
+    view->setMinimumHeight(100);
     return view;
 }
 
@@ -78,7 +84,7 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     distance_->setName(tr("distance"));
     traceView_ = makeChart(tr("Neuron output and servo angle"), {output_, target_, angle_},
                            &traceX_, &traceY_, tr("angle [\u00b0]"), this);
-    distanceView_ = makeChart(tr("Distance covered by the centre of mass"), {distance_},
+    distanceView_ = makeChart(tr("Distance covered by the centre of mass [m]"), {distance_},
                               &distanceX_, &distanceY_, tr("distance [m]"), this);
     auto* charts = new QHBoxLayout;
     charts->addWidget(traceView_, 2);
