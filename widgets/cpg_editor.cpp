@@ -1,6 +1,7 @@
 #include "widgets/cpg_editor.h"
 
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QGraphicsEllipseItem>
 #include <QGraphicsPathItem>
@@ -42,9 +43,11 @@ CpgEditor::CpgEditor(QWidget* parent) : QWidget(parent) {
 
     // the selected link's phase bias
     title_ = new QLabel(tr("Select a link"), this);
-    bias_ = new QDoubleSpinBox(this);
-    bias_->setRange(-360, 360);
-    bias_->setSuffix(QStringLiteral("\u00b0"));
+    param_ = new QComboBox(this);
+    param_->addItems({QStringLiteral("phase_bias"), QStringLiteral("weight")});
+    value_ = new QDoubleSpinBox(this);
+    value_->setRange(-360, 360);
+    value_->setDecimals(3);
     open_ = new QCheckBox(tr("open for optimization"), this);
     min_ = new QDoubleSpinBox(this);
     min_->setRange(-360, 360);
@@ -55,8 +58,8 @@ CpgEditor::CpgEditor(QWidget* parent) : QWidget(parent) {
     apply_ = new QPushButton(tr("Apply"), this);
     auto* form = new QGridLayout;
     form->addWidget(title_, 0, 0, 1, 4);
-    form->addWidget(new QLabel(tr("Phase bias:"), this), 1, 0);
-    form->addWidget(bias_, 1, 1);
+    form->addWidget(param_, 1, 0);
+    form->addWidget(value_, 1, 1);
     form->addWidget(open_, 1, 2, 1, 2);
     form->addWidget(new QLabel(tr("Min:"), this), 2, 0);
     form->addWidget(min_, 2, 1);
@@ -85,13 +88,14 @@ CpgEditor::CpgEditor(QWidget* parent) : QWidget(parent) {
         if (child_.isEmpty())
             return;
         cpg::ParamSpec spec;
-        spec.value = bias_->value();
+        spec.value = value_->value();
         spec.open = open_->isChecked();
         spec.min = spec.open ? min_->value() : 0.0;
         spec.max = spec.open ? max_->value() : 0.0;
         spec.share = spec.open ? share_->text().trimmed() : QString();
-        Q_EMIT linkParamRequested(child_, from_, QStringLiteral("phase_bias"), spec);
+        Q_EMIT linkParamRequested(child_, from_, param_->currentText(), spec);
     });
+    connect(param_, &QComboBox::currentTextChanged, this, &CpgEditor::showSelected);
     showSelected();
 }
 
@@ -181,9 +185,13 @@ bool CpgEditor::selectLink(const QString& child, const QString& from) {
 }
 
 void CpgEditor::showSelected() {
-    // the selected link's phase bias, or nothing to edit
+    // the chosen parameter of the selected link, or nothing to edit
     const bool any = !child_.isEmpty();
-    for (QWidget* w : std::initializer_list<QWidget*>{bias_, open_, min_, max_, share_, apply_})
+    const QString name = param_->currentText();
+    const bool angle = name == QLatin1String("phase_bias");
+    value_->setSuffix(angle ? QStringLiteral("\u00b0") : QString());
+    for (QWidget* w :
+         std::initializer_list<QWidget*>{param_, value_, open_, min_, max_, share_, apply_})
         w->setEnabled(any);
     if (!any) {
         title_->setText(tr("Select a link"));
@@ -194,13 +202,14 @@ void CpgEditor::showSelected() {
         if (neuron.id == child_)
             for (const cpg::LinkSpec& link : neuron.links)
                 if (link.from == from_) {
-                    const auto it = link.params.find(QStringLiteral("phase_bias"));
-                    const cpg::ParamSpec spec =
-                        it == link.params.end() ? cpg::ParamSpec() : it->second;
-                    bias_->setValue(spec.value);
+                    const auto it = link.params.find(name);
+                    cpg::ParamSpec spec = it == link.params.end() ? cpg::ParamSpec() : it->second;
+                    if (it == link.params.end() && !angle)
+                        spec.value = 1.0;
+                    value_->setValue(spec.value);
                     open_->setChecked(spec.open);
-                    min_->setValue(spec.open ? spec.min : -180);
-                    max_->setValue(spec.open ? spec.max : 180);
+                    min_->setValue(spec.open ? spec.min : angle ? -180 : 0);
+                    max_->setValue(spec.open ? spec.max : angle ? 180 : 2);
                     share_->setText(spec.share);
                 }
 }

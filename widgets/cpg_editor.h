@@ -1,15 +1,16 @@
 #pragma once
 // CpgEditor: the CPG graph of the design (QGraphicsView): neurons as nodes labelled by id,
 // module and joint; links as arrows parent -> child labelled with weight and phase bias.
-// Selecting a link shows its phase bias with its open flag, bounds and share group; the
-// change goes out as linkParamRequested(), which the main window applies as one undoable
-// edit of the design (saved in the XML with it).
+// Selecting a link shows one of its parameters (phase bias or weight) with its open flag,
+// bounds and share group; the change goes out as linkParamRequested(), which the main window
+// applies as one undoable edit of the design (saved in the XML with it).
 
 #include "core/model/robot_design.h"
 
 #include <QWidget>
 
 class QCheckBox;
+class QComboBox;
 class QDoubleSpinBox;
 class QGraphicsScene;
 class QGraphicsView;
@@ -26,7 +27,7 @@ public:
 
     /// Shows the design's CPG; keeps the selected link when it still exists.
     void setDesign(const model::RobotDesign& design);
-    /// Selects the link from -> child (empty ids: none) and shows its phase bias.
+    /// Selects the link from -> child (empty ids: none) and shows the chosen parameter.
     bool selectLink(const QString& child, const QString& from);
     /// The selected link (child, from), empty when none.
     const QString& selectedChild() const { return child_; }
@@ -40,7 +41,9 @@ public:
 
     /// The scene and the widgets, for tests and keyboard users.
     QGraphicsScene* scene() const { return scene_; }
-    QDoubleSpinBox* phaseBiasBox() const { return bias_; }
+    /// The link parameter edited ("phase_bias" or "weight") and its value.
+    QComboBox* paramBox() const { return param_; }
+    QDoubleSpinBox* valueBox() const { return value_; }
     QCheckBox* openBox() const { return open_; }
     QDoubleSpinBox* minBox() const { return min_; }
     QDoubleSpinBox* maxBox() const { return max_; }
@@ -62,7 +65,8 @@ private:
     QGraphicsScene* scene_ = nullptr;
     QGraphicsView* view_ = nullptr;
     QLabel* title_ = nullptr;
-    QDoubleSpinBox* bias_ = nullptr;
+    QComboBox* param_ = nullptr;
+    QDoubleSpinBox* value_ = nullptr;
     QCheckBox* open_ = nullptr;
     QDoubleSpinBox* min_ = nullptr;
     QDoubleSpinBox* max_ = nullptr;

@@ -1,5 +1,5 @@
-// The CPG editor on the quadruped: its graph, a phase bias changed and a link parameter
-// marked open and shared, each one undoable and kept through save and load.
+// The CPG editor on the quadruped: its graph, a phase bias and a weight changed and a link
+// parameter marked open and shared, each one undoable and kept through save and load.
 #include "core/model/config_xml.h"
 #include "sim/gait_evaluation.h"
 #include "widgets/cpg_editor.h"
@@ -7,6 +7,7 @@
 #include "widgets/main_window.h"
 
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QGraphicsItem>
 #include <QGraphicsScene>
@@ -79,13 +80,23 @@ private Q_SLOTS:
 
         // the phase bias of thorax -> hip_a to 45 degrees, still open and shared
         QVERIFY(cpg->selectLink(hip, thorax));
-        QCOMPARE(cpg->phaseBiasBox()->value(), 90.0);
+        QCOMPARE(cpg->valueBox()->value(), 90.0);
         QVERIFY(cpg->openBox()->isChecked());
         QCOMPARE(cpg->shareEdit()->text(), QStringLiteral("hip_thorax_bias"));
-        cpg->phaseBiasBox()->setValue(45);
+        cpg->valueBox()->setValue(45);
         cpg->applyButton()->click();
         QCOMPARE(phaseBias(w.document()->design(), hip, thorax).value, 45.0);
         QCOMPARE(cpg->linkLabel(hip, thorax), QStringLiteral("w 1, \u03c8 45\u00b0"));
+
+        // its weight to 0.5, a second edit of the same link
+        cpg->paramBox()->setCurrentText(QStringLiteral("weight"));
+        QCOMPARE(cpg->valueBox()->value(), 1.0);
+        QVERIFY(!cpg->openBox()->isChecked());
+        cpg->valueBox()->setValue(0.5);
+        cpg->applyButton()->click();
+        QCOMPARE(cpg->linkLabel(hip, thorax), QStringLiteral("w 0.5, \u03c8 45\u00b0"));
+        cpg->paramBox()->setCurrentText(QStringLiteral("phase_bias"));
+        QCOMPARE(cpg->valueBox()->value(), 45.0);
 
         // the fixed phase bias of hip_a -> leg_a.j0 made open, bounded and shared
         QVERIFY(cpg->selectLink(leg, hip));
@@ -104,7 +115,7 @@ private Q_SLOTS:
         QVERIFY(sim::parameterSpace(w.document()->config())
                     .names()
                     .contains(QStringLiteral("leg_bias")));
-        QCOMPARE(w.document()->undoStack()->count(), 2);
+        QCOMPARE(w.document()->undoStack()->count(), 3);
 
         // save and load keep both edits
         QVERIFY(w.saveFile(path));
@@ -116,7 +127,7 @@ private Q_SLOTS:
         QVERIFY(reopened.openFile(path));
         QCOMPARE(reopened.document()->design(), w.document()->design());
         QCOMPARE(reopened.cpgEditor()->linkLabel(hip, thorax),
-                 QStringLiteral("w 1, \u03c8 45\u00b0"));
+                 QStringLiteral("w 0.5, \u03c8 45\u00b0"));
 
         // undo both, redo both
         QUndoStack* undo = w.document()->undoStack();
@@ -124,8 +135,11 @@ private Q_SLOTS:
         QVERIFY(!phaseBias(w.document()->design(), leg, hip).open);
         QCOMPARE(sim::parameterSpace(w.document()->config()).size(), dimensions);
         undo->undo();
+        QCOMPARE(cpg->linkLabel(hip, thorax), QStringLiteral("w 1, \u03c8 45\u00b0"));
+        undo->undo();
         QCOMPARE(phaseBias(w.document()->design(), hip, thorax).value, 90.0);
         QCOMPARE(cpg->linkLabel(hip, thorax), QStringLiteral("w 1, \u03c8 90\u00b0"));
+        undo->redo();
         undo->redo();
         undo->redo();
         QCOMPARE(phaseBias(w.document()->design(), hip, thorax).value, 45.0);
