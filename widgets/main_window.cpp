@@ -1,7 +1,9 @@
 #include "widgets/main_window.h"
 
 #include "core/model/config_xml.h"
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "sim/export/exporters.h"
 #include "sim/gait_evaluation.h"
 #include "widgets/assembly_view.h"
 #include "widgets/attach_panel.h"
@@ -238,6 +240,19 @@ void MainWindow::createActions() {
     saveAction->setShortcut(QKeySequence::Save);
     QAction* saveAsAction = file->addAction(tr("Save &As\u2026"), this, [this] { saveAs(); });
     saveAsAction->setShortcut(QKeySequence::SaveAs);
+    // export for other simulators (the seed's worldMaker, URDF, MuJoCo)
+    QMenu* exportMenu = file->addMenu(tr("&Export"));
+    const std::pair<const char*, QString> formats[] = {{"wbt", tr("&Webots World\u2026")},
+                                                       {"urdf", tr("&URDF\u2026")},
+                                                       {"mjcf", tr("&MuJoCo MJCF\u2026")}};
+    for (const auto& [format, label] : formats) {
+        const QString name = QLatin1String(format);
+        exportMenu->addAction(label, this, [this, name] {
+            const QString path = askExportFileName(name);
+            if (!path.isEmpty())
+                exportFile(name, path);
+        });
+    }
     file->addSeparator();
     QAction* quitAction = file->addAction(tr("&Quit"), this, &QWidget::close);
     quitAction->setShortcut(QKeySequence::Quit);
@@ -464,6 +479,22 @@ bool MainWindow::saveFile(const QString& path) {
     return true;
 }
 
+bool MainWindow::exportFile(const QString& format, const QString& path) {
+    QString error;
+    try {
+        const QByteArray bytes = sim::exportRobot(document_->config(), format);
+        if (writeFileAtomically(path, bytes, &error)) {
+            statusBar()->showMessage(tr("Exported %1").arg(path));
+            return true;
+        }
+    } catch (const Error& e) {
+        error = e.message();
+    }
+    lastError_ = error;
+    showError(tr("Could not export %1").arg(QFileInfo(path).fileName()), error);
+    return false;
+}
+
 bool MainWindow::save() {
     if (document_->filePath().isEmpty())
         return saveAs();
@@ -518,6 +549,17 @@ QString MainWindow::askOpenFileName() {
 QString MainWindow::askSaveFileName() {
     return QFileDialog::getSaveFileName(this, tr("Save configuration"), document_->filePath(),
                                         tr("Roombots configurations (*.xml)"));
+}
+
+QString MainWindow::askExportFileName(const QString& format) {
+    const auto f = sim::exportFormatFromName(format);
+    const QString suffix = f ? sim::exportFileSuffix(*f) : format;
+    QString suggestion = document_->filePath();
+    if (!suggestion.isEmpty())
+        suggestion = QFileInfo(suggestion).path() + QLatin1Char('/') +
+                     QFileInfo(suggestion).completeBaseName() + QLatin1Char('.') + suffix;
+    return QFileDialog::getSaveFileName(this, tr("Export"), suggestion,
+                                        tr("%1 files (*.%2)").arg(format.toUpper(), suffix));
 }
 
 void MainWindow::showError(const QString& title, const QString& text) {

@@ -71,6 +71,9 @@ public:
     bool openFile(const QString& path);
     /// Saves to path (becomes the document's file); shows the error on failure.
     bool saveFile(const QString& path);
+    /// Exports the design for another simulator (format "wbt", "urdf" or "mjcf", see
+    /// sim/export/exporters.h) to path, atomically; shows the error on failure.
+    bool exportFile(const QString& format, const QString& path);
     /// Starts a new design with one module after asking about unsaved changes.
     bool newDocument();
     /// Asks about unsaved changes when there are some; false when the user cancels.
@@ -95,6 +98,8 @@ protected:
     virtual QString askOpenFileName();
     /// Asks for a file to save to (a file dialog; tests override it). Empty: cancelled.
     virtual QString askSaveFileName();
+    /// Asks for the file to export to in format (a file dialog; tests override it).
+    virtual QString askExportFileName(const QString& format);
     /// Shows an error to the user (a message box; tests override it).
     virtual void showError(const QString& title, const QString& text);
 

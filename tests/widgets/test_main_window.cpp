@@ -2,6 +2,7 @@
 // the new module's face and rotation, setting joints and rotations in the property panel,
 // undo/redo, saving, opening broken files and closing with unsaved changes.
 #include "core/model/config_xml.h"
+#include "sim/export/exporters.h"
 #include "widgets/assembly_view.h"
 #include "widgets/attach_panel.h"
 #include "widgets/design_document.h"
@@ -15,6 +16,8 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
+#include <QMenu>
+#include <QMenuBar>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QStatusBar>
@@ -35,6 +38,8 @@ public:
     std::deque<UnsavedChoice> unsavedAnswers;
     int unsavedQuestions = 0;
     QString saveFileName;
+    QString exportFileName;
+    QStringList exportFormats;
     QStringList errors;
 
 protected:
@@ -48,6 +53,10 @@ protected:
     }
     QString askOpenFileName() override { return QString(); }
     QString askSaveFileName() override { return saveFileName; }
+    QString askExportFileName(const QString& format) override {
+        exportFormats << format;
+        return exportFileName;
+    }
     void showError(const QString& title, const QString& text) override {
         errors << title + QLatin1Char('\n') + text;
     }
@@ -390,6 +399,37 @@ private Q_SLOTS:
         w.unsavedAnswers = {MainWindow::UnsavedChoice::Discard};
         QVERIFY(w.close());
         QCOMPARE(w.unsavedQuestions, 3);
+    }
+
+    void exportMenuWritesEachFormat() {
+        ScriptedWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        QTemporaryDir dir;
+        // File > Export > each format, as a user picks it from the menu
+        QMenu* exportMenu = nullptr;
+        for (QAction* a : w.menuBar()->actions())
+            if (a->menu())
+                for (QAction* b : a->menu()->actions())
+                    if (b->menu() && b->text().remove(QLatin1Char('&')) == QLatin1String("Export"))
+                        exportMenu = b->menu();
+        QVERIFY(exportMenu);
+        QCOMPARE(exportMenu->actions().size(), 3);
+        int i = 0;
+        for (QAction* a : exportMenu->actions()) {
+            w.exportFileName = dir.filePath(QStringLiteral("robot%1").arg(i++));
+            a->trigger();
+            QFile f(w.exportFileName);
+            QVERIFY2(f.open(QIODevice::ReadOnly), qPrintable(w.exportFileName));
+            QCOMPARE(f.readAll(), sim::exportRobot(w.document()->config(), w.exportFormats.last()));
+        }
+        QCOMPARE(w.exportFormats, (QStringList{QStringLiteral("wbt"), QStringLiteral("urdf"),
+                                               QStringLiteral("mjcf")}));
+        // a place that cannot be written: an error, nothing written
+        QVERIFY(w.errors.isEmpty());
+        QVERIFY(
+            !w.exportFile(QStringLiteral("urdf"), QStringLiteral("/nonexistent-dir/robot.urdf")));
+        QCOMPARE(w.errors.size(), 1);
+        QVERIFY(!QFileInfo::exists(QStringLiteral("/nonexistent-dir/robot.urdf")));
     }
 };
 
