@@ -2,7 +2,9 @@
 
 #include "core/optim/checkpoint.h"
 
+#include <chrono>
 #include <stdexcept>
+#include <thread>
 
 namespace roombots::optim {
 
@@ -11,6 +13,7 @@ RunResult runOptimization(Optimizer& optimizer, Evaluator& evaluator, const RunC
     RunResult result;
     size_t rowsReported = optimizer.log().size();
     const int poll = std::max(1, options.pollIntervalMs);
+    bool pauseReported = false;
     while (!optimizer.finished()) {
         // cancelled: drop the queue, let the running evaluations finish and tell them
         if (callbacks.cancelRequested && callbacks.cancelRequested()) {
@@ -21,12 +24,25 @@ RunResult runOptimization(Optimizer& optimizer, Evaluator& evaluator, const RunC
             result.cancelled = true;
             break;
         }
+        // paused: nothing new is handed out; once nothing is outstanding, wait
+        const bool paused = callbacks.pauseRequested && callbacks.pauseRequested();
+        if (paused && evaluator.outstanding() == 0) {
+            if (!pauseReported && callbacks.onPaused)
+                callbacks.onPaused();
+            pauseReported = true;
+            evaluator.collect(0);  // (lets a back-end serve its events)
+            std::this_thread::sleep_for(std::chrono::milliseconds(poll));
+            continue;
+        }
+        pauseReported = false;
         // hand out what the optimizer wants evaluated
-        const std::vector<Candidate> candidates = optimizer.ask();
-        if (!candidates.empty())
-            evaluator.submit(candidates);
-        else if (evaluator.outstanding() == 0)
-            throw std::logic_error("optimizer waits for results that nobody computes");
+        if (!paused) {
+            const std::vector<Candidate> candidates = optimizer.ask();
+            if (!candidates.empty())
+                evaluator.submit(candidates);
+            else if (evaluator.outstanding() == 0)
+                throw std::logic_error("optimizer waits for results that nobody computes");
+        }
         // tell the results that came back
         for (const EvaluationResult& r : evaluator.collect(poll)) {
             optimizer.tell(r.id, r.evaluation);

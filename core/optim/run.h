@@ -1,7 +1,7 @@
 #pragma once
 // The driver loop: ask the optimizer, evaluate on a back-end, tell the results, until the
-// optimizer is finished or the caller cancels. Used by the CLI, and by the GUI from a worker
-// thread (its callbacks run in the driver's thread).
+// optimizer is finished or the caller cancels; the caller may pause it in between. Used by the
+// CLI, and by the GUI from a worker thread (its callbacks run in the driver's thread).
 
 #include "core/optim/evaluator.h"
 #include "core/optim/optimizer.h"
@@ -20,6 +20,14 @@ struct RunCallbacks {
     /// Polled between steps; returning true stops the run (queued work is dropped, running
     /// evaluations are waited for and told).
     std::function<bool()> cancelRequested;
+    /// Polled between steps; while it returns true no new candidates are asked for: the
+    /// evaluations handed out already are waited for and told (so the batch in progress
+    /// completes, and its iteration is reported when it ends one), then the driver waits,
+    /// polling every pollIntervalMs, until it returns false or cancelRequested returns true.
+    /// A paused run goes on exactly as if it had not paused.
+    std::function<bool()> pauseRequested;
+    /// Each time a pause takes hold (nothing is being evaluated any more, the driver waits).
+    std::function<void()> onPaused;
 };
 
 /// Options of runOptimization().

@@ -1,6 +1,7 @@
 // Evaluation back-ends and the driver: every candidate gets its result, exceptions and NaN
 // become failed evaluations, calculators that are not thread-safe are never run concurrently,
-// cancel stops a run, callbacks and checkpoints come once per iteration.
+// cancel stops a run, a paused run asks for nothing and then goes on to the same result,
+// callbacks and checkpoints come once per iteration.
 #include "core/optim/checkpoint.h"
 #include "core/optim/run.h"
 #include "core/optim/thread_pool_evaluator.h"
@@ -69,6 +70,25 @@ std::vector<EvaluationResult> collectAll(Evaluator& e) {
             all.push_back(r);
     return all;
 }
+
+// an evaluator that counts the candidates submitted to another
+class Counting : public Evaluator {
+public:
+    explicit Counting(Evaluator& inner) : inner_(inner) {}
+    void submit(const std::vector<Candidate>& c) override {
+        submitted += static_cast<int>(c.size());
+        inner_.submit(c);
+    }
+    std::vector<EvaluationResult> collect(int timeoutMs) override {
+        return inner_.collect(timeoutMs);
+    }
+    int outstanding() const override { return inner_.outstanding(); }
+    int cancel() override { return inner_.cancel(); }
+    int submitted = 0;
+
+private:
+    Evaluator& inner_;
+};
 
 }  // namespace
 
@@ -181,6 +201,74 @@ private Q_SLOTS:
         QCOMPARE(pool.outstanding(), 0);
         // the optimizer can go on later from where it stopped
         QVERIFY(!o->finished());
+    }
+
+    // paused mid-batch: the batch completes, nothing new is asked for while paused, and the
+    // run then goes on to exactly the log of a run that never paused
+    void pausedRunGoesOnToTheSameResult() {
+        TestFunction f(TestFunctionKind::Sphere, 4);
+        auto reference = make(QStringLiteral("pso"), f, 7, 300);
+        ThreadPoolEvaluator refPool(f, 2);
+        runOptimization(*reference, refPool);
+
+        auto o = make(QStringLiteral("pso"), f, 7, 300);
+        ThreadPoolEvaluator pool(f, 2);
+        Counting counting(pool);
+        RunOptions options;
+        options.pollIntervalMs = 2;
+        int results = 0, pauses = 0, waits = 0, submittedAtPause = -1;
+        bool paused = false, askedWhilePaused = false;
+        RunCallbacks callbacks;
+        callbacks.onResult = [&](const EvaluationResult&) {
+            // twice, in the middle of a batch
+            if (++results == 25 || results == 143)
+                paused = true;
+        };
+        callbacks.pauseRequested = [&] {
+            if (paused && submittedAtPause >= 0) {
+                // nothing handed out while paused; resume after a few polls
+                askedWhilePaused = askedWhilePaused || counting.submitted != submittedAtPause;
+                if (++waits % 20 == 0) {
+                    paused = false;
+                    submittedAtPause = -1;
+                }
+            }
+            return paused;
+        };
+        callbacks.onPaused = [&] {
+            ++pauses;
+            // the batch in progress is told, and its iteration reported
+            QCOMPARE(pool.outstanding(), 0);
+            QVERIFY(o->pending().empty());
+            QCOMPARE(static_cast<int>(o->evaluations()), results);
+            submittedAtPause = counting.submitted;
+        };
+        const RunResult r = runOptimization(*o, counting, callbacks, options);
+        QVERIFY(!r.cancelled);
+        QCOMPARE(pauses, 2);
+        QCOMPARE(waits, 40);
+        QVERIFY(!askedWhilePaused);
+        QCOMPARE(firstDifference(o->log(), reference->log()), -1);
+        QCOMPARE(r.bestValue, reference->bestValue());
+        QCOMPARE(r.evaluations, reference->evaluations());
+    }
+
+    void cancelEndsAPausedRun() {
+        TestFunction f(TestFunctionKind::Sphere, 4);
+        auto o = make(QStringLiteral("pso"), f, 1, 100000);
+        ThreadPoolEvaluator pool(f, 2);
+        bool paused = false, cancel = false;
+        RunOptions options;
+        options.pollIntervalMs = 2;
+        RunCallbacks callbacks;
+        callbacks.onIteration = [&](const LogRow& row) { paused = row.iteration == 2; };
+        callbacks.pauseRequested = [&] { return paused; };
+        callbacks.onPaused = [&] { cancel = true; };
+        callbacks.cancelRequested = [&] { return cancel; };
+        const RunResult r = runOptimization(*o, pool, callbacks, options);
+        QVERIFY(r.cancelled);
+        QCOMPARE(o->iteration(), qint64(2));
+        QCOMPARE(pool.outstanding(), 0);
     }
 };
 
