@@ -1,5 +1,6 @@
 #include "sim/gait_evaluation.h"
 
+#include "core/model/config_xml.h"
 #include "core/util/error.h"
 #include "sim/simulation.h"
 
@@ -95,6 +96,14 @@ optim::Evaluation GaitCalculator::evaluate(const Eigen::VectorXd& x) {
 
 std::unique_ptr<optim::OFCalculator> GaitCalculator::clone() const {
     return std::make_unique<GaitCalculator>(config_);
+}
+
+std::unique_ptr<optim::OFCalculator> makeCalculatorFromConfigBytes(const QByteArray& config,
+                                                                   const QString& origin) {
+    const model::ConfigReadResult r = model::parseConfig(config, origin);
+    if (!r.config)
+        throw Error(r.errorText());
+    return std::make_unique<GaitCalculator>(*r.config);
 }
 
 }  // namespace roombots::sim

@@ -60,4 +60,11 @@ private:
     model::RobotConfig config_;
 };
 
+/// The objective of a run from the bytes of its configuration file (what an optimizer server
+/// sends its workers): a GaitCalculator of the parsed config. origin names the bytes in error
+/// messages (e.g. "config of 127.0.0.1:7447"). Throws roombots::Error with the file's
+/// problems when it does not parse or check.
+std::unique_ptr<optim::OFCalculator> makeCalculatorFromConfigBytes(const QByteArray& config,
+                                                                   const QString& origin);
+
 }  // namespace roombots::sim

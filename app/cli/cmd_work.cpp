@@ -3,7 +3,6 @@
 // server announces the end of the run.
 #include "app/cli/cli_util.h"
 #include "app/cli/commands.h"
-#include "core/model/config_xml.h"
 #include "core/net/worker.h"
 #include "core/util/error.h"
 #include "sim/gait_evaluation.h"
@@ -72,13 +71,9 @@ int runWork(const QStringList& args) {
     }
 
     // the objective of a config: its gait, simulated
-    const net::CalculatorFactory factory =
-        [target](const QByteArray& bytes) -> std::unique_ptr<optim::OFCalculator> {
-        const model::ConfigReadResult r =
-            model::parseConfig(bytes, QStringLiteral("config of %1").arg(target));
-        if (!r.config)
-            throw Error(r.errorText());
-        return std::make_unique<sim::GaitCalculator>(*r.config);
+    const net::CalculatorFactory factory = [target](const QByteArray& bytes) {
+        return sim::makeCalculatorFromConfigBytes(bytes,
+                                                  QStringLiteral("config of %1").arg(target));
     };
 
     // work until the run is over
