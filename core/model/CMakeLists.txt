@@ -4,4 +4,5 @@ target_sources(roombots_core PRIVATE
   kinematics.h kinematics.cpp
   config.h config.cpp
   config_xml.h config_xml.cpp
+  cpg_edit.h cpg_edit.cpp
 )
