@@ -16,6 +16,13 @@ target_sources(roombots_cli PRIVATE
   cli/cmd_design_cpg.cpp
   cli/cmd_export.cpp
 )
+# the MPI back-end of `roombots optimize --mpi`, when the build has MPI
+if(ROOMBOTS_HAVE_MPI)
+  target_sources(roombots_cli PRIVATE cli/mpi_evaluator.h cli/mpi_evaluator.cpp)
+  target_link_libraries(roombots_cli PUBLIC MPI::MPI_C)
+  # the C API only (no MPI C++ bindings, which need their own library)
+  target_compile_definitions(roombots_cli PRIVATE ROOMBOTS_HAVE_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()
 add_executable(roombots cli/main.cpp)
 target_compile_definitions(roombots PRIVATE ROOMBOTS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(roombots PRIVATE roombots_cli)

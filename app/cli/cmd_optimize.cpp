@@ -6,12 +6,154 @@
 // (3) running it with progress on stderr, log, checkpoints and the result on stdout
 // (runProblem). Modes: --function NAME (a built-in test function); CONFIG.xml (the gait of a
 // robot configuration, simulated in ODE: objective 1 / (1 + distance)). The parts live in
-// optimize_common.h, shared with `roombots serve`.
+// optimize_common.h, shared with `roombots serve`. With --mpi the same run is one MPI job
+// (app/cli/mpi_evaluator.h): every rank builds the problem, rank 0 optimizes, the others
+// evaluate.
 #include "app/cli/commands.h"
 #include "app/cli/optimize_common.h"
 #include "core/optim/test_functions.h"
 
+#include <QCryptographicHash>
+#include <QFile>
+#include <thread>
+
+#ifdef ROOMBOTS_HAVE_MPI
+#include "app/cli/mpi_evaluator.h"
+#endif
+
 namespace roombots::cli {
+
+namespace {
+
+// what the command line asks for: the options and the problem, or the exit code saying what
+// is wrong (the message printed)
+struct Request {
+    int exitCode = 0;
+    OptimizeOptions options;
+    std::optional<Problem> problem;
+    QString outputPath;
+    QByteArray problemHash;  // SHA-256 of FILE's bytes, or of the test function's name
+};
+
+// reads the mode, the options and builds the problem
+Request prepare(const QString& command, const QCommandLineParser& parser,
+                const OptimizeParser& common) {
+    Request q;
+    const QStringList positional = parser.positionalArguments();
+    const bool function = parser.isSet(QStringLiteral("function"));
+    if (positional.size() > 1 || (positional.isEmpty() && !function) ||
+        (!positional.isEmpty() && function)) {
+        err() << command << ": expected one CONFIG.xml or --function NAME\n"
+              << "Run '" << command << " --help' for usage.\n";
+        q.exitCode = 2;
+        return q;
+    }
+    if (!common.read(parser, &q.options)) {
+        err() << "Run '" << command << " --help' for usage.\n";
+        q.exitCode = 2;
+        return q;
+    }
+    // under MPI one evaluation thread per rank unless told otherwise
+    if (parser.isSet(QStringLiteral("mpi")) && !parser.isSet(QStringLiteral("threads")))
+        q.options.threads = 1;
+    if (!positional.isEmpty()) {
+        const QString path = positional.first();
+        q.problem = configProblem(path, parser, &q.options);
+        if (!q.problem) {
+            q.exitCode = 1;
+            return q;
+        }
+        QFile file(path);
+        if (!file.open(QIODevice::ReadOnly)) {
+            err() << path << ": " << file.errorString() << "\n";
+            q.problem.reset();
+            q.exitCode = 1;
+            return q;
+        }
+        q.problemHash = QCryptographicHash::hash(file.readAll(), QCryptographicHash::Sha256);
+        q.outputPath = parser.value(QStringLiteral("output"));
+        return q;
+    }
+    if (parser.isSet(QStringLiteral("iterations")) || parser.isSet(QStringLiteral("output"))) {
+        err() << command << ": --iterations and --output need a CONFIG.xml\n";
+        q.exitCode = 2;
+        return q;
+    }
+    q.problem = functionProblem(parser, parser.value(QStringLiteral("function")),
+                                QStringLiteral("dimension"));
+    if (!q.problem) {
+        err() << "Run '" << command << " --help' for usage.\n";
+        q.exitCode = 2;
+        return q;
+    }
+    q.problemHash =
+        QCryptographicHash::hash((parser.value(QStringLiteral("function")) + QLatin1Char(' ') +
+                                  parser.value(QStringLiteral("dimension")))
+                                     .toUtf8(),
+                                 QCryptographicHash::Sha256);
+    return q;
+}
+
+#ifdef ROOMBOTS_HAVE_MPI
+// --mpi: this process is one rank of the job; every rank gets here with the same arguments
+int runMpi(const QString& command, const QCommandLineParser& parser, const OptimizeParser& common) {
+    MpiSession session;
+    // the other ranks hold their messages back until they know whether rank 0 has them too: a
+    // bad argument is reported once, not N times
+    QString held;
+    if (session.rank() > 0) {
+        err().flush();
+        err().setString(&held, QIODevice::WriteOnly);
+    }
+    Request q = prepare(command, parser, common);
+    int threads = q.options.threads;
+    if (threads <= 0)
+        threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    // nobody starts unless everybody can, with the same problem
+    int rankZeroCode = 0;
+    const int code = session.agree(command, q.exitCode, q.problemHash, threads, &rankZeroCode);
+    if (session.rank() > 0) {
+        err().flush();
+        static QFile standardError;
+        standardError.open(stderr, QIODevice::WriteOnly | QIODevice::Unbuffered);
+        err().setDevice(&standardError);
+        if (rankZeroCode == 0)
+            for (const QString& line : held.split(QLatin1Char('\n'), Qt::SkipEmptyParts))
+                err() << "rank " << session.rank() << ": " << line << "\n";
+        err().flush();
+    }
+    if (code != 0)
+        return code;
+    if (session.rank() > 0)
+        return serveMpiJobs(session, *q.problem->objective, threads);
+    try {
+        Backend backend;
+        if (session.size() > 1) {
+            int total = 0;
+            for (int k = 1; k < session.size(); ++k)
+                total += session.threads().at(static_cast<size_t>(k));
+            const QString evaluators =
+                session.size() == 2 ? QStringLiteral("rank 1 evaluates")
+                                    : QStringLiteral("ranks 1-%1 evaluate").arg(session.size() - 1);
+            err() << command << ": MPI job of " << session.size() << " ranks: rank 0 optimizes, "
+                  << evaluators << " on " << total << (total == 1 ? " thread\n" : " threads\n");
+            backend.makeEvaluator = [&session](Problem&) -> std::unique_ptr<optim::Evaluator> {
+                return std::make_unique<MpiEvaluator>(session);
+            };
+        } else {
+            err() << command << ": MPI job of 1 rank: rank 0 optimizes and evaluates (" << threads
+                  << (threads == 1 ? " thread)\n" : " threads)\n");
+        }
+        err().flush();
+        return runProblem(command, q.options, *q.problem, q.outputPath, backend);
+    } catch (const std::exception& e) {
+        // anything else ends the whole job rather than leaving the workers waiting
+        session.abort(command + QStringLiteral(": ") + QString::fromLocal8Bit(e.what()), 1);
+    }
+}
+#endif
+
+}  // namespace
 
 int runOptimize(const QStringList& args) {
     const QString command = args.value(0);
@@ -40,7 +182,15 @@ int runOptimize(const QStringList& args) {
         QStringLiteral("CONFIG mode: write the configuration with the best "
                        "parameters to FILE."),
         QStringLiteral("FILE"));
-    parser.addOptions({function, dimension, iterations, output});
+    const QCommandLineOption mpi(
+        QStringLiteral("mpi"),
+        QStringLiteral("Run as one MPI job: mpirun -n N roombots optimize ... --mpi. Rank 0 "
+                       "optimizes (progress, --log, --checkpoint, result), ranks 1..N-1 "
+                       "evaluate on --threads threads each (default 1); with -n 1 rank 0 "
+                       "evaluates. Every rank reads the same FILE; the result is the one "
+                       "without --mpi. A rank that dies ends the whole job (mpirun aborts it): "
+                       "rerun with --resume on the --checkpoint file to go on."));
+    parser.addOptions({function, dimension, iterations, output, mpi});
     const OptimizeParser common;
     common.addTo(parser);
     const QString description =
@@ -55,37 +205,21 @@ int runOptimize(const QStringList& args) {
     if (exit >= 0)
         return exit;
 
+    if (parser.isSet(mpi)) {
+#ifdef ROOMBOTS_HAVE_MPI
+        return runMpi(command, parser, common);
+#else
+        err() << command
+              << ": --mpi: this build has no MPI support (install libopenmpi-dev and rebuild)\n";
+        return 2;
+#endif
+    }
+
     // the mode: a configuration file or a test function
-    const QStringList positional = parser.positionalArguments();
-    if (positional.size() > 1 || (positional.isEmpty() && !parser.isSet(function)) ||
-        (!positional.isEmpty() && parser.isSet(function))) {
-        err() << command << ": expected one CONFIG.xml or --function NAME\n"
-              << "Run '" << command << " --help' for usage.\n";
-        return 2;
-    }
-    OptimizeOptions options;
-    const bool optionsOk = common.read(parser, &options);
-    if (!optionsOk) {
-        err() << "Run '" << command << " --help' for usage.\n";
-        return 2;
-    }
-    if (!positional.isEmpty()) {
-        std::optional<Problem> problem = configProblem(positional.first(), parser, &options);
-        if (!problem)
-            return 1;
-        return runProblem(command, options, *problem, parser.value(output));
-    }
-    if (parser.isSet(iterations) || parser.isSet(output)) {
-        err() << command << ": --iterations and --output need a CONFIG.xml\n";
-        return 2;
-    }
-    std::optional<Problem> problem =
-        functionProblem(parser, parser.value(function), QStringLiteral("dimension"));
-    if (!problem) {
-        err() << "Run '" << command << " --help' for usage.\n";
-        return 2;
-    }
-    return runProblem(command, options, *problem);
+    Request q = prepare(command, parser, common);
+    if (q.exitCode != 0)
+        return q.exitCode;
+    return runProblem(command, q.options, *q.problem, q.outputPath);
 }
 
 }  // namespace roombots::cli

@@ -11,3 +11,10 @@ roombots_add_test(test_cli_symmetry SOURCES test_cli_symmetry.cpp LIBS Qt5::Core
 add_dependencies(test_cli_symmetry roombots)
 roombots_add_test(test_cli_net SOURCES test_cli_net.cpp LIBS roombots_core LABELS app)
 add_dependencies(test_cli_net roombots)
+# optimize --mpi under mpirun (the MPI cases are skipped when the build has no MPI)
+roombots_add_test(test_cli_mpi SOURCES test_cli_mpi.cpp LIBS Qt5::Core LABELS app)
+add_dependencies(test_cli_mpi roombots)
+if(ROOMBOTS_HAVE_MPI)
+  target_compile_definitions(test_cli_mpi PRIVATE ROOMBOTS_HAVE_MPI
+    ROOMBOTS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
