@@ -1,6 +1,8 @@
 #include "widgets/main_window.h"
 
 #include "core/model/config_xml.h"
+#include "core/model/cpg_edit.h"
+#include "core/symmetry/cpg_design.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "sim/export/exporters.h"
@@ -124,27 +126,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(simulation_, &SimulationPanel::posesChanged, view_, &AssemblyView::setLivePoses);
     connect(simulation_, &SimulationPanel::designShown, view_, &AssemblyView::clearLivePoses);
 
-    // the CPG editor asks for link edits
-    connect(cpg_, &CpgEditor::linkParamRequested, this,
-            [this](const QString& child, const QString& from, const QString& name,
-                   const cpg::ParamSpec& spec) {
-                const auto r = document_->edit(
-                    tr("Set %1 of the link %2 \u2192 %3").arg(name, from, child), [&](auto& d) {
-                        if (spec.open && !(spec.min < spec.max))
-                            return model::EditResult::refused(
-                                tr("an open parameter needs min below max"));
-                        cpg::NetworkSpec network = d.network();
-                        for (cpg::NeuronSpec& neuron : network.neurons)
-                            if (neuron.id == child)
-                                for (cpg::LinkSpec& link : neuron.links)
-                                    if (link.from == from) {
-                                        link.params[name] = spec;
-                                        return d.setNetwork(network);
-                                    }
-                        return model::EditResult::refused(tr("there is no such link"));
-                    });
-                reportRefusal(tr("Cannot edit the link %1 \u2192 %2").arg(from, child), r.reason());
-            });
+    // the CPG editor asks for CPG edits
+    connectCpgEditor();
 
     // the optimization view's best parameters go to the design or the simulation
     connect(optimization_, &OptimizationPanel::applyBestRequested, this,
@@ -222,6 +205,99 @@ void MainWindow::createDocks() {
     simulationDock_->raise();
     // the 3D view keeps most of the height
     resizeDocks({simulationDock_}, {200}, Qt::Vertical);
+}
+
+void MainWindow::connectCpgEditor() {
+    // a CPG edit as one undo step; a refused one says why and the editor shows the design as is
+    const auto edit = [this](const QString& text, const QString& refusal,
+                             const DesignDocument::Edit& apply) {
+        const auto r = document_->edit(text, apply);
+        if (!r.ok()) {
+            reportRefusal(refusal, r.reason());
+            cpg_->setDesign(document_->design());
+        }
+        return r.ok();
+    };
+    connect(cpg_, &CpgEditor::linkParamRequested, this,
+            [this, edit](const QString& child, const QString& from, const QString& name,
+                         const cpg::ParamSpec& spec) {
+                edit(tr("Set %1 of the link %2 \u2192 %3").arg(name, from, child),
+                     tr("Cannot edit the link %1 \u2192 %2").arg(from, child),
+                     [&](auto& d) { return model::setLinkParam(d, child, from, name, spec); });
+            });
+    connect(cpg_, &CpgEditor::neuronParamRequested, this,
+            [this, edit](const QString& id, const QString& name, const cpg::ParamSpec& spec) {
+                edit(tr("Set %1 of neuron %2").arg(name, id), tr("Cannot edit neuron %1").arg(id),
+                     [&](auto& d) { return model::setNeuronParam(d, id, name, spec); });
+            });
+    connect(cpg_, &CpgEditor::addNeuronRequested, this,
+            [this, edit](const QString& module, int joint) {
+                const QString id = model::newNeuronId(document_->design(), module, joint);
+                if (edit(tr("Add neuron %1").arg(id),
+                         tr("Cannot add a neuron on J%1 of %2").arg(joint).arg(module),
+                         [&](auto& d) { return model::addNeuron(d, id, module, joint); })) {
+                    cpg_->selectNeuron(id);
+                    statusBar()->showMessage(
+                        tr("Added neuron %1 on J%2 of %3.").arg(id).arg(joint).arg(module));
+                }
+            });
+    connect(cpg_, &CpgEditor::removeNeuronRequested, this, [this, edit](const QString& id) {
+        edit(tr("Remove neuron %1").arg(id), tr("Cannot remove neuron %1").arg(id),
+             [&](auto& d) { return model::removeNeuron(d, id); });
+    });
+    connect(cpg_, &CpgEditor::addLinkRequested, this,
+            [this, edit](const QString& child, const QString& from) {
+                if (edit(tr("Add the link %1 \u2192 %2").arg(from, child),
+                         tr("Cannot add the link %1 \u2192 %2").arg(from, child),
+                         [&](auto& d) { return model::addLink(d, child, from); }))
+                    cpg_->selectLink(child, from);
+            });
+    connect(cpg_, &CpgEditor::removeLinkRequested, this,
+            [this, edit](const QString& child, const QString& from) {
+                edit(tr("Remove the link %1 \u2192 %2").arg(from, child),
+                     tr("Cannot remove the link %1 \u2192 %2").arg(from, child),
+                     [&](auto& d) { return model::removeLink(d, child, from); });
+            });
+    connect(cpg_, &CpgEditor::modelRequested, this, [this, edit](const QString& name) {
+        edit(tr("Switch the CPG to the %1 model").arg(name),
+             tr("Cannot switch to the %1 model").arg(name),
+             [&](auto& d) { return model::setCpgModel(d, name); });
+    });
+    connect(cpg_, &CpgEditor::gaitRequested, this, [this, edit](const QString& gait) {
+        edit(gait.isEmpty() ? tr("Remove the gait template") : tr("Apply the %1 gait").arg(gait),
+             gait.isEmpty() ? tr("Cannot remove the gait template")
+                            : tr("Cannot apply the %1 gait").arg(gait),
+             [&](auto& d) { return model::setCpgGait(d, gait); });
+    });
+
+    // the automatic design of core/symmetry, as roombots design-cpg makes it
+    connect(cpg_, &CpgEditor::generateRequested, this, [this, edit](const QString& gait) {
+        symmetry::CpgDesign generated;
+        const bool done =
+            edit(tr("Generate the CPG from the structure (%1)").arg(gait),
+                 tr("Cannot generate a CPG (%1)").arg(gait), [&](model::RobotDesign& d) {
+                     symmetry::CpgDesignSettings settings;
+                     settings.gait = gait;
+                     try {
+                         generated = symmetry::designCpg(d, settings);
+                     } catch (const Error& e) {
+                         return model::EditResult::refused(e.message());
+                     }
+                     model::RobotDesign next = generated.design;
+                     const auto r = model::setCpgNetwork(next, next.network());
+                     if (r.ok())
+                         d = next;
+                     return r;
+                 });
+        if (done)
+            statusBar()->showMessage(
+                tr("Generated a CPG: %1 neurons, %2 %3, gait %4, %5 open parameters.")
+                    .arg(generated.design.network().neurons.size())
+                    .arg(generated.legs.size())
+                    .arg(generated.chain ? tr("chain") : tr("legs"))
+                    .arg(generated.gait)
+                    .arg(generated.openParameterCount));
+    });
 }
 
 void MainWindow::createActions() {

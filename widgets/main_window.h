@@ -108,6 +108,7 @@ protected:
 private:
     void createActions();
     void createDocks();
+    void connectCpgEditor();
     void designChanged();
     void updateTitle();
     void updatePreview();

@@ -1,6 +1,10 @@
 // The CPG editor on the quadruped: its graph, a phase bias and a weight changed and a link
-// parameter marked open and shared, each one undoable and kept through save and load.
+// parameter marked open and shared, links and neurons added and removed, a neuron parameter
+// opened and shared, the model switched, a gait template applied and a CPG generated from
+// the structure; each one undoable and kept through save and load, refused edits changing
+// nothing.
 #include "core/model/config_xml.h"
+#include "core/symmetry/cpg_design.h"
 #include "sim/gait_evaluation.h"
 #include "widgets/cpg_editor.h"
 #include "widgets/design_document.h"
@@ -12,9 +16,11 @@
 #include <QGraphicsItem>
 #include <QGraphicsScene>
 #include <QLineEdit>
+#include <QMenu>
 #include <QPushButton>
 #include <QStatusBar>
 #include <QTemporaryDir>
+#include <QToolButton>
 #include <QtTest>
 
 using namespace roombots;
@@ -31,6 +37,55 @@ cpg::ParamSpec phaseBias(const model::RobotDesign& d, const QString& child, cons
                 if (l.from == from)
                     return l.params.at(QStringLiteral("phase_bias"));
     return {};
+}
+
+const cpg::NeuronSpec* neuron(const model::RobotDesign& d, const QString& id) {
+    for (const cpg::NeuronSpec& n : d.network().neurons)
+        if (n.id == id)
+            return &n;
+    return nullptr;
+}
+
+const cpg::LinkSpec* link(const model::RobotDesign& d, const QString& child, const QString& from) {
+    if (const cpg::NeuronSpec* n = neuron(d, child))
+        for (const cpg::LinkSpec& l : n->links)
+            if (l.from == from)
+                return &l;
+    return nullptr;
+}
+
+// the window's design saved into dir, read back with the XML reader and compared
+bool keptBySaveAndLoad(MainWindow& w, const QTemporaryDir& dir) {
+    const QString path = dir.filePath(QStringLiteral("saved.xml"));
+    if (!w.saveFile(path))
+        return false;
+    const auto r = model::readConfigFile(path);
+    if (!r.config) {
+        qWarning("%s", qPrintable(r.errorText()));
+        return false;
+    }
+    return r.config->design == w.document()->design();
+}
+
+// a click on the node of neuron id (its item selected, as a mouse click does)
+void clickNode(CpgEditor* cpg, const QString& id) {
+    for (QGraphicsItem* item : cpg->scene()->items())
+        if (item->data(2).toString() == id)
+            item->setSelected(true);
+}
+
+// the combo box item whose data is value made current
+void choose(QComboBox* box, const QString& value) {
+    box->setCurrentIndex(box->findData(value));
+}
+
+// one neuron parameter set through the form
+void setNeuronParam(CpgEditor* cpg, const QString& id, const QString& name, double value) {
+    QVERIFY(cpg->selectNeuron(id));
+    cpg->paramBox()->setCurrentText(name);
+    QCOMPARE(cpg->paramBox()->currentText(), name);
+    cpg->valueBox()->setValue(value);
+    cpg->applyButton()->click();
 }
 
 }  // namespace
@@ -161,6 +216,329 @@ private Q_SLOTS:
         QCOMPARE(w.document()->design(), before);
         QCOMPARE(w.document()->undoStack()->count(), 0);
         QVERIFY(w.statusBar()->currentMessage().contains(QStringLiteral("min below max")));
+    }
+
+    // a link added from one neuron to another; a second one, a self link refused
+    void addLinkPersistsAndUndoes() {
+        QTemporaryDir dir;
+        MainWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        CpgEditor* cpg = w.cpgEditor();
+        const model::RobotDesign before = w.document()->design();
+        const int links = cpg->linkCount();
+        const QString a = QStringLiteral("leg_a.j0"), b = QStringLiteral("leg_b.j0");
+
+        cpg->addLinkButton()->click();
+        QCOMPARE(cpg->page(), CpgEditor::Page::AddLink);
+        choose(cpg->linkFromBox(), a);
+        choose(cpg->linkToBox(), b);
+        cpg->createLinkButton()->click();
+        const cpg::LinkSpec* added = link(w.document()->design(), b, a);
+        QVERIFY2(added, qPrintable(w.statusBar()->currentMessage()));
+        QCOMPARE(added->params.at(QStringLiteral("weight")).value, 1.0);
+        QCOMPARE(added->params.at(QStringLiteral("phase_bias")).value, 0.0);
+        QCOMPARE(cpg->linkCount(), links + 1);
+        QCOMPARE(cpg->linkLabel(b, a), QStringLiteral("w 1, \u03c8 0\u00b0"));
+        // the new link is selected for editing
+        QCOMPARE(cpg->page(), CpgEditor::Page::Edit);
+        QCOMPARE(cpg->selectedChild(), b);
+        QCOMPARE(cpg->selectedFrom(), a);
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+        const model::RobotDesign after = w.document()->design();
+
+        // the same link again, and a link to itself: refused, saying why
+        cpg->addLinkButton()->click();
+        choose(cpg->linkFromBox(), a);
+        choose(cpg->linkToBox(), b);
+        cpg->createLinkButton()->click();
+        QVERIFY(w.statusBar()->currentMessage().contains(QStringLiteral("already a link")));
+        choose(cpg->linkToBox(), a);
+        cpg->createLinkButton()->click();
+        QVERIFY(w.statusBar()->currentMessage().contains(QStringLiteral("itself")));
+        QCOMPARE(w.document()->design(), after);
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+
+        QVERIFY(keptBySaveAndLoad(w, dir));
+        w.document()->undoStack()->undo();
+        QCOMPARE(w.document()->design(), before);
+        QCOMPARE(cpg->linkCount(), links);
+        w.document()->undoStack()->redo();
+        QCOMPARE(w.document()->design(), after);
+
+        // and removed again, one more step
+        QVERIFY(cpg->selectLink(b, a));
+        cpg->removeButton()->click();
+        QCOMPARE(w.document()->design(), before);
+        QCOMPARE(w.document()->undoStack()->count(), 2);
+    }
+
+    // a neuron added on a free joint; a driven joint refused
+    void addNeuronPersistsAndUndoes() {
+        QTemporaryDir dir;
+        MainWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        CpgEditor* cpg = w.cpgEditor();
+        const model::RobotDesign before = w.document()->design();
+        const int nodes = cpg->nodeCount();
+
+        // body: all three joints are driven, J1 by the thorax
+        cpg->addNeuronButton()->click();
+        QCOMPARE(cpg->page(), CpgEditor::Page::AddNeuron);
+        choose(cpg->neuronModuleBox(), QStringLiteral("body"));
+        cpg->neuronJointBox()->setCurrentIndex(1);
+        cpg->createNeuronButton()->click();
+        QVERIFY(w.statusBar()->currentMessage().contains(
+            QStringLiteral("already driven by neuron 'thorax'")));
+        QCOMPARE(w.document()->design(), before);
+        QCOMPARE(w.document()->undoStack()->count(), 0);
+
+        // leg_c: J0 is driven, the form offers J1
+        choose(cpg->neuronModuleBox(), QStringLiteral("leg_c"));
+        QCOMPARE(cpg->neuronJointBox()->currentIndex(), 1);
+        cpg->createNeuronButton()->click();
+        const QString id = QStringLiteral("leg_c.j1");
+        const cpg::NeuronSpec* added = neuron(w.document()->design(), id);
+        QVERIFY2(added, qPrintable(w.statusBar()->currentMessage()));
+        QCOMPARE(added->module, QStringLiteral("leg_c"));
+        QCOMPARE(added->joint, 1);
+        QCOMPARE(added->params.at(QStringLiteral("frequency")).value, 0.25);
+        QCOMPARE(cpg->nodeCount(), nodes + 1);
+        QCOMPARE(cpg->nodeLabel(id), QStringLiteral("leg_c\nJ1"));
+        QCOMPARE(cpg->selectedNeuron(), id);
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+
+        QVERIFY(keptBySaveAndLoad(w, dir));
+        const model::RobotDesign after = w.document()->design();
+        w.document()->undoStack()->undo();
+        QCOMPARE(w.document()->design(), before);
+        QVERIFY(cpg->selectedNeuron().isEmpty());
+        w.document()->undoStack()->redo();
+        QCOMPARE(w.document()->design(), after);
+    }
+
+    // a neuron removed with the links from and to it
+    void removeNeuronPersistsAndUndoes() {
+        QTemporaryDir dir;
+        MainWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        CpgEditor* cpg = w.cpgEditor();
+        const model::RobotDesign before = w.document()->design();
+        const QString hip = QStringLiteral("hip_b");
+
+        QVERIFY(!cpg->removeButton()->isEnabled());
+        clickNode(cpg, hip);
+        QCOMPARE(cpg->selectedNeuron(), hip);
+        QVERIFY(cpg->selectedChild().isEmpty());
+        QCOMPARE(cpg->page(), CpgEditor::Page::Edit);
+        QVERIFY(cpg->removeButton()->isEnabled());
+        cpg->removeButton()->click();
+        const model::RobotDesign& d = w.document()->design();
+        QVERIFY(!neuron(d, hip));
+        QVERIFY(neuron(d, QStringLiteral("leg_c.j0")));
+        QVERIFY(!link(d, QStringLiteral("leg_c.j0"), hip));
+        QVERIFY(!link(d, QStringLiteral("leg_d.j0"), hip));
+        QCOMPARE(cpg->nodeCount(), 6);
+        QCOMPARE(cpg->linkCount(), 3);
+        QVERIFY(cpg->selectedNeuron().isEmpty());
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+
+        QVERIFY(keptBySaveAndLoad(w, dir));
+        const model::RobotDesign after = w.document()->design();
+        w.document()->undoStack()->undo();
+        QCOMPARE(w.document()->design(), before);
+        QCOMPARE(cpg->nodeCount(), 7);
+        w.document()->undoStack()->redo();
+        QCOMPARE(w.document()->design(), after);
+    }
+
+    // a neuron's frequency changed, opened with bounds and shared by two legs
+    void neuronParameterOpenAndShared() {
+        QTemporaryDir dir;
+        MainWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        CpgEditor* cpg = w.cpgEditor();
+        const model::RobotDesign before = w.document()->design();
+        const int dimensions = sim::parameterSpace(w.document()->config()).size();
+        const QString f = QStringLiteral("frequency"), group = QStringLiteral("leg_frequency");
+
+        // the form shows the model's neuron parameters
+        QVERIFY(cpg->selectNeuron(QStringLiteral("leg_a.j0")));
+        QVERIFY(cpg->paramBox()->findText(QStringLiteral("amplitude")) >= 0);
+        QVERIFY(cpg->paramBox()->findText(QStringLiteral("phase_bias")) < 0);
+        cpg->paramBox()->setCurrentText(f);
+        QCOMPARE(cpg->valueBox()->value(), 0.25);
+        QVERIFY(!cpg->openBox()->isChecked());
+        QVERIFY(!cpg->minBox()->isEnabled());
+        cpg->valueBox()->setValue(0.3);
+        cpg->openBox()->setChecked(true);
+        QVERIFY(cpg->minBox()->isEnabled());
+        cpg->minBox()->setValue(0.1);
+        cpg->maxBox()->setValue(1.0);
+        cpg->shareEdit()->setText(group);
+        cpg->applyButton()->click();
+        cpg::ParamSpec expected;
+        expected.value = 0.3;
+        expected.open = true;
+        expected.min = 0.1;
+        expected.max = 1.0;
+        expected.share = group;
+        QCOMPARE(neuron(w.document()->design(), QStringLiteral("leg_a.j0"))->params.at(f),
+                 expected);
+        QCOMPARE(sim::parameterSpace(w.document()->config()).size(), dimensions + 1);
+
+        // a second leg in the same group: still one dimension
+        QVERIFY(cpg->selectNeuron(QStringLiteral("leg_b.j0")));
+        QCOMPARE(cpg->paramBox()->currentText(), f);
+        cpg->openBox()->setChecked(true);
+        cpg->minBox()->setValue(0.1);
+        cpg->maxBox()->setValue(1.0);
+        cpg->shareEdit()->setText(group);
+        cpg->applyButton()->click();
+        QVERIFY(neuron(w.document()->design(), QStringLiteral("leg_b.j0"))->params.at(f).open);
+        QCOMPARE(sim::parameterSpace(w.document()->config()).size(), dimensions + 1);
+        QVERIFY(sim::parameterSpace(w.document()->config()).names().contains(group));
+        QCOMPARE(w.document()->undoStack()->count(), 2);
+
+        // refused: a value outside the bounds; the boxes keep to the model's ranges
+        const model::RobotDesign after = w.document()->design();
+        cpg->valueBox()->setValue(2.0);
+        cpg->applyButton()->click();
+        QVERIFY(w.statusBar()->currentMessage().contains(QStringLiteral("outside")));
+        QCOMPARE(cpg->valueBox()->value(), 0.25);  // the form shows the design again
+        cpg->paramBox()->setCurrentText(QStringLiteral("offset"));
+        cpg->paramBox()->setCurrentText(QStringLiteral("amplitude"));
+        QCOMPARE(cpg->valueBox()->minimum(), 0.0);  // the model's range
+        QCOMPARE(w.document()->design(), after);
+        QCOMPARE(w.document()->undoStack()->count(), 2);
+
+        QVERIFY(keptBySaveAndLoad(w, dir));
+        w.document()->undoStack()->undo();
+        w.document()->undoStack()->undo();
+        QCOMPARE(w.document()->design(), before);
+        QCOMPARE(sim::parameterSpace(w.document()->config()).size(), dimensions);
+        w.document()->undoStack()->redo();
+        w.document()->undoStack()->redo();
+        QCOMPARE(w.document()->design(), after);
+    }
+
+    // phase to Hopf: the form and the labels follow the model
+    void switchModelPersistsAndUndoes() {
+        QTemporaryDir dir;
+        MainWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        CpgEditor* cpg = w.cpgEditor();
+        const model::RobotDesign before = w.document()->design();
+        const QString hip = QStringLiteral("hip_a"), thorax = QStringLiteral("thorax");
+        QCOMPARE(cpg->modelBox()->currentText(), QStringLiteral("phase"));
+
+        cpg->modelBox()->setCurrentText(QStringLiteral("hopf"));
+        const model::RobotDesign& d = w.document()->design();
+        QCOMPARE(d.network().model, QStringLiteral("hopf"));
+        QCOMPARE(neuron(d, hip)->params.at(QStringLiteral("stance_frequency")).value, 0.25);
+        QCOMPARE(link(d, hip, thorax)->params.at(QStringLiteral("k")).value, 1.0);
+        QCOMPARE(cpg->linkLabel(hip, thorax), QStringLiteral("k 1"));
+        QVERIFY(cpg->selectLink(hip, thorax));
+        QCOMPARE(cpg->paramBox()->count(), 1);
+        QCOMPARE(cpg->paramBox()->currentText(), QStringLiteral("k"));
+        QVERIFY(cpg->selectNeuron(hip));
+        QVERIFY(cpg->paramBox()->findText(QStringLiteral("swing_frequency")) >= 0);
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+
+        QVERIFY(keptBySaveAndLoad(w, dir));
+        const model::RobotDesign after = w.document()->design();
+        w.document()->undoStack()->undo();
+        QCOMPARE(w.document()->design(), before);
+        QCOMPARE(cpg->modelBox()->currentText(), QStringLiteral("phase"));
+        QCOMPARE(cpg->linkLabel(hip, thorax), QStringLiteral("w 1, \u03c8 90\u00b0"));
+        w.document()->undoStack()->redo();
+        QCOMPARE(w.document()->design(), after);
+        QCOMPARE(cpg->modelBox()->currentText(), QStringLiteral("hopf"));
+    }
+
+    // a gait template: refused without legs, applied once the four legs are assigned
+    void gaitTemplatePersistsAndUndoes() {
+        QTemporaryDir dir;
+        MainWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        CpgEditor* cpg = w.cpgEditor();
+        const model::RobotDesign before = w.document()->design();
+
+        choose(cpg->gaitBox(), QStringLiteral("trot"));
+        QVERIFY(w.statusBar()->currentMessage().contains(QStringLiteral("no neuron is leg 0")));
+        QCOMPARE(w.document()->design(), before);
+        QCOMPARE(cpg->gaitBox()->currentData().toString(), QString());  // back to none
+        QCOMPARE(w.document()->undoStack()->count(), 0);
+
+        // the legs LF, RF, LH, RH, then the template
+        const QStringList legs{QStringLiteral("leg_a.j0"), QStringLiteral("leg_b.j0"),
+                               QStringLiteral("leg_c.j0"), QStringLiteral("leg_d.j0")};
+        for (int i = 0; i < 4; ++i) {
+            setNeuronParam(cpg, legs[i], QStringLiteral("leg"), i);
+            QVERIFY(!cpg->openBox()->isEnabled());  // a whole number, never open
+        }
+        QCOMPARE(cpg->nodeLabel(legs[2]), QStringLiteral("leg_c\nJ0\nLH"));
+        const model::RobotDesign withLegs = w.document()->design();
+        choose(cpg->gaitBox(), QStringLiteral("trot"));
+        QCOMPARE(w.document()->design().network().gait, QStringLiteral("trot"));
+        QCOMPARE(cpg->gaitLinkCount(), 12);  // each leg from the three others
+        QCOMPARE(w.document()->undoStack()->count(), 5);
+
+        QVERIFY(keptBySaveAndLoad(w, dir));
+        const model::RobotDesign after = w.document()->design();
+        w.document()->undoStack()->undo();
+        QCOMPARE(w.document()->design(), withLegs);
+        QCOMPARE(cpg->gaitBox()->currentData().toString(), QString());
+        QCOMPARE(cpg->gaitLinkCount(), 0);
+        w.document()->undoStack()->redo();
+        QCOMPARE(w.document()->design(), after);
+        QCOMPARE(cpg->gaitBox()->currentText(), QStringLiteral("trot"));
+    }
+
+    // Generate from structure: the CPG roombots design-cpg writes, as one undo step
+    void generateFromStructurePersistsAndUndoes() {
+        QTemporaryDir dir;
+        MainWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        CpgEditor* cpg = w.cpgEditor();
+        const model::RobotDesign before = w.document()->design();
+
+        QAction* trot = nullptr;
+        for (QAction* a : cpg->generateButton()->menu()->actions())
+            if (a->data().toString() == QLatin1String("trot"))
+                trot = a;
+        QVERIFY(trot);
+        trot->trigger();
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+        QVERIFY(w.statusBar()->currentMessage().contains(QStringLiteral("gait trot")));
+
+        // what the command line writes for the same file and gait, read back
+        symmetry::CpgDesignSettings settings;
+        settings.gait = QStringLiteral("trot");
+        model::RobotConfig original = w.document()->config();
+        original.design = before;
+        const auto expected =
+            model::parseConfig(model::writeConfig(symmetry::withDesignedCpg(original, settings)),
+                               QStringLiteral("design-cpg.xml"));
+        QVERIFY2(expected.config, qPrintable(expected.errorText()));
+        QCOMPARE(w.document()->design(), expected.config->design);
+        QCOMPARE(cpg->nodeCount(), 7);
+        QVERIFY(neuron(w.document()->design(), QStringLiteral("leg_a.j0")));
+        QCOMPARE(static_cast<int>(model::openParameters(w.document()->design()).size()), 9);
+
+        QVERIFY(keptBySaveAndLoad(w, dir));
+        const model::RobotDesign after = w.document()->design();
+        w.document()->undoStack()->undo();
+        QCOMPARE(w.document()->design(), before);
+        w.document()->undoStack()->redo();
+        QCOMPARE(w.document()->design(), after);
+
+        // a gait that does not fit the robot is refused: the snake has no four legs
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/snake.xml")));
+        const model::RobotDesign snake = w.document()->design();
+        trot->trigger();
+        QVERIFY(w.statusBar()->currentMessage().contains(QStringLiteral("needs 4 legs")));
+        QCOMPARE(w.document()->design(), snake);
+        QCOMPARE(w.document()->undoStack()->count(), 0);
     }
 };
 
