@@ -1,7 +1,8 @@
 // The optimization view driven as a user drives it: a short PSO run (5 particles) on the quadruped
-// with 1-s evaluations fills the chart while the event loop keeps running; Stop stops it; a run
-// stopped with a checkpoint resumes where it stopped; "Apply best" is one undoable edit and
-// "Watch best gait" plays the best parameters in the simulation view.
+// with 1-s evaluations fills the chart while the event loop keeps running; Stop stops it; a
+// paused run stops growing and, continued, ends as an unpaused one; a run stopped with a
+// checkpoint resumes where it stopped; "Apply best" is one undoable edit and "Watch best gait"
+// plays the best parameters in the simulation view.
 #include "core/model/config_xml.h"
 #include "sim/gait_evaluation.h"
 #include "widgets/design_document.h"
@@ -150,6 +151,58 @@ private Q_SLOTS:
         QTest::qWait(300);
         QCOMPARE(opt->bestSeries()->count(), points);
         QVERIFY(opt->startButton()->isEnabled());
+    }
+
+    // a paused run evaluates nothing while the event loop runs, and continued, it ends with
+    // exactly the rows of a run that never paused; Stop ends a paused run
+    void pauseHoldsAndContinuesToTheSameRun() {
+        MainWindow w;
+        setUp(w, 30);
+        OptimizationPanel* opt = w.optimizationPanel();
+        QSignalSpy finished(opt, &OptimizationPanel::runFinished);
+        QVERIFY(!opt->pauseButton()->isEnabled());
+        QVERIFY2(opt->start(), qPrintable(opt->lastError()));
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeout);
+        const std::vector<optim::LogRow> unpaused = opt->rows();
+        QCOMPARE(unpaused.size(), size_t(30));
+
+        // the same run, paused as soon as its second iteration shows
+        QSignalSpy paused(opt, &OptimizationPanel::runPaused);
+        auto once = connect(opt, &OptimizationPanel::iterationShown, [opt](const optim::LogRow& r) {
+            if (r.iteration == 2)
+                opt->pauseButton()->click();
+        });
+        QVERIFY2(opt->start(), qPrintable(opt->lastError()));
+        QTRY_COMPARE_WITH_TIMEOUT(paused.count(), 1, kRunTimeout);
+        disconnect(once);
+        QVERIFY(opt->isPaused());
+        QVERIFY(opt->isRunning());
+        QCOMPARE(opt->pauseButton()->text(), QStringLiteral("Continue"));
+        QVERIFY(opt->progressLabel()->text().startsWith(QStringLiteral("Paused after iteration")));
+        const size_t rows = opt->rows().size();
+        QVERIFY(rows >= 2 && rows < 30);
+        QTest::qWait(1000);
+        QCOMPARE(opt->rows().size(), rows);
+        QCOMPARE(finished.count(), 1);
+        opt->pauseButton()->click();
+        QVERIFY(!opt->isPaused());
+        QCOMPARE(opt->pauseButton()->text(), QStringLiteral("Pause"));
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 2, kRunTimeout);
+        QVERIFY(!opt->wasCancelled());
+        QCOMPARE(opt->rows().size(), unpaused.size());
+        for (size_t i = 0; i < unpaused.size(); ++i)
+            QVERIFY2(opt->rows()[i] == unpaused[i], qPrintable(QString::number(i)));
+        QCOMPARE(opt->bestParameters(), unpaused.back().bestX);
+
+        // stop while paused
+        QVERIFY2(opt->start(), qPrintable(opt->lastError()));
+        opt->pause();
+        QTRY_COMPARE_WITH_TIMEOUT(paused.count(), 2, kRunTimeout);
+        opt->stopButton()->click();
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 3, kRunTimeout);
+        QVERIFY(opt->wasCancelled());
+        QVERIFY(!opt->isPaused());
+        QVERIFY(!opt->pauseButton()->isEnabled());
     }
 
     // a stopped run with a checkpoint goes on from it to its last iteration
