@@ -299,7 +299,7 @@ CpgEditor::CpgEditor(QWidget* parent) : QWidget(parent) {
     max_ = new QDoubleSpinBox(this);
     max_->setAccessibleName(tr("Upper bound"));
     share_ = new QLineEdit(this);
-    share_->setPlaceholderText(tr("group (empty: own)"));
+    share_->setPlaceholderText(tr("(none)"));
     share_->setToolTip(
         tr("Open parameters with the same share group are one optimization dimension"));
     apply_ = new QPushButton(tr("Apply"), this);
@@ -641,7 +641,7 @@ QString CpgEditor::nodeLabel(const QString& id) const {
                         : QStringLiteral("%1\n%2 %3").arg(n->id, n->module, joint);
     const auto leg = n->params.find(QStringLiteral("leg"));
     if (leg != n->params.end() && leg->second.value >= 0)
-        label += QLatin1Char('\n') + legName(static_cast<int>(leg->second.value));
+        label += QLatin1Char(' ') + legName(static_cast<int>(leg->second.value));
     return label;
 }
 

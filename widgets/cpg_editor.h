@@ -63,7 +63,8 @@ public:
     /// The label of the arrow from -> child ("w 1, ψ 90°"; Hopf: "k 1"), empty when none.
     QString linkLabel(const QString& child, const QString& from) const;
     /// The label of neuron id's node: module and joint ("leg_a\nJ0" for leg_a.j0), with the
-    /// id first when it is not "<module>.j<joint>" ("hip_a\nbody J0"); empty when none.
+    /// id first when it is not "<module>.j<joint>" ("hip_a\nbody J0"), and the leg of a gait
+    /// template after the joint ("leg_c\nJ0 LH"); empty when there is no such neuron.
     QString nodeLabel(const QString& id) const;
 
     /// The scene and the widgets, for tests and keyboard users.

@@ -12,6 +12,7 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QGraphicsItem>
 #include <QGraphicsScene>
@@ -120,6 +121,30 @@ private Q_SLOTS:
         QCOMPARE(cpg->selectedChild(), QStringLiteral("leg_a.j0"));
         QCOMPARE(cpg->selectedFrom(), QStringLiteral("hip_a"));
         QVERIFY(cpg->applyButton()->isEnabled());
+    }
+
+    // the dock fits below the 3D view of a 1280x800 window, whatever the form shows
+    void dockStaysCompact() {
+        MainWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        CpgEditor* cpg = w.cpgEditor();
+        const auto check = [&] {
+            const QSize s = w.cpgDock()->minimumSizeHint();
+            QVERIFY2(s.width() <= 720 && s.height() <= 240,
+                     qPrintable(QStringLiteral("%1x%2").arg(s.width()).arg(s.height())));
+        };
+        check();
+        QVERIFY(cpg->selectNeuron(QStringLiteral("hip_a")));
+        cpg->paramBox()->setCurrentText(QStringLiteral("feedback_gain"));
+        check();
+        cpg->showPage(CpgEditor::Page::AddNeuron);
+        check();
+        cpg->showPage(CpgEditor::Page::AddLink);
+        check();
+        cpg->modelBox()->setCurrentText(QStringLiteral("hopf"));
+        QVERIFY(cpg->selectNeuron(QStringLiteral("hip_a")));
+        cpg->paramBox()->setCurrentText(QStringLiteral("stance_frequency"));
+        check();
     }
 
     // a changed phase bias and a parameter made open and shared persist and undo
@@ -476,7 +501,7 @@ private Q_SLOTS:
             setNeuronParam(cpg, legs[i], QStringLiteral("leg"), i);
             QVERIFY(!cpg->openBox()->isEnabled());  // a whole number, never open
         }
-        QCOMPARE(cpg->nodeLabel(legs[2]), QStringLiteral("leg_c\nJ0\nLH"));
+        QCOMPARE(cpg->nodeLabel(legs[2]), QStringLiteral("leg_c\nJ0 LH"));
         const model::RobotDesign withLegs = w.document()->design();
         choose(cpg->gaitBox(), QStringLiteral("trot"));
         QCOMPARE(w.document()->design().network().gait, QStringLiteral("trot"));
