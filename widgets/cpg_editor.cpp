@@ -49,6 +49,9 @@ constexpr int kNeuronKey = 2;
 constexpr int kLabelKey = 3;
 // with more links than this, only the labels of the selected neuron's or link's links show
 constexpr int kMaxLabels = 10;
+// the form's names of how a neuron drives its servo (NeuronSpec::sign, servoOffset)
+const QString kSign = QStringLiteral("sign");
+const QString kServoOffset = QStringLiteral("servo_offset");
 // the largest magnitude the number boxes accept
 constexpr double kBoxRange = 1e4;
 // the widest the form beside the graph gets [pixels]
@@ -407,8 +410,14 @@ CpgEditor::CpgEditor(QWidget* parent) : QWidget(parent) {
         spec.min = spec.open ? min_->value() : 0.0;
         spec.max = spec.open ? max_->value() : 0.0;
         spec.share = spec.open ? share_->text().trimmed() : QString();
-        if (!neuron_.isEmpty())
-            Q_EMIT neuronParamRequested(neuron_, param_->currentText(), spec);
+        const QString name = param_->currentText();
+        const cpg::NeuronSpec* n = neuronSpec(neuron_);
+        if (n && name == kSign)
+            Q_EMIT neuronServoRequested(neuron_, spec.value, n->servoOffset);
+        else if (n && name == kServoOffset)
+            Q_EMIT neuronServoRequested(neuron_, n->sign, spec.value);
+        else if (n)
+            Q_EMIT neuronParamRequested(neuron_, name, spec);
         else
             Q_EMIT linkParamRequested(child_, from_, param_->currentText(), spec);
     });
@@ -767,7 +776,24 @@ std::vector<cpg::ParamInfo> CpgEditor::shownParams() const {
     const auto model = cpg::findModel(design_.network().model);
     if (!model)
         return {};
-    return unitsFirst(neuron_.isEmpty() ? model->linkParams() : model->neuronParams());
+    if (neuron_.isEmpty())
+        return unitsFirst(model->linkParams());
+    // a neuron's parameters, then how it drives its servo (never open)
+    std::vector<cpg::ParamInfo> params = unitsFirst(model->neuronParams());
+    cpg::ParamInfo sign;
+    sign.name = kSign;
+    sign.defaultValue = 1;
+    sign.min = -1;
+    sign.max = 1;
+    sign.integer = true;
+    sign.description = tr("servo target = sign \u00d7 output + servo offset: 1 or -1");
+    cpg::ParamInfo offset;
+    offset.name = kServoOffset;
+    offset.unit = cpg::ParamUnit::Degree;
+    offset.description = tr("servo target offset [deg]");
+    params.push_back(sign);
+    params.push_back(offset);
+    return params;
 }
 
 void CpgEditor::setBoundsEnabled() {
@@ -813,8 +839,13 @@ void CpgEditor::showSelected() {
     }
 
     // its value, open flag, bounds and group, in the parameter's unit
-    const cpg::ParamSpec spec =
-        neuron ? model::neuronParam(design_.network(), *neuron, *info) : linkParam(*link, *info);
+    const bool servo = neuron && (info->name == kSign || info->name == kServoOffset);
+    cpg::ParamSpec spec;
+    if (servo)
+        spec.value = info->name == kSign ? neuron->sign : neuron->servoOffset;
+    else
+        spec = neuron ? model::neuronParam(design_.network(), *neuron, *info)
+                      : linkParam(*link, *info);
     const double lo = std::isfinite(info->min) ? info->min : -kBoxRange;
     const double hi = std::isfinite(info->max) ? info->max : kBoxRange;
     const auto [suggestedMin, suggestedMax] = suggestedBounds(*info, spec.value);
@@ -823,11 +854,13 @@ void CpgEditor::showSelected() {
         box->setRange(lo, hi);
         box->setSuffix(unitSuffix(info->unit));
     }
+    // the sign goes from 1 to -1 in one step
+    value_->setSingleStep(info->name == kSign ? 2 : 1);
     value_->setToolTip(info->description);
     min_->setToolTip(tr("Lower bound of %1 when open").arg(info->name));
     max_->setToolTip(tr("Upper bound of %1 when open").arg(info->name));
     value_->setValue(spec.value);
-    open_->setEnabled(!info->integer);
+    open_->setEnabled(!info->integer && !servo);
     open_->setChecked(spec.open);
     min_->setValue(spec.open ? spec.min : suggestedMin);
     max_->setValue(spec.open ? spec.max : suggestedMax);

@@ -4,9 +4,10 @@
 // their parameters; a gait template's couplings as dashed arrows. A row of buttons chooses the
 // model and the gait template, generates a CPG from the structure, adds a neuron (on a module's
 // joint) or a link (from one neuron to another) and removes the selected one. Selecting a
-// neuron or a link shows one of its parameters (those of the chosen model) with its open flag,
-// bounds and share group. The editor edits nothing itself: every change goes out as a request
-// signal, which the main window applies as one undoable edit of the design (saved in the XML).
+// neuron or a link shows one of its parameters (those of the chosen model; for a neuron also
+// the sign and offset of its servo) with its open flag, bounds and share group. The editor edits
+// nothing itself: every change goes out as a request signal, which the main window applies as one
+// undoable edit of the design (saved in the XML).
 
 #include "core/cpg/model.h"
 #include "core/model/robot_design.h"
@@ -102,6 +103,8 @@ Q_SIGNALS:
     /// The user asked to set parameter name of neuron id to spec.
     void neuronParamRequested(const QString& id, const QString& name,
                               const roombots::cpg::ParamSpec& spec);
+    /// The user asked neuron id to drive its servo with sign (1 or -1) and servoOffset [deg].
+    void neuronServoRequested(const QString& id, double sign, double servoOffset);
     /// The user asked for a neuron on joint 0..2 of module.
     void addNeuronRequested(const QString& module, int joint);
     /// The user asked to remove neuron id (with its links).

@@ -230,6 +230,11 @@ void MainWindow::connectCpgEditor() {
                 edit(tr("Set %1 of neuron %2").arg(name, id), tr("Cannot edit neuron %1").arg(id),
                      [&](auto& d) { return model::setNeuronParam(d, id, name, spec); });
             });
+    connect(cpg_, &CpgEditor::neuronServoRequested, this,
+            [this, edit](const QString& id, double sign, double servoOffset) {
+                edit(tr("Set the servo of neuron %1").arg(id), tr("Cannot edit neuron %1").arg(id),
+                     [&](auto& d) { return model::setNeuronServo(d, id, sign, servoOffset); });
+            });
     connect(cpg_, &CpgEditor::addNeuronRequested, this,
             [this, edit](const QString& module, int joint) {
                 const QString id = model::newNeuronId(document_->design(), module, joint);

@@ -21,6 +21,8 @@ const QString kSwingFrequency = QStringLiteral("swing_frequency");
 const QString kWeight = QStringLiteral("weight");
 const QString kCoupling = QStringLiteral("k");
 const QString kLeg = QStringLiteral("leg");
+// the largest servo offset a configuration file holds [deg]
+constexpr double kMaxServoOffset = 1e5;
 
 cpg::NeuronSpec* findNeuron(cpg::NetworkSpec& network, const QString& id) {
     for (cpg::NeuronSpec& n : network.neurons)
@@ -326,6 +328,22 @@ EditResult setNeuronParam(RobotDesign& design, const QString& id, const QString&
         return r;
     n->params[name] = p;
     shareBounds(network, &n->params[name]);
+    return commit(design, network);
+}
+
+EditResult setNeuronServo(RobotDesign& design, const QString& id, double sign, double servoOffset) {
+    cpg::NetworkSpec network = design.network();
+    cpg::NeuronSpec* n = findNeuron(network, id);
+    if (!n)
+        return noNeuron(id);
+    if (sign != 1.0 && sign != -1.0)
+        return EditResult::refused(QStringLiteral("the sign must be 1 or -1"));
+    if (!std::isfinite(servoOffset) || std::abs(servoOffset) > kMaxServoOffset)
+        return EditResult::refused(
+            QStringLiteral("the servo offset must be a number of degrees in [-%1, %1]")
+                .arg(kMaxServoOffset));
+    n->sign = sign;
+    n->servoOffset = servoOffset;
     return commit(design, network);
 }
 

@@ -56,6 +56,11 @@ EditResult removeLink(RobotDesign& design, const QString& child, const QString& 
 EditResult setNeuronParam(RobotDesign& design, const QString& id, const QString& name,
                           const cpg::ParamSpec& spec);
 
+/// Sets how neuron id drives its joint: servo target = sign * output + servoOffset (sign 1 or
+/// -1, seed section 3.1.2; offset in degrees). Refuses another sign or an offset that is not
+/// a finite number of at most 1e5 degrees.
+EditResult setNeuronServo(RobotDesign& design, const QString& id, double sign, double servoOffset);
+
 /// Sets parameter name of the link from -> child to spec; as setNeuronParam().
 EditResult setLinkParam(RobotDesign& design, const QString& child, const QString& from,
                         const QString& name, const cpg::ParamSpec& spec);

@@ -446,6 +446,48 @@ private Q_SLOTS:
         QCOMPARE(w.document()->design(), after);
     }
 
+    // how a neuron drives its servo: the sign flipped, an offset
+    void neuronServoPersistsAndUndoes() {
+        QTemporaryDir dir;
+        MainWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        CpgEditor* cpg = w.cpgEditor();
+        const model::RobotDesign before = w.document()->design();
+        const QString leg = QStringLiteral("leg_a.j0");
+
+        QVERIFY(cpg->selectNeuron(leg));
+        cpg->paramBox()->setCurrentText(QStringLiteral("sign"));
+        QCOMPARE(cpg->valueBox()->value(), 1.0);
+        QVERIFY(!cpg->openBox()->isEnabled());
+        cpg->valueBox()->stepDown();
+        QCOMPARE(cpg->valueBox()->value(), -1.0);
+        cpg->applyButton()->click();
+        QCOMPARE(neuron(w.document()->design(), leg)->sign, -1.0);
+        cpg->paramBox()->setCurrentText(QStringLiteral("servo_offset"));
+        QCOMPARE(cpg->valueBox()->value(), 0.0);
+        cpg->valueBox()->setValue(12.5);
+        cpg->applyButton()->click();
+        QCOMPARE(neuron(w.document()->design(), leg)->servoOffset, 12.5);
+        QCOMPARE(neuron(w.document()->design(), leg)->sign, -1.0);
+
+        // a sign of 0 is refused
+        const model::RobotDesign after = w.document()->design();
+        cpg->paramBox()->setCurrentText(QStringLiteral("sign"));
+        cpg->valueBox()->setValue(0);
+        cpg->applyButton()->click();
+        QVERIFY(w.statusBar()->currentMessage().contains(QStringLiteral("1 or -1")));
+        QCOMPARE(w.document()->design(), after);
+        QCOMPARE(w.document()->undoStack()->count(), 2);
+
+        QVERIFY(keptBySaveAndLoad(w, dir));
+        w.document()->undoStack()->undo();
+        w.document()->undoStack()->undo();
+        QCOMPARE(w.document()->design(), before);
+        w.document()->undoStack()->redo();
+        w.document()->undoStack()->redo();
+        QCOMPARE(w.document()->design(), after);
+    }
+
     // phase to Hopf: the form and the labels follow the model
     void switchModelPersistsAndUndoes() {
         QTemporaryDir dir;

@@ -193,6 +193,21 @@ private Q_SLOTS:
                       "no such link");
     }
 
+    void servoSignAndOffset() {
+        const RobotConfig c = quadruped();
+        RobotDesign d = c.design;
+        const QString leg = QStringLiteral("leg_a.j0");
+        QVERIFY(setNeuronServo(d, leg, -1, 15).ok());
+        QCOMPARE(neuron(d, leg)->sign, -1.0);
+        QCOMPARE(neuron(d, leg)->servoOffset, 15.0);
+        QCOMPARE(savedAndRead(c, d), d);
+
+        const RobotDesign before = d;
+        expectRefused(setNeuronServo(d, leg, 0.5, 0), d, before, "1 or -1");
+        expectRefused(setNeuronServo(d, leg, 1, qQNaN()), d, before, "servo offset");
+        expectRefused(setNeuronServo(d, QStringLiteral("nope"), 1, 0), d, before, "no neuron");
+    }
+
     void switchModels() {
         const RobotConfig c = quadruped();
         RobotDesign d = c.design;
