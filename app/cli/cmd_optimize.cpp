@@ -32,7 +32,7 @@ struct Request {
     OptimizeOptions options;
     std::optional<Problem> problem;
     QString outputPath;
-    QByteArray problemHash;  // SHA-256 of FILE's bytes, or of the test function's name
+    QByteArray problemHash;  // --mpi: SHA-256 of FILE's bytes, or of the test function's name
 };
 
 // reads the mode, the options and builds the problem
@@ -63,14 +63,16 @@ Request prepare(const QString& command, const QCommandLineParser& parser,
             q.exitCode = 1;
             return q;
         }
+        // under MPI the ranks compare what they read
         QFile file(path);
-        if (!file.open(QIODevice::ReadOnly)) {
+        if (parser.isSet(QStringLiteral("mpi")) && !file.open(QIODevice::ReadOnly)) {
             err() << path << ": " << file.errorString() << "\n";
             q.problem.reset();
             q.exitCode = 1;
             return q;
         }
-        q.problemHash = QCryptographicHash::hash(file.readAll(), QCryptographicHash::Sha256);
+        if (file.isOpen())
+            q.problemHash = QCryptographicHash::hash(file.readAll(), QCryptographicHash::Sha256);
         q.outputPath = parser.value(QStringLiteral("output"));
         return q;
     }
