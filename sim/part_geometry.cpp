@@ -71,16 +71,16 @@ PartMass integrate(int part) {
 }
 
 // contacts on a flat disk (centre, unit normal pointing out of the part, radius, and a rim
-// axis fixed in the part): the exact deepest rim point, plus those of four rim points fixed
-// in the part that penetrate too, away from it. When the disk lies so nearly flat that a
-// fixed point is within kFlatTolerance of the deepest depth, the fixed points alone are the
-// contacts: a part lying on a face then rests like a box on its corners, instead of
-// wobbling on a deepest point that jumps around the rim.
-constexpr double kFlatTolerance = 1e-5;  // [m]
-
+// axis fixed in the part): the exact deepest rim point, then those of four rim points fixed
+// in the part that penetrate (when the disk lies flat, the deepest point is the first of
+// them, and counts for nothing: see contactWeights()). The contact
+// set changes continuously with the pose (no point is dropped or added at full depth as the
+// disk tilts), so the simulation can make the contact force continuous too (it weights the
+// deepest point by how much deeper it is than the fixed ones): a part lying on a face rests
+// on four points like a box on its corners, without a deepest point that jumps around the rim.
 int diskContacts(const Vector3d& centre, const Vector3d& diskNormal, double radius,
                  const Vector3d& axis1, const Vector3d& planeNormal, double offset,
-                 std::array<PlaneContact, 4>& out) {
+                 std::array<PlaneContact, kMaxPlaneContacts>& out) {
     const Vector3d axis2 = diskNormal.cross(axis1);
     const std::array<Vector3d, 4> fixedDirs = {axis1, axis2, -axis1, -axis2};
     std::array<PlaneContact, 4> fixedPoints;
@@ -98,19 +98,27 @@ int diskContacts(const Vector3d& centre, const Vector3d& diskNormal, double radi
     if (deepestDepth <= 0)
         return 0;
     int n = 0;
-    const bool nearlyFlat = deepestDepth - bestFixed < kFlatTolerance;
-    if (!nearlyFlat)
-        out[static_cast<size_t>(n++)] = {deepest, deepestDepth};
-    for (size_t i = 0; i < 4; ++i) {
-        if (!nearlyFlat && fixedDirs[i].dot(down) > std::cos(M_PI / 4) - 1e-9)
-            continue;  // the deepest point stands in for that fixed one
-        if (fixedPoints[i].depth > 0 && n < 4)
+    out[static_cast<size_t>(n++)] = {deepest, std::max(deepestDepth, bestFixed)};
+    for (size_t i = 0; i < 4; ++i)
+        if (fixedPoints[i].depth > 0)
             out[static_cast<size_t>(n++)] = fixedPoints[i];
-    }
     return n;
 }
 
 }  // namespace
+
+void contactWeights(const double* depths, int n, double* weights) {
+    for (int i = 0; i < n; ++i)
+        weights[i] = 1.0;
+    if (n < 2)
+        return;
+    // a single contact is the sphere's or a lone deepest rim point; with more, the first is
+    // the deepest rim point and the others fixed rim points no deeper
+    double deepestFixed = 0;
+    for (int i = 1; i < n; ++i)
+        deepestFixed = std::max(deepestFixed, depths[i]);
+    weights[0] = depths[0] > 0 ? std::max(0.0, depths[0] - deepestFixed) / depths[0] : 0.0;
+}
 
 const PartMass& partMass(int part) {
     static std::once_flag once;
@@ -123,7 +131,7 @@ const PartMass& partMass(int part) {
 }
 
 int collidePartWithPlane(int part, const Eigen::Isometry3d& pose, const Vector3d& normal,
-                         double offset, std::array<PlaneContact, 4>& out) {
+                         double offset, std::array<PlaneContact, kMaxPlaneContacts>& out) {
     const model::PartShape& s = model::partShape(part);
     const Eigen::Matrix3d& rot = pose.linear();
     const Vector3d c = pose * s.centre;

@@ -34,12 +34,24 @@ struct PlaneContact {
     double depth = 0;          ///< penetration along the plane normal [m], >= 0
 };
 
+/// Most contacts of a part with a plane.
+constexpr int kMaxPlaneContacts = 5;
+
 /// Contacts of `part` at pose (rest frame to world) with the solid half-space
 /// {p : normal.p <= offset} (normal of unit length, pointing out of the solid).
-/// One contact on the sphere; on a flat disk the exact deepest rim point plus those of four
-/// rim points fixed in the part that penetrate too (a part lying on a face rests on four
-/// points, like a box on its corners). Returns the number written, <= 4.
+/// One contact on the sphere; on a flat disk the exact deepest rim point first, then those of
+/// four rim points fixed in the part that penetrate (a part lying on a face rests on four
+/// points, like a box on its corners). Every depth is exact. Returns the number written.
+/// See contactWeights() for the forces.
 int collidePartWithPlane(int part, const Eigen::Isometry3d& pose, const Eigen::Vector3d& normal,
-                         double offset, std::array<PlaneContact, 4>& out);
+                         double offset, std::array<PlaneContact, kMaxPlaneContacts>& out);
+
+/// The share of the contact stiffness each of the n contacts of one collidePartWithPlane()
+/// call carries (depths[i]: their depths), so that the force is continuous in the pose: 1 for
+/// each, except a deepest rim point that comes with fixed rim points, which carries only its
+/// depth beyond the deepest of them (d0 - max di) / d0 — it and the nearest fixed point then
+/// push like one spring at the deepest depth, and nothing jumps when the disk tilts (lying
+/// flat, the deepest point carries nothing: the four fixed points hold the part).
+void contactWeights(const double* depths, int n, double* weights);
 
 }  // namespace roombots::sim

@@ -35,7 +35,7 @@ int collideWithPlane(dGeomID part, dGeomID plane, int flags, dContactGeom* conta
     dVector4 params;
     dGeomPlaneGetParams(plane, params);
     const Eigen::Vector3d normal(params[0], params[1], params[2]);
-    std::array<PlaneContact, 4> found;
+    std::array<PlaneContact, kMaxPlaneContacts> found;
     const int n = collidePartWithPlane(data->part, poseOf(part), normal, params[3], found);
     const int max = flags & 0xffff;
     int written = 0;

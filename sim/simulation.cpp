@@ -9,6 +9,7 @@
 #include <ode/ode.h>
 
 #include <cmath>
+#include <optional>
 #include <set>
 
 namespace roombots::sim {
@@ -29,6 +30,25 @@ constexpr double kMinHeight = -0.5;  // [m]
 
 double wrapAngle(double a) {
     return std::remainder(a, 2 * M_PI);
+}
+
+// The direction in which the contact g slides (body a relative to body b, b null: the
+// ground), in the contact's tangent plane; none when it barely slides (below 1 mm/s), where
+// any direction does.
+std::optional<Eigen::Vector3d> slipDirection(const dContactGeom& g, dBodyID a, dBodyID b) {
+    constexpr double kMinSlip = 1e-3;  // [m/s]
+    dVector3 va{0, 0, 0}, vb{0, 0, 0};
+    if (a)
+        dBodyGetPointVel(a, g.pos[0], g.pos[1], g.pos[2], va);
+    if (b)
+        dBodyGetPointVel(b, g.pos[0], g.pos[1], g.pos[2], vb);
+    const Eigen::Vector3d n(g.normal[0], g.normal[1], g.normal[2]);
+    Eigen::Vector3d v(va[0] - vb[0], va[1] - vb[1], va[2] - vb[2]);
+    v -= v.dot(n) * n;
+    const double speed = v.norm();
+    if (!(speed > kMinSlip))
+        return std::nullopt;
+    return v / speed;
 }
 
 // ODE's QuickStep shuffles its constraints with dRandInt(), which steps one process-wide
@@ -81,14 +101,26 @@ struct Simulation::Ode {
             dThreadingFreeImplementation(threading);
     }
 
-    void addContact(const dContactGeom& g, dBodyID a, dBodyID b) {
+    // a contact whose spring and damper are weight (0, 1] times the settings'
+    void addContact(const dContactGeom& g, dBodyID a, dBodyID b, double weight = 1.0) {
         dContact c{};
         c.surface.mode = dContactApprox1;
         c.surface.mu = friction;
         c.surface.mode |= dContactSoftERP | dContactSoftCFM;
-        c.surface.soft_erp = softErp;
-        c.surface.soft_cfm = softCfm;
+        c.surface.soft_erp = softErp;  // k h / (k h + c): the same for k and c scaled alike
+        c.surface.soft_cfm = softCfm / weight;
         c.geom = g;
+        // ODE's friction is a pyramid with edges along the first friction direction, which by
+        // default is fixed in the world: a contact sliding diagonally to it gets up to sqrt(2)
+        // more friction, and a gait's distance depends on its heading. Aligning the first
+        // direction with the sliding velocity makes the friction of a sliding contact the
+        // Coulomb cone's, whatever the heading.
+        if (const std::optional<Eigen::Vector3d> slip = slipDirection(g, a, b)) {
+            c.surface.mode |= dContactFDir1;
+            c.fdir1[0] = (*slip)[0];
+            c.fdir1[1] = (*slip)[1];
+            c.fdir1[2] = (*slip)[2];
+        }
         dJointID j = dJointCreateContact(world, contacts, &c);
         dJointAttach(j, a, b);
     }
@@ -243,9 +275,16 @@ void Simulation::physicsStep() {
     // parts against the ground: the exact part geometry
     for (dGeomID g : o.parts) {
         const int n = dCollide(g, o.ground, kMaxContacts, found, sizeof(dContactGeom));
+        // the share of the contact spring each carries: the force is continuous in the pose
+        double depths[kMaxContacts], weights[kMaxContacts];
         for (int i = 0; i < n; ++i)
-            o.addContact(found[i], dGeomGetBody(g), nullptr);
-        contacts += n;
+            depths[i] = found[i].depth;
+        contactWeights(depths, n, weights);
+        for (int i = 0; i < n; ++i)
+            if (weights[i] > 0) {
+                o.addContact(found[i], dGeomGetBody(g), nullptr, weights[i]);
+                ++contacts;
+            }
     }
     // parts of different bodies against each other: proxy spheres
     for (const auto& [a, b] : o.proxyPairs) {
@@ -363,6 +402,13 @@ double Simulation::maxBodySpeed() const {
         best = std::max(best, std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
     }
     return best;
+}
+
+void Simulation::push(const Eigen::Vector3d& v) {
+    for (dBodyID b : ode_->bodies) {
+        const dReal* now = dBodyGetLinearVel(b);
+        dBodySetLinearVel(b, now[0] + v.x(), now[1] + v.y(), now[2] + v.z());
+    }
 }
 
 }  // namespace roombots::sim

@@ -73,6 +73,9 @@ public:
     /// Largest linear speed of any body [m/s].
     double maxBodySpeed() const;
 
+    /// Adds the velocity v [m/s] to every body (a push, for experiments and tests).
+    void push(const Eigen::Vector3d& v);
+
 private:
     void physicsStep();
     void updateServos(double dt);

@@ -101,7 +101,7 @@ private Q_SLOTS:
         const Vector3d c = pose * model::partShape(1).centre;
         const Vector3d down = pose.linear() * model::partShape(1).cut;
         QVERIFY(down.z() < -0.5);
-        std::array<PlaneContact, 4> out;
+        std::array<PlaneContact, kMaxPlaneContacts> out;
         // a plane 1 mm into the sphere's bottom point along -z
         const double offset = c.z() - kRho + 0.001;
         const int n = collidePartWithPlane(1, pose, Vector3d::UnitZ(), offset, out);
@@ -116,10 +116,18 @@ private Q_SLOTS:
     void lyingOnAFaceGivesFourContacts() {
         // P0 at rest: its A-z face (normal -z) flat on the plane z = -a/2 + depth
         const Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-        std::array<PlaneContact, 4> out;
+        std::array<PlaneContact, kMaxPlaneContacts> out;
         const double depth = 0.0005;
         const int n = collidePartWithPlane(0, pose, Vector3d::UnitZ(), -kH + depth, out);
-        QCOMPARE(n, 4);
+        // the deepest rim point, which counts for nothing lying flat, and the four fixed ones
+        QCOMPARE(n, 5);
+        std::array<double, kMaxPlaneContacts> depths, weights;
+        for (int i = 0; i < n; ++i)
+            depths[static_cast<size_t>(i)] = out[static_cast<size_t>(i)].depth;
+        contactWeights(depths.data(), n, weights.data());
+        QCOMPARE(weights[0], 0.0);
+        for (int i = 1; i < n; ++i)
+            QCOMPARE(weights[static_cast<size_t>(i)], 1.0);
         const Vector3d faceCentre = model::partShape(0).centre - kH * Vector3d::UnitZ();
         for (int i = 0; i < n; ++i) {
             QVERIFY(std::abs(out[static_cast<size_t>(i)].depth - depth) < 1e-12);
@@ -138,13 +146,72 @@ private Q_SLOTS:
         const Vector3d down =
             (Vector3d(0, 0, -1) - Vector3d(0, 0, -1).dot(faceNormal) * faceNormal).normalized();
         const Vector3d lowest = faceCentre + model::flatDiskRadius() * down;
-        std::array<PlaneContact, 4> out;
+        std::array<PlaneContact, kMaxPlaneContacts> out;
         const int n = collidePartWithPlane(0, pose, Vector3d::UnitZ(), lowest.z() + 0.0002, out);
         QVERIFY(n >= 1);
         QVERIFY((out[0].position - lowest).norm() < 1e-12);
         QVERIFY(std::abs(out[0].depth - 0.0002) < 1e-12);
-        // the other rim points are far above: not within the margin
-        QCOMPARE(n, 1);
+        // the fixed rim points far above do not touch; one fixed at the lowest point may
+        // come too, and then the two push like one spring there
+        std::array<double, kMaxPlaneContacts> depths, weights;
+        for (int i = 0; i < n; ++i)
+            depths[static_cast<size_t>(i)] = out[static_cast<size_t>(i)].depth;
+        contactWeights(depths.data(), n, weights.data());
+        double force = 0;
+        for (int i = 0; i < n; ++i) {
+            QVERIFY((out[static_cast<size_t>(i)].position - lowest).norm() < 1e-9);
+            force += weights[static_cast<size_t>(i)] * depths[static_cast<size_t>(i)];
+        }
+        QVERIFY(std::abs(force - 0.0002) < 1e-12);
+    }
+
+    void contactForceIsContinuousAsADiskTilts() {
+        // P0 on its A-z face, tilted step by step about an axis between two fixed rim points
+        // and about one through them: the spring force (sum of weight * depth) and its moment
+        // change smoothly, with no jump where a contact appears or the deepest point moves
+        for (const Vector3d& axis : std::array<Vector3d, 3>{Vector3d(1, 1, 0).normalized(),
+                                                            Vector3d(1, 0.2, 0).normalized(),
+                                                            Vector3d(Vector3d::UnitX())}) {
+            double lastForce = -1, lastMoment = -1;
+            for (int step = -200; step <= 200; ++step) {
+                const double angle = step * 0.01 * M_PI / 180;  // -2 .. 2 degrees
+                const Vector3d centre = model::partShape(0).centre - kH * Vector3d::UnitZ();
+                const Eigen::Isometry3d pose = Eigen::Translation3d(centre) *
+                                               rotation(axis, angle) *
+                                               Eigen::Translation3d(-centre);
+                std::array<PlaneContact, kMaxPlaneContacts> out;
+                const int n = collidePartWithPlane(0, pose, Vector3d::UnitZ(), -kH + 0.0005, out);
+                QVERIFY(n >= 1);
+                std::array<double, kMaxPlaneContacts> depths, weights;
+                for (int i = 0; i < n; ++i)
+                    depths[static_cast<size_t>(i)] = out[static_cast<size_t>(i)].depth;
+                contactWeights(depths.data(), n, weights.data());
+                double force = 0;
+                Vector3d moment = Vector3d::Zero();
+                for (int i = 0; i < n; ++i) {
+                    const double f =
+                        weights[static_cast<size_t>(i)] * depths[static_cast<size_t>(i)];
+                    force += f;
+                    moment += (out[static_cast<size_t>(i)].position - centre)
+                                  .cross(f * Vector3d::UnitZ());
+                }
+                if (lastForce >= 0) {
+                    // 0.01 degree on a 26 mm disk moves a rim point by 4.5 um
+                    QVERIFY2(std::abs(force - lastForce) < 2e-5,
+                             qPrintable(QStringLiteral("%1 deg: %2 -> %3")
+                                            .arg(angle * 180 / M_PI)
+                                            .arg(lastForce)
+                                            .arg(force)));
+                    QVERIFY2(std::abs(moment.norm() - lastMoment) < 2e-6,
+                             qPrintable(QStringLiteral("%1 deg: moment %2 -> %3")
+                                            .arg(angle * 180 / M_PI)
+                                            .arg(lastMoment)
+                                            .arg(moment.norm())));
+                }
+                lastForce = force;
+                lastMoment = moment.norm();
+            }
+        }
     }
 
     void deepestPointIsReallyTheDeepest() {
@@ -168,7 +235,7 @@ private Q_SLOTS:
                 if (in)
                     lowest = std::min(lowest, (pose * (s.centre + r)).z());
             }
-            std::array<PlaneContact, 4> out;
+            std::array<PlaneContact, kMaxPlaneContacts> out;
             const double plane = lowest + 0.002;
             const int n = collidePartWithPlane(part, pose, Vector3d::UnitZ(), plane, out);
             QVERIFY(n >= 1);

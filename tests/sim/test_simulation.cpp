@@ -69,6 +69,33 @@ private Q_SLOTS:
         QVERIFY(std::abs(s.centerOfMass().z() - model::kHalfEdge) < 0.01);
     }
 
+    void slidingFrictionIsTheSameInEveryDirection() {
+        // a module lying on its faces, pushed at 1 m/s, slides v^2 / (2 mu g) whatever the
+        // direction: ODE's friction pyramid with world-fixed edges would stop it sqrt(2) times
+        // sooner along a diagonal (friction 0.3: low enough for the cube not to tip over)
+        constexpr double mu = 0.3;
+        auto slide = [](double degrees) {
+            model::RootPose pose;
+            pose.z = model::kHalfEdge;
+            model::RobotConfig c = loneModule(pose);
+            c.simulation.friction = mu;
+            sim::Simulation s(c);
+            run(s, 0.5);  // settled on the ground
+            const Eigen::Vector3d start = s.centerOfMass();
+            const double a = degrees * M_PI / 180;
+            s.push(Eigen::Vector3d(std::cos(a), std::sin(a), 0));
+            run(s, 1.0);
+            return (s.centerOfMass() - start).head<2>().norm();
+        };
+        const double expected = 1.0 / (2 * mu * 9.81);
+        const double along = slide(0), diagonal = slide(45), other = slide(-120);
+        QVERIFY2(std::abs(along - expected) < 0.1 * expected, qPrintable(QString::number(along)));
+        QVERIFY2(std::abs(diagonal - along) < 0.02 * along,
+                 qPrintable(QStringLiteral("%1 vs %2").arg(diagonal).arg(along)));
+        QVERIFY2(std::abs(other - along) < 0.02 * along,
+                 qPrintable(QStringLiteral("%1 vs %2").arg(other).arg(along)));
+    }
+
     void moduleStandingVerticallyComesToRest() {
         // on its A-x end face: a single flat disk carries the module
         model::RootPose pose;
