@@ -9,8 +9,11 @@
 
 namespace roombots::sim {
 
-GaitResult evaluateGait(const model::RobotConfig& config, double duration,
-                        const StepObserver& observer) {
+namespace {
+
+// one run of config from its own start
+GaitResult runOnce(const model::RobotConfig& config, double duration,
+                   const StepObserver& observer) {
     GaitResult r;
     QElapsedTimer clock;
     clock.start();
@@ -59,7 +62,56 @@ GaitResult evaluateGait(const model::RobotConfig& config, double duration,
     }
     r.wallTime = static_cast<double>(clock.nsecsElapsed()) * 1e-9;
     r.realTimeFactor = r.wallTime > 0 ? r.duration / r.wallTime : 0.0;
+    r.trialDistances = {r.distance};
     return r;
+}
+
+}  // namespace
+
+GaitResult evaluateGait(const model::RobotConfig& config, double duration,
+                        const StepObserver& observer) {
+    const int trials = std::max(1, config.simulation.trials);
+    if (trials == 1)
+        return runOnce(config, duration, observer);
+    GaitResult total;  // the first trial's counts, the means of the measures
+    std::vector<double> distances;
+    double wallTime = 0, distance = 0, speed = 0, contacts = 0, squaredError = 0;
+    for (int k = 0; k < trials; ++k) {
+        // the same experiment turned about the vertical: the ground is isotropic
+        const double turn = 360.0 * k / trials;  // [deg]
+        model::RobotConfig turned = config;
+        model::RootPose pose = turned.design.rootPose();
+        pose.yaw += turn;
+        turned.design.setRootPose(pose);
+        GaitResult r = runOnce(turned, duration, k == 0 ? observer : StepObserver());
+        wallTime += r.wallTime;
+        if (!r.ok) {
+            r.error = QStringLiteral("trial %1 of %2 (turned %3 deg): %4")
+                          .arg(k + 1)
+                          .arg(trials)
+                          .arg(turn)
+                          .arg(r.error);
+            r.wallTime = wallTime;
+            r.trialDistances = distances;
+            return r;
+        }
+        if (k == 0)
+            total = r;
+        distances.push_back(r.distance);
+        distance += r.distance;
+        speed += r.speed;
+        contacts += r.contactsMean;
+        squaredError += r.trackingErrorRms * r.trackingErrorRms;
+    }
+    total.trialDistances = distances;
+    total.wallTime = wallTime;
+    total.distance = distance / trials;
+    total.speed = speed / trials;
+    total.objective = 1.0 / (1.0 + total.distance);
+    total.contactsMean = contacts / trials;
+    total.trackingErrorRms = std::sqrt(squaredError / trials);
+    total.realTimeFactor = total.wallTime > 0 ? trials * total.duration / total.wallTime : 0.0;
+    return total;
 }
 
 optim::ParameterSpace parameterSpace(const model::RobotConfig& config) {

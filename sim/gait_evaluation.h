@@ -9,33 +9,37 @@
 #include "core/optim/parameter_space.h"
 
 #include <functional>
+#include <vector>
 
 namespace roombots::sim {
 
 class Simulation;
 
-/// What one evaluation measured. SI units.
+/// What one evaluation measured (with several trials: their mean). SI units.
 struct GaitResult {
     bool ok = false;
     QString error;                ///< why it failed (invalid CPG, instability), when !ok
     double distance = 0;          ///< horizontal distance of the centre of mass [m]
     double speed = 0;             ///< distance / measured time [m/s]
     double objective = 1;         ///< 1 / (1 + distance)
-    double duration = 0;          ///< simulated time [s]
-    double wallTime = 0;          ///< [s]
-    double realTimeFactor = 0;    ///< simulated time / wall time
+    double duration = 0;          ///< simulated time of one trial [s]
+    double wallTime = 0;          ///< of all trials [s]
+    double realTimeFactor = 0;    ///< simulated time of all trials / wall time
     double timeStep = 0;          ///< physics step [s]
     int bodies = 0;               ///< ODE bodies
     int joints = 0;               ///< ODE hinge joints
     double contactsMean = 0;      ///< mean contacts per physics step
     double trackingErrorRms = 0;  ///< RMS of servo target - servo angle over driven joints [rad]
+    std::vector<double> trialDistances;  ///< the distance of each trial [m] (those run)
 };
 
 /// Called after every control step (for traces and live views).
 using StepObserver = std::function<void(const Simulation&)>;
 
-/// Simulates config for duration seconds (<= 0: the config's own duration). Never throws:
-/// problems become a failed result.
+/// Simulates config for duration seconds (<= 0: the config's own duration), as many times as
+/// its simulation settings' trials, each start turned 360/trials degrees further about the
+/// vertical; the distance is the mean. observer sees the first trial. Never throws: problems
+/// become a failed result (naming the trial).
 GaitResult evaluateGait(const model::RobotConfig& config, double duration = 0,
                         const StepObserver& observer = {});
 

@@ -7,6 +7,8 @@
 #include "sim/gait_evaluation.h"
 #include "sim/simulation.h"
 
+#include <QJsonArray>
+
 namespace roombots::cli {
 
 namespace {
@@ -65,12 +67,18 @@ int runSimulate(const QStringList& args) {
                        "output, servo target and servo angle [rad], and the "
                        "centre of mass [m]."),
         QStringLiteral("CSV"));
+    const QCommandLineOption trials(
+        QStringLiteral("trials"),
+        QStringLiteral("Runs from starts turned 360/N degrees apart; the distance is their mean "
+                       "(default: the file's trials, usually 1). The trace is the first run's."),
+        QStringLiteral("N"));
     const QCommandLineOption json(
         QStringLiteral("json"),
         QStringLiteral("Print one JSON object: distance [m], speed [m/s], objective, "
                        "duration [s], wall_time [s], real_time_factor, time_step [s], "
-                       "bodies, joints, contacts_mean, tracking_error_rms [rad]."));
-    parser.addOptions({duration, trace, json});
+                       "bodies, joints, contacts_mean, tracking_error_rms [rad], trials, "
+                       "trial_distances [m]."));
+    parser.addOptions({duration, trials, trace, json});
     const int exit =
         parseOrExit(parser, args,
                     QStringLiteral("Simulates a configuration in ODE with its CPG and prints the "
@@ -84,14 +92,18 @@ int runSimulate(const QStringList& args) {
     const double seconds = parser.isSet(duration)
                                ? numberOption(parser, QStringLiteral("duration"), 1e-3, 1e5, &ok)
                                : 0;
+    const int runs =
+        parser.isSet(trials) ? intOption(parser, QStringLiteral("trials"), 1, 1000, &ok) : 0;
     if (!ok)
         return 2;
     const QString file = parser.positionalArguments().first();
-    const model::ConfigReadResult cfg = model::readConfigFile(file);
+    model::ConfigReadResult cfg = model::readConfigFile(file);
     if (!cfg.config) {
         err() << cfg.errorText() << "\n";
         return 1;
     }
+    if (runs > 0)
+        cfg.config->simulation.trials = runs;
     TraceWriter writer;
     sim::StepObserver observer;
     if (parser.isSet(trace))
@@ -121,13 +133,25 @@ int runSimulate(const QStringList& args) {
         o[QStringLiteral("joints")] = r.joints;
         o[QStringLiteral("contacts_mean")] = r.contactsMean;
         o[QStringLiteral("tracking_error_rms")] = r.trackingErrorRms;
+        o[QStringLiteral("trials")] = static_cast<int>(r.trialDistances.size());
+        QJsonArray distances;
+        for (double d : r.trialDistances)
+            distances.append(d);
+        o[QStringLiteral("trial_distances")] = distances;
         printJson(o);
         return 0;
     }
     out() << file << ": " << QString::number(r.distance, 'f', 3) << " m in " << r.duration << " s ("
           << QString::number(r.speed, 'f', 4) << " m/s), objective "
-          << QString::number(r.objective, 'f', 4) << "\n"
-          << "  " << r.bodies << " bodies, " << r.joints << " joints, "
+          << QString::number(r.objective, 'f', 4) << "\n";
+    if (r.trialDistances.size() > 1) {
+        out() << "  mean of " << r.trialDistances.size() << " trials turned "
+              << 360.0 / static_cast<double>(r.trialDistances.size()) << " degrees apart:";
+        for (double d : r.trialDistances)
+            out() << " " << QString::number(d, 'f', 3);
+        out() << " m\n";
+    }
+    out() << "  " << r.bodies << " bodies, " << r.joints << " joints, "
           << QString::number(r.contactsMean, 'f', 1) << " contacts per step, servo tracking error "
           << QString::number(r.trackingErrorRms, 'f', 3) << " rad RMS\n"
           << "  wall time " << QString::number(r.wallTime, 'f', 3) << " s, "

@@ -23,13 +23,18 @@ struct SimulationSettings {
     int solverIterations = 20;                     ///< iterations of ODE's QuickStep solver
     double contactStiffness = 1e5;                 ///< ground and part contacts as springs [N/m]
     double contactDamping = 750;                   ///< and dampers [N s/m]
+    /// Runs per gait evaluation, from starts turned 360/trials degrees apart about the
+    /// vertical; the evaluation's distance is their mean. Many gaits are chaotic (a tiny change
+    /// of the start changes the distance of one run a lot); the mean is what converges.
+    int trials = 1;
 
     friend bool operator==(const SimulationSettings& a, const SimulationSettings& b) {
         return a.duration == b.duration && a.timeStep == b.timeStep &&
                a.controlStep == b.controlStep && a.settleTime == b.settleTime &&
                a.gravity == b.gravity && a.friction == b.friction && a.solver == b.solver &&
                a.solverIterations == b.solverIterations &&
-               a.contactStiffness == b.contactStiffness && a.contactDamping == b.contactDamping;
+               a.contactStiffness == b.contactStiffness && a.contactDamping == b.contactDamping &&
+               a.trials == b.trials;
     }
 };
 

@@ -49,6 +49,39 @@ private Q_SLOTS:
         QVERIFY(std::abs(r.distance - (atEnd - atSettle).head<2>().norm()) < 1e-12);
     }
 
+    void trialsAreTheMeanOfTurnedStarts() {
+        // trials 3: the same run from starts turned 0, 120 and 240 degrees, and their mean
+        model::RobotConfig c = loadConfig("snake.xml");
+        c.simulation.trials = 3;
+        const sim::GaitResult r = sim::evaluateGait(c, 2.0);
+        QVERIFY2(r.ok, qPrintable(r.error));
+        QCOMPARE(static_cast<int>(r.trialDistances.size()), 3);
+        double sum = 0;
+        for (int k = 0; k < 3; ++k) {
+            model::RobotConfig one = loadConfig("snake.xml");
+            model::RootPose pose = one.design.rootPose();
+            pose.yaw += 120.0 * k;
+            QVERIFY(one.design.setRootPose(pose).ok());
+            const sim::GaitResult single = sim::evaluateGait(one, 2.0);
+            QVERIFY(single.ok);
+            QCOMPARE(r.trialDistances[static_cast<size_t>(k)], single.distance);
+            sum += single.distance;
+        }
+        QVERIFY(std::abs(r.distance - sum / 3) < 1e-12);
+        QCOMPARE(r.objective, 1.0 / (1.0 + r.distance));
+        QCOMPARE(r.duration, 2.0);
+
+        // a failed trial fails the evaluation and says which
+        model::RobotConfig high = loadConfig("single.xml");
+        model::RootPose pose = high.design.rootPose();
+        pose.z = 25;
+        QVERIFY(high.design.setRootPose(pose).ok());
+        high.simulation.trials = 2;
+        const sim::GaitResult failed = sim::evaluateGait(high, 1.0);
+        QVERIFY(!failed.ok);
+        QVERIFY2(failed.error.contains(QStringLiteral("trial 1 of 2")), qPrintable(failed.error));
+    }
+
     void openParametersChangeTheGait() {
         const model::RobotConfig c = loadConfig("quadruped.xml");
         const optim::ParameterSpace space = sim::parameterSpace(c);

@@ -121,6 +121,21 @@ private Q_SLOTS:
         QVERIFY(!readConfigFile(out).config);
     }
 
+    void simulationSettingsAreRead() {
+        const ConfigReadResult r = parseConfig(
+            minimal("",
+                    "<parameter><simulation contact_stiffness=\"2e5\" contact_damping=\"300\" "
+                    "trials=\"4\" solver_iterations=\"30\"/></parameter>\n"),
+            QStringLiteral("t.xml"));
+        QVERIFY2(r.config, qPrintable(r.errorText()));
+        QCOMPARE(r.config->simulation.contactStiffness, 2e5);
+        QCOMPARE(r.config->simulation.contactDamping, 300.0);
+        QCOMPARE(r.config->simulation.trials, 4);
+        QCOMPARE(r.config->simulation.solverIterations, 30);
+        const ConfigReadResult back = parseConfig(writeConfig(*r.config), QStringLiteral("t.xml"));
+        QVERIFY(back.config && back.config->simulation == r.config->simulation);
+    }
+
     void errorsAreLocated_data() {
         QTest::addColumn<QByteArray>("text");
         QTest::addColumn<QString>("expected");
@@ -136,6 +151,9 @@ private Q_SLOTS:
         QTest::newRow("out of range")
             << minimal("", "<parameter><simulation time_step=\"5\"/></parameter>\n")
             << "t.xml:6:|'time_step' = 5 is out of range";
+        QTest::newRow("no trials")
+            << minimal("", "<parameter><simulation trials=\"0\"/></parameter>\n")
+            << "t.xml:6:|'trials' must be an integer in [1, 1000], got '0'";
         QTest::newRow("unknown face")
             << minimal("<module id=\"c\"><connection parent_face=\"C+q\" face=\"A-x\"/></module>")
             << "t.xml:4:|unknown parent_face 'C+q'";
