@@ -85,6 +85,7 @@ struct Simulation::Ode {
     std::vector<std::pair<size_t, size_t>> proxyPairs;  // the pairs that may collide
     double friction = 1.0;
     double softErp = 0, softCfm = 0;
+    bool broken = false;  // an ODE error interrupted a step
 
     ~Ode() {
         for (dGeomID g : parts)
@@ -97,7 +98,10 @@ struct Simulation::Ode {
             dJointGroupDestroy(contacts);
         if (world)
             dWorldDestroy(world);
-        if (threading)
+        // after an ODE error (ode_thread.h) the threading implementation may still hold the
+        // interrupted step's jobs, and freeing it would fail an assertion: it is left (a few
+        // hundred bytes)
+        if (threading && !broken)
             dThreadingFreeImplementation(threading);
     }
 
@@ -316,10 +320,17 @@ void Simulation::step() {
         if (neuronOfJoint_[j] >= 0)
             servos_[j].target = network_->servoTarget(neuronOfJoint_[j]);
     // physics, with the servos' P (or PID) loop at the physics rate like Webots'
-    for (int k = 0; k < physicsSteps_; ++k) {
-        updateServos(timeStep_);
-        physicsStep();
-        readJointAngles();
+    try {
+        for (int k = 0; k < physicsSteps_; ++k) {
+            updateServos(timeStep_);
+            physicsStep();
+            readJointAngles();
+        }
+    } catch (const Error& e) {
+        // ODE met a problem it cannot solve (ode_thread.h): this simulation is over
+        ode_->broken = true;
+        instability_ = QStringLiteral("t = %1 s: %2").arg(time_).arg(e.message());
+        return;
     }
     time_ += dt;
     checkStability();

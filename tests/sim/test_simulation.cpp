@@ -1,6 +1,10 @@
 // The physics: bodies and joints from a design, resting contacts, servos, determinism.
 #include "core/model/config_xml.h"
+#include "core/util/error.h"
+#include "sim/ode_thread.h"
 #include "sim/simulation.h"
+
+#include <ode/ode.h>
 
 #include <QtTest>
 #include <thread>
@@ -94,6 +98,16 @@ private Q_SLOTS:
                  qPrintable(QStringLiteral("%1 vs %2").arg(diagonal).arg(along)));
         QVERIFY2(std::abs(other - along) < 0.02 * along,
                  qPrintable(QStringLiteral("%1 vs %2").arg(other).arg(along)));
+    }
+
+    void odeErrorsAreThrownNotFatal() {
+        // ODE aborts the process after reporting an error; here it is thrown, and the
+        // simulations after it run as usual
+        sim::ensureOdeThread();
+        QVERIFY_EXCEPTION_THROWN(dBodyCreate(nullptr), roombots::Error);
+        sim::Simulation s(loadConfig("snake.xml"));
+        run(s, 0.5);
+        QVERIFY(!s.instability());
     }
 
     void moduleStandingVerticallyComesToRest() {
