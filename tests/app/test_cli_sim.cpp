@@ -1,4 +1,5 @@
 // `roombots simulate` and `roombots optimize CONFIG.xml` as a user runs them.
+#include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
@@ -67,6 +68,33 @@ private Q_SLOTS:
         QVERIFY(o.value(QStringLiteral("distance")).toDouble() > 0);
         const double d = o.value(QStringLiteral("distance")).toDouble();
         QVERIFY(std::abs(o.value(QStringLiteral("objective")).toDouble() - 1 / (1 + d)) < 1e-12);
+    }
+
+    void simulateTrials() {
+        // --trials 3: three runs from turned starts, the distance their mean; the first is the
+        // run without --trials
+        const QStringList args = {QStringLiteral("simulate"), config("snake.xml"),
+                                  QStringLiteral("--duration"), QStringLiteral("1"),
+                                  QStringLiteral("--json")};
+        const Run one = roombots(args);
+        const Run three =
+            roombots(args + QStringList{QStringLiteral("--trials"), QStringLiteral("3")});
+        QCOMPARE(one.exitCode, 0);
+        QCOMPARE(three.exitCode, 0);
+        const QJsonObject a = QJsonDocument::fromJson(one.out).object();
+        const QJsonObject b = QJsonDocument::fromJson(three.out).object();
+        QCOMPARE(a.value(QStringLiteral("trials")).toInt(), 1);
+        QCOMPARE(b.value(QStringLiteral("trials")).toInt(), 3);
+        const QJsonArray runs = b.value(QStringLiteral("trial_distances")).toArray();
+        QCOMPARE(runs.size(), 3);
+        QCOMPARE(runs[0].toDouble(), a.value(QStringLiteral("distance")).toDouble());
+        const double mean = (runs[0].toDouble() + runs[1].toDouble() + runs[2].toDouble()) / 3;
+        QVERIFY(std::abs(b.value(QStringLiteral("distance")).toDouble() - mean) < 1e-12);
+
+        const Run bad = roombots({QStringLiteral("simulate"), config("snake.xml"),
+                                  QStringLiteral("--trials"), QStringLiteral("0")});
+        QCOMPARE(bad.exitCode, 2);
+        QVERIFY2(bad.err.contains(QStringLiteral("--trials")), qPrintable(bad.err));
     }
 
     void simulateTrace() {
