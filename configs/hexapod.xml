@@ -3,7 +3,9 @@
 <!-- A hexapod: three body modules in a row with six leg modules, one on each side of the
      front, middle and hind cubes. One neuron per leg (its J0, next to the body) in a tripod
      gait: legs alternate in two groups of three. Open parameters: leg amplitude and offset
-     (shared by all legs), frequency, and the phase bias between the two tripods. -->
+     (shared by all legs), frequency, and the phase bias between the two tripods. Simulated
+     with a 1 ms step and 160 solver iterations: the convergence study (sim_convergence) finds
+     2 ms and 20 iterations twice too far for this many legs on the ground. -->
 <roombot_config version="1" name="hexapod">
   <module_tree>
     <cpg model="phase">
@@ -110,7 +112,7 @@
     </module>
   </module_tree>
   <parameter>
-    <simulation duration="30" time_step="0.002" control_step="0.01" settle_time="0" gravity="9.81" friction="1" solver="quickstep" solver_iterations="20" contact_stiffness="100000" contact_damping="750" trials="1"/>
+    <simulation duration="30" time_step="0.001" control_step="0.01" settle_time="0" gravity="9.81" friction="1" solver="quickstep" solver_iterations="160" contact_stiffness="100000" contact_damping="750" trials="1"/>
     <servo controller="p" kp="10" ki="0" kd="0" max_speed="2.618" max_torque="5"/>
   </parameter>
   <optimizer algorithm="pso" seed="1" iterations="30"/>
