@@ -4,8 +4,8 @@
      front, middle and hind cubes. One neuron per leg (its J0, next to the body) in a tripod
      gait: legs alternate in two groups of three. Open parameters: leg amplitude and offset
      (shared by all legs), frequency, and the phase bias between the two tripods. Simulated
-     with a 1 ms step and 160 solver iterations: the convergence study (sim_convergence) finds
-     2 ms and 20 iterations twice too far for this many legs on the ground. -->
+     with 160 solver iterations: the convergence study (sim_convergence) finds the default 40
+     twice too far for this many legs on the ground. -->
 <roombot_config version="1" name="hexapod">
   <module_tree>
     <cpg model="phase">

@@ -92,7 +92,7 @@ private:
 
     std::vector<ServoState> servos_;
     std::vector<double> rawAngles_;  // last hinge angles from ODE, for unwrapping
-    double timeStep_ = 0.002;
+    double timeStep_ = 0.001;
     bool exactSolver_ = false;
     int physicsSteps_ = 5;
     double time_ = 0;

@@ -13,14 +13,14 @@ namespace roombots::model {
 /// Simulation settings. SI units: seconds, metres per second squared.
 struct SimulationSettings {
     double duration = 30.0;     ///< simulated time of one evaluation [s]
-    double timeStep = 0.002;    ///< physics step [s]
+    double timeStep = 0.001;    ///< physics step [s]
     double controlStep = 0.01;  ///< CPG and servo-command period [s]; a multiple of timeStep
     double settleTime = 0.0;    ///< time before the distance is measured [s]
     double gravity = 9.81;      ///< magnitude of gravity, pointing down [m/s^2]
     double friction = 1.0;      ///< Coulomb friction coefficient with the ground and between parts
     QString solver = QStringLiteral("quickstep");  ///< "quickstep" (iterative) or "exact" (ODE's
                                                    ///< dWorldStep LCP: slow, for validation)
-    int solverIterations = 20;                     ///< iterations of ODE's QuickStep solver
+    int solverIterations = 40;                     ///< iterations of ODE's QuickStep solver
     double contactStiffness = 1e5;                 ///< ground and part contacts as springs [N/m]
     double contactDamping = 750;                   ///< and dampers [N s/m]
     /// Runs per gait evaluation, from starts turned 360/trials degrees apart about the

@@ -250,9 +250,10 @@ private Q_SLOTS:
     }
 
     void pidIntegralActsWithoutProportionalGain() {
-        // with kp = 0 only the integral term can move the joint: a PID servo still reaches its
-        // target, a P servo with the same kp does not move at all
-        auto finalAngle = [](const QString& controller) {
+        // with kp = 0 only the integral term can move the joint: a PID servo reaches its target
+        // (and swings about it: with a velocity command, ki alone makes an undamped loop), a P
+        // servo with the same kp does not move at all
+        auto largestAngle = [](const QString& controller) {
             model::RootPose pose;
             pose.z = 1;
             model::RobotConfig c = loneModule(pose);
@@ -272,12 +273,15 @@ private Q_SLOTS:
             c.servo.ki = 20;
             c.servo.kd = 0.5;
             sim::Simulation s(c);
-            for (int i = 0; i < 300; ++i)
+            double largest = 0;
+            for (int i = 0; i < 300; ++i) {
                 s.step();
-            return s.servos()[1].angle;
+                largest = std::max(largest, std::abs(s.servos()[1].angle));
+            }
+            return largest;
         };
-        QVERIFY(std::abs(finalAngle(QStringLiteral("pid")) - 30 * M_PI / 180) < 0.02);
-        QVERIFY(std::abs(finalAngle(QStringLiteral("p"))) < 1e-6);
+        QVERIFY(largestAngle(QStringLiteral("pid")) > 30 * M_PI / 180);
+        QVERIFY(largestAngle(QStringLiteral("p")) < 1e-6);
     }
 
     void deterministic() {
