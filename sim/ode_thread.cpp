@@ -24,18 +24,14 @@ namespace {
     throw Error(QStringLiteral("ODE error %1: %2").arg(number).arg(QString::fromUtf8(text)));
 }
 
-void onOdeError(int number, const char* format, va_list args) {
-    throwOdeMessage(number, format, args);
-}
-
 }  // namespace
 
 void ensureOdeThread() {
     static std::once_flag once;
     std::call_once(once, [] {
         dInitODE2(0);
-        dSetErrorHandler(&onOdeError);
-        dSetDebugHandler(&onOdeError);
+        dSetErrorHandler(&throwOdeMessage);
+        dSetDebugHandler(&throwOdeMessage);
     });
     thread_local bool allocated = false;
     if (!allocated) {

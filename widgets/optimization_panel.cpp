@@ -364,7 +364,7 @@ void OptimizationPanel::showProgress(const QString& text) {
 // ------------------------------------------------------------------------------------------------
 // a local run
 
-bool OptimizationPanel::start() {
+bool OptimizationPanel::canRunLocally() {
     if (isRunning()) {
         fail(tr("An optimization is running."));
         return false;
@@ -373,6 +373,12 @@ bool OptimizationPanel::start() {
         fail(tr("Disconnect from the server first."));
         return false;
     }
+    return true;
+}
+
+bool OptimizationPanel::start() {
+    if (!canRunLocally())
+        return false;
     // the settings of the table, the iterations and an unlimited budget
     optim::SettingsMap settings;
     for (int row = 0; row < settings_->rowCount(); ++row)
@@ -397,14 +403,8 @@ bool OptimizationPanel::start() {
 }
 
 bool OptimizationPanel::resume() {
-    if (isRunning()) {
-        fail(tr("An optimization is running."));
+    if (!canRunLocally())
         return false;
-    }
-    if (isRemote()) {
-        fail(tr("Disconnect from the server first."));
-        return false;
-    }
     const QString path = checkpoint_->text().trimmed();
     if (path.isEmpty()) {
         fail(tr("Name the checkpoint file to resume from."));

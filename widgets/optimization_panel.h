@@ -190,6 +190,8 @@ private:
     bool bestFitsDesign();
     void updateButtons();
     void fail(const QString& message);
+    /// No run going on and no server watched; otherwise says so and returns false.
+    bool canRunLocally();
     void showProgress(const QString& text);
     double activeSeconds() const;
 

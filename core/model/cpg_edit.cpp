@@ -172,6 +172,28 @@ cpg::ParamMap convertedLinkParams(const cpg::ParamMap& params, const cpg::Model&
     return out;
 }
 
+// sets params[name] (of a neuron, or of a link when link) of network to spec, checked against
+// the model's parameters of that kind, and commits network to design
+EditResult setParam(RobotDesign& design, cpg::NetworkSpec& network, cpg::ParamMap& params,
+                    bool link, const QString& name, const cpg::ParamSpec& spec) {
+    const auto model = cpg::findModel(network.model);
+    if (!model)
+        return EditResult::refused(QStringLiteral("unknown CPG model '%1'").arg(network.model));
+    const cpg::ParamInfo* info = findInfo(link ? model->linkParams() : model->neuronParams(), name);
+    if (!info)
+        return EditResult::refused(
+            QStringLiteral("the %1 model has no %2 parameter '%3' (known: %4)")
+                .arg(network.model, link ? QStringLiteral("link") : QStringLiteral("neuron"), name,
+                     link ? model->linkParamList() : model->neuronParamList()));
+    cpg::ParamSpec p = spec;
+    const EditResult r = normalizedSpec(*info, p);
+    if (!r.ok())
+        return r;
+    params[name] = p;
+    shareBounds(network, &params[name]);
+    return commit(design, network);
+}
+
 }  // namespace
 
 const cpg::NeuronSpec* neuronOnJoint(const cpg::NetworkSpec& network, const QString& module,
@@ -314,21 +336,7 @@ EditResult setNeuronParam(RobotDesign& design, const QString& id, const QString&
     cpg::NeuronSpec* n = findNeuron(network, id);
     if (!n)
         return noNeuron(id);
-    const auto model = cpg::findModel(network.model);
-    if (!model)
-        return EditResult::refused(QStringLiteral("unknown CPG model '%1'").arg(network.model));
-    const cpg::ParamInfo* info = findInfo(model->neuronParams(), name);
-    if (!info)
-        return EditResult::refused(QStringLiteral("the %1 model has no neuron parameter '%2' "
-                                                  "(known: %3)")
-                                       .arg(network.model, name, model->neuronParamList()));
-    cpg::ParamSpec p = spec;
-    const EditResult r = normalizedSpec(*info, p);
-    if (!r.ok())
-        return r;
-    n->params[name] = p;
-    shareBounds(network, &n->params[name]);
-    return commit(design, network);
+    return setParam(design, network, n->params, false, name, spec);
 }
 
 EditResult setNeuronServo(RobotDesign& design, const QString& id, double sign, double servoOffset) {
@@ -354,21 +362,7 @@ EditResult setLinkParam(RobotDesign& design, const QString& child, const QString
     cpg::LinkSpec* link = c ? findLink(*c, from) : nullptr;
     if (!link)
         return EditResult::refused(QStringLiteral("there is no such link"));
-    const auto model = cpg::findModel(network.model);
-    if (!model)
-        return EditResult::refused(QStringLiteral("unknown CPG model '%1'").arg(network.model));
-    const cpg::ParamInfo* info = findInfo(model->linkParams(), name);
-    if (!info)
-        return EditResult::refused(QStringLiteral("the %1 model has no link parameter '%2' "
-                                                  "(known: %3)")
-                                       .arg(network.model, name, model->linkParamList()));
-    cpg::ParamSpec p = spec;
-    const EditResult r = normalizedSpec(*info, p);
-    if (!r.ok())
-        return r;
-    link->params[name] = p;
-    shareBounds(network, &link->params[name]);
-    return commit(design, network);
+    return setParam(design, network, link->params, true, name, spec);
 }
 
 EditResult setCpgModel(RobotDesign& design, const QString& name) {
