@@ -9,11 +9,15 @@
 #include "sim/gait_evaluation.h"
 #include "sim/ode_thread.h"
 #include "sim/physics_model.h"
+#include "sim/roombot_geom.h"
+#include "sim/simulation.h"
 
 #include <ode/ode.h>
 
 #include <QCoreApplication>
 #include <QElapsedTimer>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 using namespace roombots;
@@ -24,35 +28,81 @@ double seconds(const QElapsedTimer& t) {
     return static_cast<double>(t.nsecsElapsed()) * 1e-9;
 }
 
-// the same bodies, hinges and ground contacts with ODE's own spheres, a sine on every motor,
-// and nothing else: what the simulation costs without our geometry, CPG and servos
-double bareOdeLoop(const model::RobotConfig& config, double duration, int* contactsOut) {
+// The servo targets of every joint at every control step of the simulation of config.
+std::vector<std::vector<double>> servoTargets(const model::RobotConfig& config) {
+    sim::Simulation s(config);
+    std::vector<std::vector<double>> targets;
+    const int steps = int(std::lround(config.simulation.duration / s.controlStep()));
+    for (int i = 0; i < steps; ++i) {
+        s.step();
+        std::vector<double> t;
+        for (const sim::ServoState& servo : s.servos())
+            t.push_back(servo.target);
+        targets.push_back(std::move(t));
+    }
+    return targets;
+}
+
+// The same bodies (mass, inertia), hinges and ground contacts (the part geometry, the
+// contact spring and damper, the solver settings), the motors following the simulation's
+// recorded servo targets with a bare P loop, parts of different modules and bodies colliding
+// as spheres (as the simulation's proxies do), and nothing else: no CPG, friction direction
+// or contact weights, no stability checks. What ODE costs for this robot and gait, against
+// which the simulation's overhead is measured.
+double bareOdeLoop(const model::RobotConfig& config,
+                   const std::vector<std::vector<double>>& targets, double* contactsOut) {
     sim::ensureOdeThread();
+    const model::SimulationSettings& s = config.simulation;
     const sim::PhysicsModel pm = sim::PhysicsModel::build(config.design);
     dWorldID world = dWorldCreate();
     dThreadingImplementationID threading = dThreadingAllocateSelfThreadedImplementation();
     dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading),
                                          threading);
-    dWorldSetGravity(world, 0, 0, -config.simulation.gravity);
-    dWorldSetQuickStepNumIterations(world, config.simulation.solverIterations);
+    dWorldSetGravity(world, 0, 0, -s.gravity);
+    dWorldSetERP(world, 0.2);
+    dWorldSetCFM(world, 1e-5);
+    dWorldSetQuickStepNumIterations(world, s.solverIterations);
+    dWorldSetContactSurfaceLayer(world, 1e-4);
+    dWorldSetContactMaxCorrectingVel(world, 0.01);
+    const double dt = s.timeStep;
+    const double softErp = dt * s.contactStiffness / (dt * s.contactStiffness + s.contactDamping);
+    const double softCfm = 1.0 / (dt * s.contactStiffness + s.contactDamping);
     dJointGroupID contacts = dJointGroupCreate(0);
     dGeomID ground = dCreatePlane(nullptr, 0, 0, 1, 0);
     std::vector<dBodyID> bodies;
-    std::vector<dGeomID> geoms;
+    std::vector<dGeomID> geoms, spheres;
+    std::vector<int> sphereModule;
     for (const sim::BodyModel& bm : pm.bodies) {
         dBodyID b = dBodyCreate(world);
         dMass m;
-        dMassSetSphereTotal(&m, bm.mass, 0.05);
+        dMassSetZero(&m);
+        m.mass = bm.mass;
+        for (int i = 0; i < 3; ++i)
+            for (int k = 0; k < 3; ++k)
+                m.I[i * 4 + k] = bm.inertia(i, k);
         dBodySetMass(b, &m);
         const Eigen::Vector3d p = bm.initialPose.translation();
         dBodySetPosition(b, p.x(), p.y(), p.z());
         for (const sim::PartRef& ref : bm.parts) {
-            const Eigen::Vector3d c =
-                bm.initialPose * ref.offset * model::partShape(ref.part).centre;
-            dGeomID g = dCreateSphere(nullptr, model::kSphereRadius);
+            const Eigen::Isometry3d pose = bm.initialPose * ref.offset;
+            dMatrix3 r;
+            for (int i = 0; i < 3; ++i) {
+                for (int k = 0; k < 3; ++k)
+                    r[i * 4 + k] = pose.linear()(i, k);
+                r[i * 4 + 3] = 0;
+            }
+            dGeomID g = sim::createRoombotGeom(nullptr, ref.part, ref.module);
             dGeomSetBody(g, b);
-            dGeomSetOffsetWorldPosition(g, c.x(), c.y(), c.z());
+            dGeomSetOffsetWorldPosition(g, pose.translation().x(), pose.translation().y(),
+                                        pose.translation().z());
+            dGeomSetOffsetWorldRotation(g, r);
             geoms.push_back(g);
+            const Eigen::Vector3d c = pose * model::partShape(ref.part).centre;
+            dGeomID sphere = dCreateSphere(nullptr, 0.054);
+            dGeomSetBody(sphere, b);
+            dGeomSetOffsetWorldPosition(sphere, c.x(), c.y(), c.z());
+            spheres.push_back(sphere);
+            sphereModule.push_back(ref.module);
         }
         bodies.push_back(b);
     }
@@ -61,37 +111,60 @@ double bareOdeLoop(const model::RobotConfig& config, double duration, int* conta
         dJointID h = dJointCreateHinge(world, nullptr);
         dJointAttach(h, bodies[size_t(jm.body1)], bodies[size_t(jm.body2)]);
         dJointSetHingeAnchor(h, jm.anchor.x(), jm.anchor.y(), jm.anchor.z());
-        dJointSetHingeAxis(h, jm.axis.x(), jm.axis.y(), jm.axis.z());
+        dJointSetHingeAxis(h, -jm.axis.x(), -jm.axis.y(), -jm.axis.z());
         dJointSetHingeParam(h, dParamFMax, config.servo.maxTorque);
         hinges.push_back(h);
     }
-    const double dt = config.simulation.timeStep;
-    const int steps = int(std::lround(duration / dt));
+    const int perControl = std::max(1, int(std::lround(s.controlStep / dt)));
+    const int steps = int(targets.size()) * perControl;
     long long contactSum = 0;
     QElapsedTimer clock;
     clock.start();
     for (int i = 0; i < steps; ++i) {
-        for (size_t j = 0; j < hinges.size(); ++j)
+        const std::vector<double>& target = targets[size_t(i / perControl)];
+        for (size_t j = 0; j < hinges.size(); ++j) {
+            const double angle = pm.joints[j].initialAngle + dJointGetHingeAngle(hinges[j]);
+            const double v = config.servo.kp * std::remainder(target[j] - angle, 2 * M_PI);
             dJointSetHingeParam(hinges[j], dParamVel,
-                                std::sin(i * dt * 2 * M_PI * 0.25 + double(j)));
+                                std::clamp(v, -config.servo.maxSpeed, config.servo.maxSpeed));
+        }
         dContactGeom found[8];
         for (dGeomID g : geoms) {
             const int n = dCollide(g, ground, 8, found, sizeof(dContactGeom));
             for (int k = 0; k < n; ++k) {
                 dContact c{};
-                c.surface.mode = dContactApprox1;
-                c.surface.mu = config.simulation.friction;
+                c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+                c.surface.mu = s.friction;
+                c.surface.soft_erp = softErp;
+                c.surface.soft_cfm = softCfm;
                 c.geom = found[k];
                 dJointAttach(dJointCreateContact(world, contacts, &c), dGeomGetBody(g), nullptr);
             }
             contactSum += n;
         }
+        for (size_t a = 0; a < spheres.size(); ++a)
+            for (size_t b = a + 1; b < spheres.size(); ++b) {
+                dBodyID ba = dGeomGetBody(spheres[a]), bb = dGeomGetBody(spheres[b]);
+                if (sphereModule[a] == sphereModule[b] || ba == bb ||
+                    !dCollide(spheres[a], spheres[b], 1, found, sizeof(dContactGeom)))
+                    continue;
+                dContact c{};
+                c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+                c.surface.mu = s.friction;
+                c.surface.soft_erp = softErp;
+                c.surface.soft_cfm = softCfm;
+                c.geom = found[0];
+                dJointAttach(dJointCreateContact(world, contacts, &c), ba, bb);
+                ++contactSum;
+            }
         dWorldQuickStep(world, dt);
         dJointGroupEmpty(contacts);
     }
     const double wall = seconds(clock);
-    *contactsOut = int(contactSum / std::max(1, steps));
+    *contactsOut = double(contactSum) / std::max(1, steps);
     for (dGeomID g : geoms)
+        dGeomDestroy(g);
+    for (dGeomID g : spheres)
         dGeomDestroy(g);
     dGeomDestroy(ground);
     dJointGroupDestroy(contacts);
@@ -136,21 +209,21 @@ int main(int argc, char** argv) {
 
     // one evaluation vs the bare loop, alternated, best of three each
     double ours = 1e9, bare = 1e9;
-    int bareContacts = 0;
-    double ourContacts = 0;
+    double bareContacts = 0, ourContacts = 0;
+    const std::vector<std::vector<double>> targets = servoTargets(config);
     for (int rep = 0; rep < 3; ++rep) {
         QElapsedTimer clock;
         clock.start();
         const sim::GaitResult g = sim::evaluateGait(config);
         ours = std::min(ours, seconds(clock));
         ourContacts = g.contactsMean;
-        bare = std::min(bare, bareOdeLoop(config, duration, &bareContacts));
+        bare = std::min(bare, bareOdeLoop(config, targets, &bareContacts));
     }
     std::printf("%-34s %10s %14s %10s\n", "one 30-s evaluation, one core", "wall [s]",
                 "real-time x", "contacts");
     std::printf("%-34s %10.3f %14.0f %10.1f\n", "Roombots Studio simulation", ours, duration / ours,
                 ourContacts);
-    std::printf("%-34s %10.3f %14.0f %10d\n", "bare ODE loop (spheres, sine)", bare,
+    std::printf("%-34s %10.3f %14.0f %10.1f\n", "bare ODE loop (same world, P loop)", bare,
                 duration / bare, bareContacts);
     std::printf("overhead ratio: %.2f\n\n", ours / bare);
 
