@@ -8,6 +8,7 @@ target_sources(roombots_cli PRIVATE
   cli/cmd_validate.cpp
   cli/cmd_info.cpp
   cli/cmd_simulate.cpp
+  cli/cmd_convergence.cpp
   cli/cmd_optimize.cpp
   cli/optimize_common.h cli/optimize_common.cpp
   cli/cmd_serve.cpp

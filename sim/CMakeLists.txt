@@ -9,6 +9,7 @@ target_sources(roombots_sim PRIVATE
   physics_model.h physics_model.cpp
   simulation.h simulation.cpp
   gait_evaluation.h gait_evaluation.cpp
+  convergence.h convergence.cpp
 )
 # exporters: Webots world, URDF, MJCF (sim/export/)
 target_sources(roombots_sim PRIVATE

@@ -24,6 +24,7 @@ int run(const QStringList& arguments);
 int runValidate(const QStringList& args);
 int runInfo(const QStringList& args);
 int runSimulate(const QStringList& args);
+int runConvergence(const QStringList& args);
 int runOptimize(const QStringList& args);
 int runServe(const QStringList& args);
 int runWork(const QStringList& args);

@@ -97,6 +97,73 @@ private Q_SLOTS:
         QVERIFY2(bad.err.contains(QStringLiteral("--trials")), qPrintable(bad.err));
     }
 
+    void convergenceReport() {
+        // the mean over headings per setting, its error against the last; the same on 1 or 2
+        // threads
+        const QStringList args = {QStringLiteral("convergence"), config("single.xml"),
+                                  QStringLiteral("--duration"),  QStringLiteral("1"),
+                                  QStringLiteral("--headings"),  QStringLiteral("2"),
+                                  QStringLiteral("--settings"),  QStringLiteral("2/10,1/20"),
+                                  QStringLiteral("--json")};
+        const Run one = roombots(args + QStringList{QStringLiteral("--threads"), "1"});
+        const Run two = roombots(args + QStringList{QStringLiteral("--threads"), "2"});
+        QCOMPARE(one.exitCode, 0);
+        QCOMPARE(two.exitCode, 0);
+        QCOMPARE(one.out, two.out);
+        const QJsonObject o = QJsonDocument::fromJson(one.out).object();
+        QCOMPARE(o.value(QStringLiteral("headings")).toInt(), 2);
+        QCOMPARE(o.value(QStringLiteral("duration")).toDouble(), 1.0);
+        const QJsonArray rows = o.value(QStringLiteral("settings")).toArray();
+        QCOMPARE(rows.size(), 2);
+        QCOMPARE(rows[0].toObject().value(QStringLiteral("label")).toString(),
+                 QStringLiteral("2ms/10"));
+        QCOMPARE(rows[1].toObject().value(QStringLiteral("iterations")).toInt(), 20);
+        double means[2];
+        for (int i = 0; i < 2; ++i) {
+            const QJsonObject r = rows[i].toObject();
+            const QJsonArray d = r.value(QStringLiteral("distances")).toArray();
+            QCOMPARE(d.size(), 2);
+            means[i] = r.value(QStringLiteral("mean_distance")).toDouble();
+            QVERIFY(std::abs(means[i] - (d[0].toDouble() + d[1].toDouble()) / 2) < 1e-12);
+        }
+        const double error = std::abs(means[0] - means[1]) / means[1];
+        QVERIFY(std::abs(rows[0].toObject().value(QStringLiteral("relative_error")).toDouble() -
+                         error) < 1e-12);
+        QCOMPARE(o.value(QStringLiteral("converged")).toBool(), error <= 0.05);
+
+        // the text report names the verdict; the defaults come from the file (1 ms / 40)
+        const Run text = roombots({QStringLiteral("convergence"), config("single.xml"),
+                                   QStringLiteral("--duration"), QStringLiteral("0.2"),
+                                   QStringLiteral("--headings"), QStringLiteral("1")});
+        QCOMPARE(text.exitCode, 0);
+        const QString report = QString::fromUtf8(text.out);
+        QVERIFY2(report.contains(QStringLiteral("1ms/40")) &&
+                     report.contains(QStringLiteral("0.5ms/40")) &&
+                     report.contains(QStringLiteral("0.25ms/160")) &&
+                     report.contains(QStringLiteral("converged")),
+                 qPrintable(report));
+    }
+
+    void convergenceBadInput() {
+        const Run setting =
+            roombots({QStringLiteral("convergence"), config("single.xml"),
+                      QStringLiteral("--settings"), QStringLiteral("1/40,0.5/abc")});
+        QCOMPARE(setting.exitCode, 2);
+        QVERIFY2(setting.err.contains(QStringLiteral("0.5/abc")), qPrintable(setting.err));
+        const Run single = roombots({QStringLiteral("convergence"), config("single.xml"),
+                                     QStringLiteral("--settings"), QStringLiteral("1/40")});
+        QCOMPARE(single.exitCode, 2);
+        QVERIFY2(single.err.contains(QStringLiteral("at least two")), qPrintable(single.err));
+        const Run headings = roombots({QStringLiteral("convergence"), config("single.xml"),
+                                       QStringLiteral("--headings"), QStringLiteral("0")});
+        QCOMPARE(headings.exitCode, 2);
+        QVERIFY2(headings.err.contains(QStringLiteral("--headings")), qPrintable(headings.err));
+        const Run missing =
+            roombots({QStringLiteral("convergence"), QStringLiteral("/nonexistent.xml")});
+        QCOMPARE(missing.exitCode, 1);
+        QVERIFY(missing.err.contains(QStringLiteral("cannot open")));
+    }
+
     void simulateTrace() {
         QTemporaryDir dir;
         const QString csv = dir.filePath(QStringLiteral("trace.csv"));

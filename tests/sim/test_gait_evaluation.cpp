@@ -1,5 +1,6 @@
 // Gait evaluation: distance and objective, failures, open parameters, the OFCalculator.
 #include "core/model/config_xml.h"
+#include "sim/convergence.h"
 #include "sim/gait_evaluation.h"
 #include "sim/simulation.h"
 
@@ -80,6 +81,92 @@ private Q_SLOTS:
         const sim::GaitResult failed = sim::evaluateGait(high, 1.0);
         QVERIFY(!failed.ok);
         QVERIFY2(failed.error.contains(QStringLiteral("trial 1 of 2")), qPrintable(failed.error));
+    }
+
+    void convergenceStudyRunsTurnedStartsPerSetting() {
+        // each setting's distances are the runs from starts turned 360/K degrees apart with
+        // that time step and solver, whatever the file's trials; the same on 1 or 3 threads
+        model::RobotConfig c = loadConfig("snake.xml");
+        c.simulation.trials = 4;
+        const std::vector<sim::SolverSetting> settings = {{0.002, 10}, {0.001, 20}};
+        const std::vector<sim::SettingResult> rows =
+            sim::runConvergenceStudy(c, settings, 2, 1, 0.5);
+        QCOMPARE(static_cast<int>(rows.size()), 2);
+        for (size_t s = 0; s < rows.size(); ++s) {
+            QCOMPARE(static_cast<int>(rows[s].distances.size()), 2);
+            QCOMPARE(rows[s].failures, 0);
+            for (int h = 0; h < 2; ++h) {
+                model::RobotConfig one = loadConfig("snake.xml");
+                one.simulation.timeStep = settings[s].timeStep;
+                one.simulation.solverIterations = settings[s].iterations;
+                model::RootPose pose = one.design.rootPose();
+                pose.yaw += 180.0 * h;
+                QVERIFY(one.design.setRootPose(pose).ok());
+                const sim::GaitResult r = sim::evaluateGait(one, 0.5);
+                QVERIFY(r.ok);
+                QCOMPARE(rows[s].distances[static_cast<size_t>(h)], r.distance);
+            }
+            const double mean = (rows[s].distances[0] + rows[s].distances[1]) / 2;
+            QVERIFY(std::abs(rows[s].mean - mean) < 1e-12);
+            // two samples: the standard error is half their difference
+            QVERIFY(std::abs(rows[s].standardError -
+                             std::abs(rows[s].distances[0] - rows[s].distances[1]) / 2) < 1e-12);
+        }
+        QCOMPARE(rows[1].relativeError, 0.0);
+        QVERIFY(std::abs(rows[0].relativeError -
+                         std::abs(rows[0].mean - rows[1].mean) / rows[1].mean) < 1e-12);
+        // settings 2 ms / 10 and 1 ms / 20 are different experiments
+        QVERIFY(rows[0].distances[0] != rows[1].distances[0]);
+
+        int calls = 0, last = 0;
+        const std::vector<sim::SettingResult> threaded =
+            sim::runConvergenceStudy(c, settings, 2, 3, 0.5, [&](int done, int total) {
+                ++calls;
+                last = done;
+                QCOMPARE(total, 4);
+            });
+        QCOMPARE(calls, 4);
+        QCOMPARE(last, 4);
+        for (size_t s = 0; s < rows.size(); ++s)
+            QCOMPARE(threaded[s].distances, rows[s].distances);
+
+        // a failed run is counted and named, and left out of the mean
+        model::RobotConfig high = loadConfig("single.xml");
+        model::RootPose pose = high.design.rootPose();
+        pose.z = 25;
+        QVERIFY(high.design.setRootPose(pose).ok());
+        const std::vector<sim::SettingResult> failed =
+            sim::runConvergenceStudy(high, {{0.002, 10}, {0.001, 10}}, 2, 1, 1.0);
+        QCOMPARE(failed[0].failures, 2);
+        QVERIFY(std::isnan(failed[0].distances[0]));
+        QVERIFY2(failed[0].firstError.contains(QStringLiteral("flew off")),
+                 qPrintable(failed[0].firstError));
+    }
+
+    void solverSettingsParse() {
+        QString error;
+        const auto s = sim::parseSolverSetting(QStringLiteral("0.5/160"), &error);
+        QVERIFY(s);
+        QCOMPARE(s->timeStep, 0.0005);
+        QCOMPARE(s->iterations, 160);
+        QCOMPARE(s->label(), QStringLiteral("0.5ms/160"));
+        const auto exact = sim::parseSolverSetting(QStringLiteral("2/LCP"), &error);
+        QVERIFY(exact);
+        QCOMPARE(exact->iterations, 0);
+        QCOMPARE(exact->label(), QStringLiteral("2ms/LCP"));
+        for (const char* bad : {"1", "1/", "x/40", "1/40/2", "0/40", "1/0", "-1/40", "1/4.5"}) {
+            QVERIFY2(!sim::parseSolverSetting(QLatin1String(bad), &error), bad);
+            QVERIFY2(error.contains(QLatin1String(bad)), qPrintable(error));
+        }
+        // the default study: the file's setting, its step halved, quartered with 4x iterations
+        model::SimulationSettings file;
+        file.timeStep = 0.002;
+        file.solverIterations = 30;
+        const std::vector<sim::SolverSetting> d = sim::defaultStudySettings(file);
+        QCOMPARE(static_cast<int>(d.size()), 3);
+        QVERIFY((d[0] == sim::SolverSetting{0.002, 30}));
+        QVERIFY((d[1] == sim::SolverSetting{0.001, 30}));
+        QVERIFY((d[2] == sim::SolverSetting{0.0005, 120}));
     }
 
     void openParametersChangeTheGait() {

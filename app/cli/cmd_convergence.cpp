@@ -1,0 +1,185 @@
+// roombots convergence FILE: does the gait's distance depend on the time step and solver?
+#include "app/cli/cli_util.h"
+#include "app/cli/commands.h"
+#include "core/model/config_xml.h"
+#include "sim/convergence.h"
+
+#include <QJsonArray>
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+namespace roombots::cli {
+
+namespace {
+
+QJsonValue number(double v) {
+    return std::isfinite(v) ? QJsonValue(v) : QJsonValue();
+}
+
+}  // namespace
+
+int runConvergence(const QStringList& args) {
+    QCommandLineParser parser;
+    parser.addPositionalArgument(QStringLiteral("file"), QStringLiteral("Configuration to check."),
+                                 QStringLiteral("FILE"));
+    const QCommandLineOption settings(
+        QStringLiteral("settings"),
+        QStringLiteral("Comma-separated time steps [ms] and QuickStep iterations, MS/IT (MS/LCP "
+                       "for ODE's exact solver); the first is compared with the last, the "
+                       "reference (default: the file's, its step halved, its step quartered "
+                       "with 4x the iterations)."),
+        QStringLiteral("LIST"));
+    const QCommandLineOption headings(
+        QStringLiteral("headings"),
+        QStringLiteral("Starts per setting, turned 360/K degrees apart (default 8)."),
+        QStringLiteral("K"));
+    const QCommandLineOption threads(
+        QStringLiteral("threads"),
+        QStringLiteral("Simulations in parallel (default: one per core). The result is the "
+                       "same for any number."),
+        QStringLiteral("N"));
+    const QCommandLineOption duration(
+        QStringLiteral("duration"),
+        QStringLiteral("Simulated time of each run in seconds (default: the file's)."),
+        QStringLiteral("S"));
+    const QCommandLineOption tolerance(
+        QStringLiteral("tolerance"),
+        QStringLiteral("Largest error of the first setting against the reference, in percent, "
+                       "to call it converged (default 5)."),
+        QStringLiteral("PCT"));
+    const QCommandLineOption json(
+        QStringLiteral("json"),
+        QStringLiteral("Print one JSON object: headings, duration [s], tolerance, converged, "
+                       "and settings: per setting label, time_step [s], iterations (0: exact), "
+                       "mean_distance [m], standard_error [m], relative_error, failures, "
+                       "distances [m] (null: failed)."));
+    parser.addOptions({settings, headings, threads, duration, tolerance, json});
+    const int exit = parseOrExit(
+        parser, args,
+        QStringLiteral(
+            "Checks whether a gait's distance depends on the time step and solver: for each "
+            "setting it simulates the gait from K starts turned 360/K degrees apart and prints "
+            "the mean distance, its standard error and its error against the last setting.\n"
+            "Many gaits are chaotic (a start turned by 1e-4 degrees can change one run's "
+            "distance by a third), so the mean over headings is what is compared. A gait found "
+            "by an optimizer is worth checking: it may exploit the solver's error at the "
+            "file's setting."));
+    if (exit >= 0)
+        return exit;
+    if (!expectOneFile(parser, args))
+        return 2;
+    bool ok = true;
+    const int k =
+        parser.isSet(headings) ? intOption(parser, QStringLiteral("headings"), 1, 1000, &ok) : 8;
+    const int n = parser.isSet(threads)
+                      ? intOption(parser, QStringLiteral("threads"), 1, 1024, &ok)
+                      : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    const double seconds = parser.isSet(duration)
+                               ? numberOption(parser, QStringLiteral("duration"), 1e-3, 1e5, &ok)
+                               : 0;
+    const double tol = parser.isSet(tolerance)
+                           ? numberOption(parser, QStringLiteral("tolerance"), 0, 1000, &ok)
+                           : 5;
+    std::vector<sim::SolverSetting> chosen;
+    if (parser.isSet(settings)) {
+        for (const QString& item : parser.value(settings).split(QLatin1Char(','))) {
+            QString error;
+            const std::optional<sim::SolverSetting> s = sim::parseSolverSetting(item, &error);
+            if (!s) {
+                err() << "--settings: " << error << "\n";
+                ok = false;
+                break;
+            }
+            chosen.push_back(*s);
+        }
+        if (ok && chosen.size() < 2) {
+            err() << "--settings: give at least two settings, the last the "
+                     "reference\n";
+            ok = false;
+        }
+    }
+    if (!ok)
+        return 2;
+    const QString file = parser.positionalArguments().first();
+    const model::ConfigReadResult cfg = model::readConfigFile(file);
+    if (!cfg.config) {
+        err() << cfg.errorText() << "\n";
+        return 1;
+    }
+    if (chosen.empty())
+        chosen = sim::defaultStudySettings(cfg.config->simulation);
+    const double simulated = seconds > 0 ? seconds : cfg.config->simulation.duration;
+
+    const std::vector<sim::SettingResult> rows =
+        sim::runConvergenceStudy(*cfg.config, chosen, k, n, seconds, [](int done, int total) {
+            err() << "\r" << done << "/" << total << " runs" << (done == total ? "\n" : "");
+            err().flush();
+        });
+    const sim::SettingResult& first = rows.front();
+    const sim::SettingResult& reference = rows.back();
+    const bool failed = std::any_of(rows.begin(), rows.end(),
+                                    [](const sim::SettingResult& r) { return r.failures > 0; });
+    const bool converged = !failed && first.relativeError * 100 <= tol;
+    // a difference within two standard errors could be chance (K headings are a sample)
+    const double spread = 2 * std::hypot(first.standardError, reference.standardError);
+    const bool significant = std::abs(first.mean - reference.mean) > spread;
+
+    if (parser.isSet(json)) {
+        QJsonObject o;
+        o[QStringLiteral("config")] = file;
+        o[QStringLiteral("headings")] = k;
+        o[QStringLiteral("duration")] = simulated;
+        o[QStringLiteral("tolerance")] = tol / 100;
+        o[QStringLiteral("converged")] = converged;
+        o[QStringLiteral("difference_significant")] = significant;
+        QJsonArray list;
+        for (const sim::SettingResult& r : rows) {
+            QJsonObject s;
+            s[QStringLiteral("label")] = r.setting.label();
+            s[QStringLiteral("time_step")] = r.setting.timeStep;
+            s[QStringLiteral("iterations")] = r.setting.iterations;
+            s[QStringLiteral("mean_distance")] = number(r.mean);
+            s[QStringLiteral("standard_error")] = number(r.standardError);
+            s[QStringLiteral("relative_error")] = number(r.relativeError);
+            s[QStringLiteral("failures")] = r.failures;
+            if (r.failures)
+                s[QStringLiteral("first_failure")] = r.firstError;
+            QJsonArray d;
+            for (double v : r.distances)
+                d.append(number(v));
+            s[QStringLiteral("distances")] = d;
+            list.append(s);
+        }
+        o[QStringLiteral("settings")] = list;
+        printJson(o);
+        return 0;
+    }
+    out() << file << ": mean distance over " << k << " headings in " << simulated
+          << " s, error against " << reference.setting.label() << "\n";
+    for (const sim::SettingResult& r : rows) {
+        out() << "  " << r.setting.label().leftJustified(12) << " "
+              << QString::number(r.mean, 'f', 4) << " m (standard error "
+              << QString::number(r.standardError, 'f', 4) << ")  "
+              << QString::number(100 * r.relativeError, 'f', 1) << "%";
+        if (r.failures)
+            out() << "  " << r.failures << " failed: " << r.firstError;
+        out() << "\n";
+    }
+    if (failed)
+        out() << "  not converged: some runs failed\n";
+    else
+        out() << "  " << first.setting.label() << " is "
+              << QString::number(100 * first.relativeError, 'f', 1) << "% from "
+              << reference.setting.label() << ": "
+              << (converged ? QStringLiteral("converged (within %1%)").arg(tol)
+                            : QStringLiteral("not converged (tolerance %1%)").arg(tol))
+              << (significant ? QString()
+                              : QStringLiteral("; the difference is within two standard errors, "
+                                               "more headings would tell"))
+              << "\n";
+    out().flush();
+    return 0;
+}
+
+}  // namespace roombots::cli

@@ -1,0 +1,124 @@
+#include "sim/convergence.h"
+
+#include "sim/gait_evaluation.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+namespace roombots::sim {
+
+QString SolverSetting::label() const {
+    return QStringLiteral("%1ms/%2")
+        .arg(timeStep * 1000, 0, 'g', 6)
+        .arg(iterations ? QString::number(iterations) : QStringLiteral("LCP"));
+}
+
+std::optional<SolverSetting> parseSolverSetting(const QString& text, QString* error) {
+    const QStringList parts = text.trimmed().split(QLatin1Char('/'));
+    bool okStep = false, okIterations = parts.size() == 2;
+    const double ms = parts.value(0).toDouble(&okStep);
+    const bool exact = parts.value(1).compare(QLatin1String("LCP"), Qt::CaseInsensitive) == 0;
+    const int iterations = exact ? 0 : parts.value(1).toInt(&okIterations);
+    if (parts.size() != 2 || !okStep || !okIterations) {
+        *error = QStringLiteral("'%1': expected MS/ITERATIONS or MS/LCP, e.g. 1/40").arg(text);
+        return std::nullopt;
+    }
+    if (!(ms >= 1e-3 && ms <= 100)) {
+        *error = QStringLiteral("'%1': the time step must be 0.001..100 ms").arg(text);
+        return std::nullopt;
+    }
+    if (!exact && (iterations < 1 || iterations > 100000)) {
+        *error = QStringLiteral("'%1': the iterations must be 1..100000 (or LCP)").arg(text);
+        return std::nullopt;
+    }
+    return SolverSetting{ms / 1000, iterations};
+}
+
+SolverSetting settingOf(const model::SimulationSettings& s) {
+    return {s.timeStep, s.solver == QLatin1String("exact") ? 0 : s.solverIterations};
+}
+
+std::vector<SolverSetting> defaultStudySettings(const model::SimulationSettings& s) {
+    const SolverSetting file = settingOf(s);
+    return {file, {file.timeStep / 2, file.iterations}, {file.timeStep / 4, file.iterations * 4}};
+}
+
+std::vector<SettingResult> runConvergenceStudy(const model::RobotConfig& config,
+                                               const std::vector<SolverSetting>& settings,
+                                               int headings, int threads, double duration,
+                                               const std::function<void(int, int)>& progress) {
+    headings = std::max(1, headings);
+    const size_t perSetting = static_cast<size_t>(headings);
+    const size_t runs = settings.size() * perSetting;
+    std::vector<double> distance(runs, std::nan(""));
+    std::vector<QString> failure(runs);
+    std::atomic<size_t> next{0};
+    std::mutex progressMutex;
+    int done = 0;
+    // every run writes its own slot: the result does not depend on which thread ran it
+    auto work = [&] {
+        for (size_t k; (k = next++) < runs;) {
+            const SolverSetting& s = settings[k / perSetting];
+            model::RobotConfig c = config;
+            c.simulation.trials = 1;
+            c.simulation.timeStep = s.timeStep;
+            c.simulation.solver =
+                s.iterations ? QStringLiteral("quickstep") : QStringLiteral("exact");
+            c.simulation.solverIterations = std::max(1, s.iterations);
+            model::RootPose pose = c.design.rootPose();
+            pose.yaw += 360.0 * static_cast<double>(k % perSetting) / headings;
+            c.design.setRootPose(pose);
+            const GaitResult r = evaluateGait(c, duration);
+            if (r.ok)
+                distance[k] = r.distance;
+            else
+                failure[k] = r.error;
+            if (progress) {
+                std::lock_guard<std::mutex> lock(progressMutex);
+                progress(++done, static_cast<int>(runs));
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < std::max(1, threads) && static_cast<size_t>(t) < runs; ++t)
+        pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool)
+        t.join();
+
+    std::vector<SettingResult> rows;
+    for (size_t s = 0; s < settings.size(); ++s) {
+        SettingResult row;
+        row.setting = settings[s];
+        double sum = 0, sum2 = 0;
+        int n = 0;
+        for (size_t h = 0; h < perSetting; ++h) {
+            const size_t k = s * perSetting + h;
+            row.distances.push_back(distance[k]);
+            if (std::isnan(distance[k])) {
+                if (!row.failures++)
+                    row.firstError = failure[k];
+                continue;
+            }
+            sum += distance[k];
+            sum2 += distance[k] * distance[k];
+            ++n;
+        }
+        row.mean = n ? sum / n : std::nan("");
+        row.standardError =
+            n > 1 ? std::sqrt(std::max(0.0, (sum2 - n * row.mean * row.mean) / (n - 1)) / n) : 0;
+        rows.push_back(row);
+    }
+    if (!rows.empty()) {
+        const double reference = rows.back().mean;
+        for (SettingResult& row : rows)
+            row.relativeError =
+                std::abs(row.mean - reference) / std::max(1e-9, std::abs(reference));
+    }
+    return rows;
+}
+
+}  // namespace roombots::sim

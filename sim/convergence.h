@@ -1,0 +1,63 @@
+#pragma once
+// The convergence study of a gait: does its distance depend on the time step and the solver?
+//
+// Many gaits are chaotic: turning a robot's start by 1e-4 degrees can switch a leg between
+// making it over its top and getting stuck, and one run's distance between values far apart.
+// One run's distance therefore does not converge as the step shrinks; the gait's mean
+// distance over starts that differ only by heading does (the ground is isotropic, so every
+// heading is the same experiment). For each setting the study runs the gait from K starts
+// turned 360/K degrees apart and reports that mean, its standard error, and its error relative
+// to the last setting, the reference.
+
+#include "core/model/config.h"
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+namespace roombots::sim {
+
+/// A time step and solver for the study.
+struct SolverSetting {
+    double timeStep = 0.001;  ///< physics step [s]
+    int iterations = 40;      ///< QuickStep iterations; 0: ODE's exact LCP solver
+
+    /// "1ms/40", or "0.5ms/LCP" for the exact solver.
+    QString label() const;
+    friend bool operator==(const SolverSetting& a, const SolverSetting& b) {
+        return a.timeStep == b.timeStep && a.iterations == b.iterations;
+    }
+};
+
+/// Parses "MS/ITERATIONS" or "MS/LCP" (a time step in milliseconds). Nothing, with *error
+/// saying what is wrong, for anything else.
+std::optional<SolverSetting> parseSolverSetting(const QString& text, QString* error);
+
+/// The setting of a configuration's simulation settings.
+SolverSetting settingOf(const model::SimulationSettings& s);
+
+/// The settings a study checks by default: the file's, its step halved, and its step quartered
+/// with four times the iterations (the reference).
+std::vector<SolverSetting> defaultStudySettings(const model::SimulationSettings& s);
+
+/// One setting's runs.
+struct SettingResult {
+    SolverSetting setting;
+    std::vector<double> distances;  ///< per heading [m]; NaN where the run failed
+    int failures = 0;               ///< runs that failed (instability, ODE error)
+    QString firstError;             ///< the first failure's reason
+    double mean = 0;                ///< mean distance of the runs that did not fail [m]
+    double standardError = 0;       ///< of the mean [m] (0 with fewer than two runs)
+    double relativeError = 0;       ///< |mean - reference mean| / reference mean
+};
+
+/// Runs the simulation of config from `headings` starts for every setting, on `threads`
+/// threads (the results do not depend on their number), for duration seconds (<= 0: the
+/// file's). Trials are off: the headings are the trials. progress(done, total) is called after
+/// each run, from the thread that ran it, one call at a time. The last setting is the reference.
+std::vector<SettingResult> runConvergenceStudy(const model::RobotConfig& config,
+                                               const std::vector<SolverSetting>& settings,
+                                               int headings, int threads, double duration = 0,
+                                               const std::function<void(int, int)>& progress = {});
+
+}  // namespace roombots::sim
