@@ -200,7 +200,9 @@ int runOptimize(const QStringList& args) {
             "Runs an optimizer and prints best_objective, evaluations and best_parameters.\n"
             "With CONFIG.xml it learns a gait: each evaluation simulates the robot for the file's\n"
             "duration and the objective is 1 / (1 + D), D the distance its centre of mass covered\n"
-            "(best_distance); with --json best_parameters maps names to values.\n"
+            "(best_distance); with --json best_parameters maps names to values. A gait found this\n"
+            "way may exploit the solver's error at the file's time step: check the --output file\n"
+            "with 'roombots convergence'.\n"
             "Progress goes to stderr, one line per iteration (at most ten a second).\n\n") +
         optim::testFunctionHelp() + QLatin1Char('\n') + settingsHelp();
     const int exit = parseOrExit(parser, args, description);
