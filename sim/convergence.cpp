@@ -49,7 +49,8 @@ std::vector<SolverSetting> defaultStudySettings(const model::SimulationSettings&
 std::vector<SettingResult> runConvergenceStudy(const model::RobotConfig& config,
                                                const std::vector<SolverSetting>& settings,
                                                int headings, int threads, double duration,
-                                               const std::function<void(int, int)>& progress) {
+                                               const std::function<void(int, int)>& progress,
+                                               const std::atomic<bool>* stop) {
     headings = std::max(1, headings);
     const size_t perSetting = static_cast<size_t>(headings);
     const size_t runs = settings.size() * perSetting;
@@ -61,6 +62,8 @@ std::vector<SettingResult> runConvergenceStudy(const model::RobotConfig& config,
     // every run writes its own slot: the result does not depend on which thread ran it
     auto work = [&] {
         for (size_t k; (k = next++) < runs;) {
+            if (stop && *stop)
+                return;
             const SolverSetting& s = settings[k / perSetting];
             model::RobotConfig c = config;
             c.simulation.trials = 1;
@@ -88,6 +91,8 @@ std::vector<SettingResult> runConvergenceStudy(const model::RobotConfig& config,
     work();
     for (std::thread& t : pool)
         t.join();
+    if (stop && *stop)
+        return {};
 
     std::vector<SettingResult> rows;
     for (size_t s = 0; s < settings.size(); ++s) {
@@ -119,6 +124,55 @@ std::vector<SettingResult> runConvergenceStudy(const model::RobotConfig& config,
                 std::abs(row.mean - reference) / std::max(1e-9, std::abs(reference));
     }
     return rows;
+}
+
+ConvergenceVerdict convergenceVerdict(const std::vector<SettingResult>& rows,
+                                      double tolerancePercent) {
+    ConvergenceVerdict v;
+    if (rows.empty())
+        return v;
+    const SettingResult& first = rows.front();
+    const SettingResult& reference = rows.back();
+    v.failed = std::any_of(rows.begin(), rows.end(),
+                           [](const SettingResult& r) { return r.failures > 0; });
+    v.converged = !v.failed && first.relativeError * 100 <= tolerancePercent;
+    // K headings are a sample: a difference within two standard errors could be chance
+    v.significant = std::abs(first.mean - reference.mean) >
+                    2 * std::hypot(first.standardError, reference.standardError);
+    return v;
+}
+
+QString convergenceReport(const std::vector<SettingResult>& rows, double tolerancePercent) {
+    if (rows.empty())
+        return {};
+    QString text;
+    for (const SettingResult& r : rows) {
+        text += QStringLiteral("  %1 %2 m (standard error %3)  %4%")
+                    .arg(r.setting.label().leftJustified(12))
+                    .arg(r.mean, 0, 'f', 4)
+                    .arg(r.standardError, 0, 'f', 4)
+                    .arg(100 * r.relativeError, 0, 'f', 1);
+        if (r.failures)
+            text += QStringLiteral("  %1 failed: %2").arg(r.failures).arg(r.firstError);
+        text += QLatin1Char('\n');
+    }
+    const ConvergenceVerdict v = convergenceVerdict(rows, tolerancePercent);
+    if (v.failed) {
+        text += QStringLiteral("  not converged: some runs failed\n");
+        return text;
+    }
+    text += QStringLiteral("  %1 is %2% from %3: %4")
+                .arg(rows.front().setting.label())
+                .arg(100 * rows.front().relativeError, 0, 'f', 1)
+                .arg(rows.back().setting.label())
+                .arg(v.converged
+                         ? QStringLiteral("converged (within %1%)").arg(tolerancePercent)
+                         : QStringLiteral("not converged (tolerance %1%)").arg(tolerancePercent));
+    if (!v.significant)
+        text += QStringLiteral(
+            "; the difference is within two standard errors, more headings "
+            "would tell");
+    return text + QLatin1Char('\n');
 }
 
 }  // namespace roombots::sim

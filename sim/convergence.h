@@ -11,6 +11,7 @@
 
 #include "core/model/config.h"
 
+#include <atomic>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -54,10 +55,26 @@ struct SettingResult {
 /// Runs the simulation of config from `headings` starts for every setting, on `threads`
 /// threads (the results do not depend on their number), for duration seconds (<= 0: the
 /// file's). Trials are off: the headings are the trials. progress(done, total) is called after
-/// each run, from the thread that ran it, one call at a time. The last setting is the reference.
+/// each run, from the thread that ran it, one call at a time. The last setting is the
+/// reference. When *stop turns true no more runs start, and the result is empty.
 std::vector<SettingResult> runConvergenceStudy(const model::RobotConfig& config,
                                                const std::vector<SolverSetting>& settings,
                                                int headings, int threads, double duration = 0,
-                                               const std::function<void(int, int)>& progress = {});
+                                               const std::function<void(int, int)>& progress = {},
+                                               const std::atomic<bool>* stop = nullptr);
+
+/// What a study says about its first setting (usually the file's).
+struct ConvergenceVerdict {
+    bool failed = false;       ///< some run failed
+    bool converged = false;    ///< no run failed, and the first setting's mean is within the
+                               ///< tolerance of the reference's
+    bool significant = false;  ///< the two means differ by more than two standard errors
+};
+ConvergenceVerdict convergenceVerdict(const std::vector<SettingResult>& rows,
+                                      double tolerancePercent);
+
+/// The study as text: a line per setting (mean, standard error, error against the reference,
+/// failures) and the verdict.
+QString convergenceReport(const std::vector<SettingResult>& rows, double tolerancePercent);
 
 }  // namespace roombots::sim

@@ -1,5 +1,7 @@
 #include "widgets/simulation_panel.h"
 
+#include "sim/convergence.h"
+
 #include <QComboBox>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -10,6 +12,7 @@
 #include <QtCharts/QChartView>
 #include <QtCharts/QLineSeries>
 #include <QtCharts/QValueAxis>
+#include <algorithm>
 #include <cmath>
 
 namespace roombots::widgets {
@@ -60,6 +63,10 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     play_ = new QPushButton(tr("Play"), this);
     step_ = new QPushButton(tr("Step"), this);
     reset_ = new QPushButton(tr("Reset"), this);
+    check_ = new QPushButton(tr("Check convergence"), this);
+    check_->setToolTip(
+        tr("Simulate the gait from 4 turned starts at its time step, at half of it, and at a "
+           "quarter with 4x the solver iterations, and compare the mean distances"));
     speed_ = new QComboBox(this);
     speed_->addItems({tr("\u00d71 (real time)"), tr("\u00d74"), tr("As fast as possible")});
     joint_ = new QComboBox(this);
@@ -72,6 +79,7 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     controls->addWidget(speed_);
     controls->addWidget(new QLabel(tr("Joint:"), this));
     controls->addWidget(joint_, 1);
+    controls->addWidget(check_);
 
     // the plots
     output_ = new QLineSeries(this);
@@ -117,6 +125,8 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     connect(play_, &QPushButton::clicked, this, [this] { playing_ ? pause() : play(); });
     connect(step_, &QPushButton::clicked, this, &SimulationPanel::step);
     connect(reset_, &QPushButton::clicked, this, &SimulationPanel::reset);
+    connect(check_, &QPushButton::clicked, this,
+            [this] { isCheckingConvergence() ? stopConvergenceCheck() : checkConvergence(); });
     connect(speed_, qOverload<int>(&QComboBox::currentIndexChanged), this,
             [this](int index) { setSpeed(static_cast<Speed>(index)); });
     connect(joint_, qOverload<int>(&QComboBox::currentIndexChanged), this,
@@ -128,7 +138,85 @@ SimulationPanel::~SimulationPanel() {
     shutDown();
 }
 
+void SimulationPanel::checkConvergence(int headings) {
+    if (checkThread_)
+        return;
+    stopCheck_ = std::make_shared<std::atomic<bool>>(false);
+    convergenceReport_.clear();
+    checkProgress_ = tr("checking convergence\u2026");
+    check_->setText(tr("Stop check"));
+    const model::RobotConfig config = config_;
+    const int threads = std::max(1, QThread::idealThreadCount());
+    const int generation = ++checkGeneration_;
+    checkThread_ = QThread::create([this, config, headings, threads, generation,
+                                    stop = stopCheck_] {
+        const std::vector<sim::SettingResult> rows = sim::runConvergenceStudy(
+            config, sim::defaultStudySettings(config.simulation), headings, threads, 0,
+            [this, generation](int done, int total) {
+                const QString text = tr("checking convergence: %1 of %2 runs").arg(done).arg(total);
+                QMetaObject::invokeMethod(
+                    this,
+                    [this, text, generation] {
+                        if (generation == checkGeneration_ && checkThread_)
+                            checkProgress_ = text;
+                        updateStatus();
+                    },
+                    Qt::QueuedConnection);
+            },
+            stop.get());
+        const QString report = rows.empty()
+                                   ? QString()
+                                   : tr("mean distance over %1 turned starts:\n").arg(headings) +
+                                         sim::convergenceReport(rows, 5).trimmed();
+        QMetaObject::invokeMethod(
+            this,
+            [this, report, generation] {
+                // a study stopped before it finished has been reported already
+                if (generation == checkGeneration_)
+                    convergenceFinished(report);
+            },
+            Qt::QueuedConnection);
+    });
+    checkThread_->setObjectName(QStringLiteral("convergence"));
+    checkThread_->start();
+    updateStatus();
+}
+
+void SimulationPanel::convergenceFinished(const QString& report) {
+    if (!checkThread_)
+        return;
+    checkThread_->wait();
+    delete checkThread_;
+    checkThread_ = nullptr;
+    checkProgress_.clear();
+    convergenceReport_ = report;
+    check_->setText(tr("Check convergence"));
+    updateStatus();
+    Q_EMIT convergenceChecked(report);
+}
+
+void SimulationPanel::stopConvergenceCheck() {
+    if (!checkThread_)
+        return;
+    *stopCheck_ = true;
+    ++checkGeneration_;  // its queued result is dropped
+    // the runs under way finish in the background; the thread goes when it ends
+    connect(checkThread_, &QThread::finished, checkThread_, &QObject::deleteLater);
+    stoppedChecks_.emplace_back(checkThread_);
+    checkThread_ = nullptr;
+    checkProgress_.clear();
+    check_->setText(tr("Check convergence"));
+    updateStatus();
+    Q_EMIT convergenceChecked(QString());
+}
+
 void SimulationPanel::shutDown() {
+    stopConvergenceCheck();
+    // the threads post to this panel: they must end before it does
+    for (const QPointer<QThread>& t : stoppedChecks_)
+        if (t)
+            t->wait();
+    stoppedChecks_.clear();
     if (!thread_->isRunning())
         return;
     // the timer stops with the event loop; the worker is deleted in its thread
@@ -302,6 +390,10 @@ void SimulationPanel::updateStatus() {
                          : tr("t = 0 s");
     if (!lastError_.isEmpty())
         text += QStringLiteral(" \u2014 ") + lastError_;
+    if (!checkProgress_.isEmpty())
+        text += QStringLiteral(" \u2014 ") + checkProgress_;
+    else if (!convergenceReport_.isEmpty())
+        text += QLatin1Char('\n') + convergenceReport_;
     status_->setText(text);
 }
 

@@ -3,13 +3,18 @@
 // running in its own thread at real time, x4 or as fast as possible; plot the chosen joint's
 // neuron output, servo target and servo angle against time (the seed's Fig. 3.4/3.5) and
 // the distance covered by the centre of mass (Qt Charts). The part poses of every snapshot
-// go out by posesChanged() for the 3D view; reset goes back to the design.
+// go out by posesChanged() for the 3D view; reset goes back to the design. "Check
+// convergence" runs the study of sim/convergence.h on the configuration in the background
+// (progress and result in the status line; the button stops it).
 
 #include "core/model/config.h"
 #include "core/model/kinematics.h"
 #include "widgets/simulation_worker.h"
 
+#include <QPointer>
 #include <QWidget>
+#include <atomic>
+#include <memory>
 #include <optional>
 
 class QComboBox;
@@ -52,6 +57,16 @@ public:
     /// Chooses the joint (3 * module + joint) whose traces are plotted; clears the traces.
     void setTraceJoint(int joint);
 
+    /// Starts the convergence study of the configuration: the default settings for its own,
+    /// `headings` starts each, on one thread per core. Does nothing while one runs.
+    void checkConvergence(int headings = 4);
+    /// Stops a running study: no result, no more runs start; the ones running finish in the
+    /// background (the panel waits for them only when it shuts down).
+    void stopConvergenceCheck();
+    bool isCheckingConvergence() const { return checkThread_ != nullptr; }
+    /// The report of the last finished study (sim::convergenceReport), or empty.
+    const QString& lastConvergenceReport() const { return convergenceReport_; }
+
     /// Stops the worker and waits for its thread (closing the window); the panel stays
     /// inert afterwards.
     void shutDown();
@@ -77,6 +92,7 @@ public:
     QPushButton* playButton() const { return play_; }
     QPushButton* stepButton() const { return step_; }
     QPushButton* resetButton() const { return reset_; }
+    QPushButton* convergenceButton() const { return check_; }
     QComboBox* speedBox() const { return speed_; }
     QComboBox* jointBox() const { return joint_; }
 
@@ -87,12 +103,15 @@ Q_SIGNALS:
     void designShown();
     /// A snapshot was received and plotted.
     void snapshotReceived(const roombots::widgets::SimulationSnapshot& snapshot);
+    /// A convergence study finished (report: sim::convergenceReport) or was stopped (empty).
+    void convergenceChecked(const QString& report);
 
 private:
     void receive(const SimulationSnapshot& snapshot);
     void clearTraces();
     void fillJointBox();
     void updateStatus();
+    void convergenceFinished(const QString& report);
 
     model::RobotConfig config_;
     QThread* thread_ = nullptr;
@@ -103,11 +122,18 @@ private:
     int traceJoint_ = -1;
     std::optional<SimulationSnapshot> last_;
     QString lastError_;
+    QThread* checkThread_ = nullptr;
+    std::shared_ptr<std::atomic<bool>> stopCheck_;  // the running study's
+    std::vector<QPointer<QThread>> stoppedChecks_;  // still finishing their runs
+    int checkGeneration_ = 0;                       // the study whose results count
+    QString checkProgress_;
+    QString convergenceReport_;
     double yMin_ = 0, yMax_ = 0, dMax_ = 0;
 
     QPushButton* play_ = nullptr;
     QPushButton* step_ = nullptr;
     QPushButton* reset_ = nullptr;
+    QPushButton* check_ = nullptr;
     QComboBox* speed_ = nullptr;
     QComboBox* joint_ = nullptr;
     QLabel* status_ = nullptr;

@@ -116,14 +116,7 @@ int runConvergence(const QStringList& args) {
             err() << "\r" << done << "/" << total << " runs" << (done == total ? "\n" : "");
             err().flush();
         });
-    const sim::SettingResult& first = rows.front();
-    const sim::SettingResult& reference = rows.back();
-    const bool failed = std::any_of(rows.begin(), rows.end(),
-                                    [](const sim::SettingResult& r) { return r.failures > 0; });
-    const bool converged = !failed && first.relativeError * 100 <= tol;
-    // a difference within two standard errors could be chance (K headings are a sample)
-    const double spread = 2 * std::hypot(first.standardError, reference.standardError);
-    const bool significant = std::abs(first.mean - reference.mean) > spread;
+    const sim::ConvergenceVerdict verdict = sim::convergenceVerdict(rows, tol);
 
     if (parser.isSet(json)) {
         QJsonObject o;
@@ -131,8 +124,8 @@ int runConvergence(const QStringList& args) {
         o[QStringLiteral("headings")] = k;
         o[QStringLiteral("duration")] = simulated;
         o[QStringLiteral("tolerance")] = tol / 100;
-        o[QStringLiteral("converged")] = converged;
-        o[QStringLiteral("difference_significant")] = significant;
+        o[QStringLiteral("converged")] = verdict.converged;
+        o[QStringLiteral("difference_significant")] = verdict.significant;
         QJsonArray list;
         for (const sim::SettingResult& r : rows) {
             QJsonObject s;
@@ -156,28 +149,8 @@ int runConvergence(const QStringList& args) {
         return 0;
     }
     out() << file << ": mean distance over " << k << " headings in " << simulated
-          << " s, error against " << reference.setting.label() << "\n";
-    for (const sim::SettingResult& r : rows) {
-        out() << "  " << r.setting.label().leftJustified(12) << " "
-              << QString::number(r.mean, 'f', 4) << " m (standard error "
-              << QString::number(r.standardError, 'f', 4) << ")  "
-              << QString::number(100 * r.relativeError, 'f', 1) << "%";
-        if (r.failures)
-            out() << "  " << r.failures << " failed: " << r.firstError;
-        out() << "\n";
-    }
-    if (failed)
-        out() << "  not converged: some runs failed\n";
-    else
-        out() << "  " << first.setting.label() << " is "
-              << QString::number(100 * first.relativeError, 'f', 1) << "% from "
-              << reference.setting.label() << ": "
-              << (converged ? QStringLiteral("converged (within %1%)").arg(tol)
-                            : QStringLiteral("not converged (tolerance %1%)").arg(tol))
-              << (significant ? QString()
-                              : QStringLiteral("; the difference is within two standard errors, "
-                                               "more headings would tell"))
-              << "\n";
+          << " s, error against " << rows.back().setting.label() << "\n"
+          << sim::convergenceReport(rows, tol);
     out().flush();
     return 0;
 }

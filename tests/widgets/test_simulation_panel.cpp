@@ -2,6 +2,7 @@
 // the 3D view and fill the traces, pause, step, reset back to the design, and close the
 // window with the simulation running.
 #include "core/model/config_xml.h"
+#include "sim/convergence.h"
 #include "widgets/assembly_view.h"
 #include "widgets/design_document.h"
 #include "widgets/main_window.h"
@@ -139,6 +140,55 @@ private Q_SLOTS:
         QCOMPARE(sim->config().design, w.document()->design());
         QTRY_VERIFY(!sim->isPlaying());
         QTRY_VERIFY(sim->lastSnapshot() && sim->lastSnapshot()->steps == 0);
+    }
+
+    // "Check convergence" runs the study in the background; its report is the one the
+    // command line prints for the same study
+    void checkConvergenceReportsTheStudy() {
+        auto r = model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/single.xml"));
+        QVERIFY(r.config);
+        r.config->simulation.duration = 0.3;
+        SimulationPanel panel;
+        panel.setConfig(*r.config);
+        QSignalSpy done(&panel, &SimulationPanel::convergenceChecked);
+        QCOMPARE(panel.convergenceButton()->text(), QStringLiteral("Check convergence"));
+        panel.convergenceButton()->click();
+        QVERIFY(panel.isCheckingConvergence());
+        QCOMPARE(panel.convergenceButton()->text(), QStringLiteral("Stop check"));
+        QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 120000);
+        QVERIFY(!panel.isCheckingConvergence());
+        QCOMPARE(panel.convergenceButton()->text(), QStringLiteral("Check convergence"));
+
+        const std::vector<sim::SettingResult> rows = sim::runConvergenceStudy(
+            *r.config, sim::defaultStudySettings(r.config->simulation), 4, 1);
+        const QString expected = QStringLiteral("mean distance over 4 turned starts:\n") +
+                                 sim::convergenceReport(rows, 5).trimmed();
+        QCOMPARE(done.first().first().toString(), expected);
+        QCOMPARE(panel.lastConvergenceReport(), expected);
+        QVERIFY(expected.contains(QStringLiteral("0.25ms/160")));
+    }
+
+    // the button stops a study (no report), and closing the panel stops one too
+    void convergenceCheckStops() {
+        auto r = model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml"));
+        QVERIFY(r.config);
+        {
+            SimulationPanel panel;
+            panel.setConfig(*r.config);
+            QSignalSpy done(&panel, &SimulationPanel::convergenceChecked);
+            panel.convergenceButton()->click();
+            QVERIFY(panel.isCheckingConvergence());
+            panel.convergenceButton()->click();
+            QVERIFY(!panel.isCheckingConvergence());
+            QCOMPARE(done.count(), 1);
+            QVERIFY(done.first().first().toString().isEmpty());
+            QVERIFY(panel.lastConvergenceReport().isEmpty());
+            // a stopped study's late result does not count for the next one
+            panel.checkConvergence(1);
+            QVERIFY(panel.isCheckingConvergence());
+            QTest::qWait(50);
+            QCOMPARE(done.count(), 1);
+        }  // destroyed while the second study runs: it stops, nothing hangs
     }
 
     // closing the window stops the worker thread, also while it plays
