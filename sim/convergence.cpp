@@ -98,7 +98,7 @@ std::vector<SettingResult> runConvergenceStudy(const model::RobotConfig& config,
     for (size_t s = 0; s < settings.size(); ++s) {
         SettingResult row;
         row.setting = settings[s];
-        double sum = 0, sum2 = 0;
+        double sum = 0;
         int n = 0;
         for (size_t h = 0; h < perSetting; ++h) {
             const size_t k = s * perSetting + h;
@@ -109,12 +109,15 @@ std::vector<SettingResult> runConvergenceStudy(const model::RobotConfig& config,
                 continue;
             }
             sum += distance[k];
-            sum2 += distance[k] * distance[k];
             ++n;
         }
         row.mean = n ? sum / n : std::nan("");
-        row.standardError =
-            n > 1 ? std::sqrt(std::max(0.0, (sum2 - n * row.mean * row.mean) / (n - 1)) / n) : 0;
+        // the spread about the mean, in two passes (no cancellation when the runs agree)
+        double squares = 0;
+        for (double d : row.distances)
+            if (!std::isnan(d))
+                squares += (d - row.mean) * (d - row.mean);
+        row.standardError = n > 1 ? std::sqrt(squares / (n - 1) / n) : 0;
         rows.push_back(row);
     }
     if (!rows.empty()) {

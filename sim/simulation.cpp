@@ -166,7 +166,11 @@ Simulation::Simulation(const model::RobotConfig& config)
         timeStep_ * s.contactStiffness / (timeStep_ * s.contactStiffness + s.contactDamping);
     o.softCfm = 1.0 / (timeStep_ * s.contactStiffness + s.contactDamping);
     dWorldSetContactSurfaceLayer(o.world, 1e-4);
-    dWorldSetContactMaxCorrectingVel(o.world, 0.01);
+    // no cap on the velocity that pushes a contact out: ODE's spring term ERP/h * depth is
+    // capped there, and a cap of 1 cm/s (as for rigid contacts) limits a contact's static force
+    // to 0.01 * (h k + c), 8.5 N at the defaults; a robot then sank up to 30 mm into the ground
+    // (mean depth 3.7 mm against 0.3 mm without the cap)
+    dWorldSetContactMaxCorrectingVel(o.world, dInfinity);
     o.contacts = dJointGroupCreate(0);
     o.ground = dCreatePlane(nullptr, 0, 0, 1, 0);
 

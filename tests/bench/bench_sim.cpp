@@ -63,7 +63,7 @@ double bareOdeLoop(const model::RobotConfig& config,
     dWorldSetCFM(world, 1e-5);
     dWorldSetQuickStepNumIterations(world, s.solverIterations);
     dWorldSetContactSurfaceLayer(world, 1e-4);
-    dWorldSetContactMaxCorrectingVel(world, 0.01);
+    dWorldSetContactMaxCorrectingVel(world, dInfinity);
     const double dt = s.timeStep;
     const double softErp = dt * s.contactStiffness / (dt * s.contactStiffness + s.contactDamping);
     const double softCfm = 1.0 / (dt * s.contactStiffness + s.contactDamping);

@@ -2,6 +2,7 @@
 #include "core/model/config_xml.h"
 #include "core/util/error.h"
 #include "sim/ode_thread.h"
+#include "sim/part_geometry.h"
 #include "sim/simulation.h"
 
 #include <ode/ode.h>
@@ -152,6 +153,31 @@ private Q_SLOTS:
                  qPrintable(QString::number(s.servos()[1].angle)));
         QVERIFY(fastest <= model::kServoMaxSpeed * 1.05);
         QVERIFY(fastest > model::kServoMaxSpeed * 0.5);  // it did run at the limit for a while
+    }
+
+    void robotWalksOnTheGroundNotInIt() {
+        // contacts are springs of 10^5 N/m: a walking quadruped (1.75 kg) presses its parts
+        // a fraction of a millimetre into the ground. With ODE's push-out velocity capped at
+        // 1 cm/s a contact carried at most 8.5 N, and parts sank up to 30 mm.
+        sim::Simulation s(loadConfig("quadruped.xml"));
+        double deepest = 0;
+        for (int i = 0; i < 1000; ++i) {  // 10 s
+            s.step();
+            QVERIFY(!s.instability());
+            if (s.time() < 0.5)
+                continue;  // dropped from its start pose
+            const std::vector<model::PartPoses> poses = s.partPoses();
+            for (const model::PartPoses& module : poses)
+                for (int part = 0; part < 4; ++part) {
+                    std::array<sim::PlaneContact, sim::kMaxPlaneContacts> found;
+                    const int n = sim::collidePartWithPlane(part, module[size_t(part)],
+                                                            Eigen::Vector3d::UnitZ(), 0, found);
+                    for (int k = 0; k < n; ++k)
+                        deepest = std::max(deepest, found[size_t(k)].depth);
+                }
+        }
+        QVERIFY2(deepest > 0, "the robot stands on the ground");
+        QVERIFY2(deepest < 0.003, qPrintable(QString::number(deepest)));
     }
 
     void partsOfDifferentModulesDoNotPassThroughEachOther() {
