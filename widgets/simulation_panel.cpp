@@ -234,6 +234,9 @@ bool SimulationPanel::isWorkerRunning() const {
 }
 
 void SimulationPanel::setConfig(const model::RobotConfig& config) {
+    // a study or report of the previous configuration would be taken for this one's
+    stopConvergenceCheck();
+    convergenceReport_.clear();
     config_ = config;
     fillJointBox();
     reset();

@@ -42,7 +42,7 @@ public:
     ~SimulationPanel() override;
 
     /// The configuration to simulate: builds a new simulation (paused, time 0) and goes
-    /// back to the design.
+    /// back to the design. Stops a convergence study and forgets its report.
     void setConfig(const model::RobotConfig& config);
     /// The configuration simulated.
     const model::RobotConfig& config() const { return config_; }

@@ -188,7 +188,12 @@ private Q_SLOTS:
             QVERIFY(panel.isCheckingConvergence());
             QTest::qWait(50);
             QCOMPARE(done.count(), 1);
-        }  // destroyed while the second study runs: it stops, nothing hangs
+            // a new configuration stops the study of the old one
+            panel.setConfig(*r.config);
+            QVERIFY(!panel.isCheckingConvergence());
+            QCOMPARE(done.count(), 2);
+            panel.checkConvergence(1);
+        }  // destroyed while the third study runs: it stops, nothing hangs
     }
 
     // closing the window stops the worker thread, also while it plays
