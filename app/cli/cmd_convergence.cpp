@@ -58,13 +58,13 @@ int runConvergence(const QStringList& args) {
     const int exit = parseOrExit(
         parser, args,
         QStringLiteral(
-            "Checks whether a gait's distance depends on the time step and solver: for each "
-            "setting it simulates the gait from K starts turned 360/K degrees apart and prints "
+            "Checks whether a gait's distance depends on the time step and solver: for each\n"
+            "setting it simulates the gait from K starts turned 360/K degrees apart and prints\n"
             "the mean distance, its standard error and its error against the last setting.\n"
-            "Many gaits are chaotic (a start turned by 1e-4 degrees can change one run's "
-            "distance by a third), so the mean over headings is what is compared. A gait found "
-            "by an optimizer is worth checking: it may exploit the solver's error at the "
-            "file's setting."));
+            "Many gaits are chaotic (a start turned by 1e-4 degrees can change one run's\n"
+            "distance by a third), so the mean over headings is what is compared. A gait found\n"
+            "by an optimizer is worth checking: it may exploit the solver's error at the file's\n"
+            "setting."));
     if (exit >= 0)
         return exit;
     if (!expectOneFile(parser, args))
