@@ -7,6 +7,7 @@ target_sources(roombots_sim PRIVATE
   part_geometry.h part_geometry.cpp
   roombot_geom.h roombot_geom.cpp
   physics_model.h physics_model.cpp
+  ode_world.h ode_world.cpp
   simulation.h simulation.cpp
   gait_evaluation.h gait_evaluation.cpp
   convergence.h convergence.cpp

@@ -3,8 +3,8 @@
 #include "core/cpg/network.h"
 #include "core/util/error.h"
 #include "sim/ode_thread.h"
+#include "sim/ode_world.h"
 #include "sim/part_geometry.h"
-#include "sim/roombot_geom.h"
 
 #include <ode/ode.h>
 
@@ -16,12 +16,10 @@ namespace roombots::sim {
 
 namespace {
 
-// part-part collisions use an approximation: a sphere of radius 0.054 m at the centre of the
-// part's cube, 1 mm inside the cube's faces, so cubes side by side on the lattice do not
-// touch, and parts meet after at most ~7 mm of interpenetration (the part's radius is
-// 0.061 m). Parts of one module never collide (its mechanics keep them apart), nor parts of
-// one rigid body, nor the four parts of the two cubes joined at a connection.
-constexpr double kProxyRadius = 0.054;  // [m]
+// part-part collisions use an approximation: a sphere at the centre of the part's cube
+// (kProxyRadius, sim/ode_world.h). Parts of one module never collide (its mechanics keep them
+// apart), nor parts of one rigid body, nor the four parts of the two cubes joined at a
+// connection.
 constexpr int kMaxContacts = 8;
 // instability limits
 constexpr double kMaxSpeed = 50.0;   // [m/s]
@@ -157,58 +155,21 @@ Simulation::Simulation(const model::RobotConfig& config)
     o.threading = dThreadingAllocateSelfThreadedImplementation();
     dWorldSetStepThreadingImplementation(o.world, dThreadingImplementationGetFunctions(o.threading),
                                          o.threading);
-    dWorldSetGravity(o.world, 0, 0, -s.gravity);
-    dWorldSetERP(o.world, 0.2);
-    dWorldSetCFM(o.world, 1e-5);
-    dWorldSetQuickStepNumIterations(o.world, s.solverIterations);
+    configureWorld(o.world, s);
     // contacts as a spring-damper (soft ERP/CFM): absorbs the solver's residual at rest
-    o.softErp =
-        timeStep_ * s.contactStiffness / (timeStep_ * s.contactStiffness + s.contactDamping);
-    o.softCfm = 1.0 / (timeStep_ * s.contactStiffness + s.contactDamping);
-    dWorldSetContactSurfaceLayer(o.world, 1e-4);
-    // no cap on the velocity that pushes a contact out: ODE's spring term ERP/h * depth is
-    // capped there, and a cap of 1 cm/s (as for rigid contacts) limits a contact's static force
-    // to 0.01 * (h k + c), 8.5 N at the defaults; a robot then sank up to 30 mm into the ground
-    // (mean depth 3.7 mm against 0.3 mm without the cap)
-    dWorldSetContactMaxCorrectingVel(o.world, dInfinity);
+    const ContactSoftness soft = contactSoftness(s);
+    o.softErp = soft.erp;
+    o.softCfm = soft.cfm;
     o.contacts = dJointGroupCreate(0);
     o.ground = dCreatePlane(nullptr, 0, 0, 1, 0);
 
     // bodies with their part geometries and proxy spheres
     for (const BodyModel& bm : model_.bodies) {
-        dBodyID b = dBodyCreate(o.world);
-        dMass m;
-        dMassSetZero(&m);
-        m.mass = bm.mass;
-        for (int i = 0; i < 3; ++i)
-            for (int k = 0; k < 3; ++k)
-                m.I[i * 4 + k] = bm.inertia(i, k);
-        dBodySetMass(b, &m);
-        const Eigen::Vector3d p = bm.initialPose.translation();
-        dBodySetPosition(b, p.x(), p.y(), p.z());
+        o.bodies.push_back(createBody(o.world, bm, &o.parts, &o.proxies));
         for (const PartRef& ref : bm.parts) {
-            const Eigen::Isometry3d world = bm.initialPose * ref.offset;
-            dMatrix3 r;
-            for (int i = 0; i < 3; ++i) {
-                for (int k = 0; k < 3; ++k)
-                    r[i * 4 + k] = world.linear()(i, k);
-                r[i * 4 + 3] = 0;
-            }
-            dGeomID g = createRoombotGeom(nullptr, ref.part, ref.module);
-            dGeomSetBody(g, b);
-            dGeomSetOffsetWorldPosition(g, world.translation().x(), world.translation().y(),
-                                        world.translation().z());
-            dGeomSetOffsetWorldRotation(g, r);
-            o.parts.push_back(g);
-            const Eigen::Vector3d c = world * model::partShape(ref.part).centre;
-            dGeomID sphere = dCreateSphere(nullptr, kProxyRadius);
-            dGeomSetBody(sphere, b);
-            dGeomSetOffsetWorldPosition(sphere, c.x(), c.y(), c.z());
-            o.proxies.push_back(sphere);
             o.proxyModule.push_back(ref.module);
             o.proxyCube.push_back(2 * ref.module + (ref.part < 2 ? 0 : 1));
         }
-        o.bodies.push_back(b);
     }
 
     // a hinge with a motor per joint (the proxy pairs are chosen once the joints exist)
@@ -217,15 +178,7 @@ Simulation::Simulation(const model::RobotConfig& config)
     rawAngles_.assign(model_.joints.size(), 0.0);
     for (size_t j = 0; j < model_.joints.size(); ++j) {
         const JointModel& jm = model_.joints[j];
-        dJointID h = dJointCreateHinge(o.world, nullptr);
-        dJointAttach(h, o.bodies[static_cast<size_t>(jm.body1)],
-                     o.bodies[static_cast<size_t>(jm.body2)]);
-        dJointSetHingeAnchor(h, jm.anchor.x(), jm.anchor.y(), jm.anchor.z());
-        // ODE measures (and drives) body1 turning about the axis relative to body2; ours is
-        // body2 (the P3 side) relative to body1, so ODE gets the reversed axis
-        dJointSetHingeAxis(h, -jm.axis.x(), -jm.axis.y(), -jm.axis.z());
-        dJointSetHingeParam(h, dParamFMax, servo.maxTorque);
-        dJointSetHingeParam(h, dParamVel, 0);
+        dJointID h = createHinge(o.world, o.bodies, jm, servo.maxTorque);
         o.hinges.push_back(h);
         servos_[j].angle = jm.initialAngle;
         servos_[j].target = jm.initialAngle;

@@ -8,8 +8,8 @@
 #include "core/optim/thread_pool_evaluator.h"
 #include "sim/gait_evaluation.h"
 #include "sim/ode_thread.h"
+#include "sim/ode_world.h"
 #include "sim/physics_model.h"
-#include "sim/roombot_geom.h"
 #include "sim/simulation.h"
 
 #include <ode/ode.h>
@@ -58,63 +58,22 @@ double bareOdeLoop(const model::RobotConfig& config,
     dThreadingImplementationID threading = dThreadingAllocateSelfThreadedImplementation();
     dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading),
                                          threading);
-    dWorldSetGravity(world, 0, 0, -s.gravity);
-    dWorldSetERP(world, 0.2);
-    dWorldSetCFM(world, 1e-5);
-    dWorldSetQuickStepNumIterations(world, s.solverIterations);
-    dWorldSetContactSurfaceLayer(world, 1e-4);
-    dWorldSetContactMaxCorrectingVel(world, dInfinity);
+    sim::configureWorld(world, s);
     const double dt = s.timeStep;
-    const double softErp = dt * s.contactStiffness / (dt * s.contactStiffness + s.contactDamping);
-    const double softCfm = 1.0 / (dt * s.contactStiffness + s.contactDamping);
+    const sim::ContactSoftness soft = sim::contactSoftness(s);
     dJointGroupID contacts = dJointGroupCreate(0);
     dGeomID ground = dCreatePlane(nullptr, 0, 0, 1, 0);
     std::vector<dBodyID> bodies;
     std::vector<dGeomID> geoms, spheres;
     std::vector<int> sphereModule;
     for (const sim::BodyModel& bm : pm.bodies) {
-        dBodyID b = dBodyCreate(world);
-        dMass m;
-        dMassSetZero(&m);
-        m.mass = bm.mass;
-        for (int i = 0; i < 3; ++i)
-            for (int k = 0; k < 3; ++k)
-                m.I[i * 4 + k] = bm.inertia(i, k);
-        dBodySetMass(b, &m);
-        const Eigen::Vector3d p = bm.initialPose.translation();
-        dBodySetPosition(b, p.x(), p.y(), p.z());
-        for (const sim::PartRef& ref : bm.parts) {
-            const Eigen::Isometry3d pose = bm.initialPose * ref.offset;
-            dMatrix3 r;
-            for (int i = 0; i < 3; ++i) {
-                for (int k = 0; k < 3; ++k)
-                    r[i * 4 + k] = pose.linear()(i, k);
-                r[i * 4 + 3] = 0;
-            }
-            dGeomID g = sim::createRoombotGeom(nullptr, ref.part, ref.module);
-            dGeomSetBody(g, b);
-            dGeomSetOffsetWorldPosition(g, pose.translation().x(), pose.translation().y(),
-                                        pose.translation().z());
-            dGeomSetOffsetWorldRotation(g, r);
-            geoms.push_back(g);
-            const Eigen::Vector3d c = pose * model::partShape(ref.part).centre;
-            dGeomID sphere = dCreateSphere(nullptr, 0.054);
-            dGeomSetBody(sphere, b);
-            dGeomSetOffsetWorldPosition(sphere, c.x(), c.y(), c.z());
-            spheres.push_back(sphere);
+        bodies.push_back(sim::createBody(world, bm, &geoms, &spheres));
+        for (const sim::PartRef& ref : bm.parts)
             sphereModule.push_back(ref.module);
-        }
-        bodies.push_back(b);
     }
     std::vector<dJointID> hinges;
-    for (const sim::JointModel& jm : pm.joints) {
-        dJointID h = dJointCreateHinge(world, nullptr);
-        dJointAttach(h, bodies[size_t(jm.body1)], bodies[size_t(jm.body2)]);
-        dJointSetHingeAnchor(h, jm.anchor.x(), jm.anchor.y(), jm.anchor.z());
-        dJointSetHingeAxis(h, -jm.axis.x(), -jm.axis.y(), -jm.axis.z());
-        dJointSetHingeParam(h, dParamFMax, config.servo.maxTorque);
-        hinges.push_back(h);
-    }
+    for (const sim::JointModel& jm : pm.joints)
+        hinges.push_back(sim::createHinge(world, bodies, jm, config.servo.maxTorque));
     const int perControl = std::max(1, int(std::lround(s.controlStep / dt)));
     const int steps = int(targets.size()) * perControl;
     long long contactSum = 0;
@@ -135,8 +94,8 @@ double bareOdeLoop(const model::RobotConfig& config,
                 dContact c{};
                 c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
                 c.surface.mu = s.friction;
-                c.surface.soft_erp = softErp;
-                c.surface.soft_cfm = softCfm;
+                c.surface.soft_erp = soft.erp;
+                c.surface.soft_cfm = soft.cfm;
                 c.geom = found[k];
                 dJointAttach(dJointCreateContact(world, contacts, &c), dGeomGetBody(g), nullptr);
             }
@@ -151,8 +110,8 @@ double bareOdeLoop(const model::RobotConfig& config,
                 dContact c{};
                 c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
                 c.surface.mu = s.friction;
-                c.surface.soft_erp = softErp;
-                c.surface.soft_cfm = softCfm;
+                c.surface.soft_erp = soft.erp;
+                c.surface.soft_cfm = soft.cfm;
                 c.geom = found[0];
                 dJointAttach(dJointCreateContact(world, contacts, &c), ba, bb);
                 ++contactSum;

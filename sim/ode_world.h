@@ -1,0 +1,41 @@
+#pragma once
+// The ODE pieces of a robot's world, built from its PhysicsModel: world settings, contact
+// softness, bodies with their geometries, hinges. Simulation builds its world with them, and
+// the bare-loop benchmark too, so that both step the same world.
+
+#include "core/model/config.h"
+#include "sim/physics_model.h"
+
+#include <ode/ode.h>
+
+#include <vector>
+
+namespace roombots::sim {
+
+/// Radius of a part's proxy sphere for part-part collisions, centred on the part's cube: 1 mm
+/// inside the cube's faces, so cubes side by side on the lattice do not touch, and parts meet
+/// after at most ~7 mm of interpenetration (the part's radius is 0.061 m) [m].
+constexpr double kProxyRadius = 0.054;
+
+/// The contact spring (contactStiffness k) and damper (contactDamping c) of s as ODE's soft
+/// ERP and CFM at its time step h: erp = h k / (h k + c), cfm = 1 / (h k + c).
+struct ContactSoftness {
+    double erp = 0;
+    double cfm = 0;
+};
+ContactSoftness contactSoftness(const model::SimulationSettings& s);
+
+/// Gravity, joint ERP and CFM, QuickStep iterations and contact layer of s for world.
+void configureWorld(dWorldID world, const model::SimulationSettings& s);
+
+/// The body of bm at its initial pose, with bm's part geometries (dRoombotShape, appended to
+/// parts) and proxy spheres (appended to proxies), both in bm.parts order.
+dBodyID createBody(dWorldID world, const BodyModel& bm, std::vector<dGeomID>* parts,
+                   std::vector<dGeomID>* proxies);
+
+/// The hinge of jm between its bodies, its motor at rest and limited to maxTorque [N m].
+/// ODE's angle is body2 (the P3 side) turning relative to body1, as ours.
+dJointID createHinge(dWorldID world, const std::vector<dBodyID>& bodies, const JointModel& jm,
+                     double maxTorque);
+
+}  // namespace roombots::sim
