@@ -71,21 +71,26 @@ PartMass integrate(int part) {
 }
 
 // contacts on a flat disk (centre, unit normal pointing out of the part, radius, and a rim
-// axis fixed in the part): the exact deepest rim point, then those of four rim points fixed
-// in the part that penetrate (when the disk lies flat, the deepest point is the first of
-// them, and counts for nothing: see contactWeights()). The contact
-// set changes continuously with the pose (no point is dropped or added at full depth as the
-// disk tilts), so the simulation can make the contact force continuous too (it weights the
+// axis fixed in the part): the exact deepest rim point, then those of three rim points fixed
+// in the part, 120 degrees apart, that penetrate (when the disk lies flat, the deepest point
+// is the first of them, and counts for nothing: see contactWeights()). The contact set
+// changes continuously with the pose (no point is dropped or added at full depth as the disk
+// tilts), so the simulation can make the contact force continuous too (it weights the
 // deepest point by how much deeper it is than the fixed ones): a part lying on a face rests
-// on four points like a box on its corners, without a deepest point that jumps around the rim.
+// on three points like a stool, without a deepest point that jumps around the rim. Three,
+// not four: three points carry a flat disk statically determinately, and with a fourth the
+// iterative solver spreads the load among redundant rows slowly (a gait's distance moved
+// by up to half between 40 and 160 iterations; with three it moves by under 5%).
 int diskContacts(const Vector3d& centre, const Vector3d& diskNormal, double radius,
                  const Vector3d& axis1, const Vector3d& planeNormal, double offset,
                  std::array<PlaneContact, kMaxPlaneContacts>& out) {
     const Vector3d axis2 = diskNormal.cross(axis1);
-    const std::array<Vector3d, 4> fixedDirs = {axis1, axis2, -axis1, -axis2};
-    std::array<PlaneContact, 4> fixedPoints;
+    const double c120 = -0.5, s120 = std::sqrt(3.0) / 2;
+    const std::array<Vector3d, kFixedRimPoints> fixedDirs = {
+        axis1, c120 * axis1 + s120 * axis2, c120 * axis1 - s120 * axis2};
+    std::array<PlaneContact, kFixedRimPoints> fixedPoints;
     double bestFixed = -1e9;
-    for (size_t i = 0; i < 4; ++i) {
+    for (size_t i = 0; i < kFixedRimPoints; ++i) {
         const Vector3d p = centre + radius * fixedDirs[i];
         fixedPoints[i] = {p, offset - planeNormal.dot(p)};
         bestFixed = std::max(bestFixed, fixedPoints[i].depth);
@@ -99,7 +104,7 @@ int diskContacts(const Vector3d& centre, const Vector3d& diskNormal, double radi
         return 0;
     int n = 0;
     out[static_cast<size_t>(n++)] = {deepest, std::max(deepestDepth, bestFixed)};
-    for (size_t i = 0; i < 4; ++i)
+    for (size_t i = 0; i < kFixedRimPoints; ++i)
         if (fixedPoints[i].depth > 0)
             out[static_cast<size_t>(n++)] = fixedPoints[i];
     return n;

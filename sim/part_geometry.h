@@ -34,14 +34,17 @@ struct PlaneContact {
     double depth = 0;          ///< penetration along the plane normal [m], >= 0
 };
 
-/// Most contacts of a part with a plane.
-constexpr int kMaxPlaneContacts = 5;
+/// Rim points fixed in a part on each flat disk (120 degrees apart).
+constexpr size_t kFixedRimPoints = 3;
+
+/// Most contacts of a part with a plane: a flat disk's deepest rim point and its fixed ones.
+constexpr int kMaxPlaneContacts = 1 + static_cast<int>(kFixedRimPoints);
 
 /// Contacts of `part` at pose (rest frame to world) with the solid half-space
 /// {p : normal.p <= offset} (normal of unit length, pointing out of the solid).
 /// One contact on the sphere; on a flat disk the exact deepest rim point first, then those of
-/// four rim points fixed in the part that penetrate (a part lying on a face rests on four
-/// points, like a box on its corners). Every depth is exact. Returns the number written.
+/// three rim points fixed in the part, 120 degrees apart, that penetrate (a part lying on a
+/// face rests on three points, like a stool). Every depth is exact. Returns the number written.
 /// See contactWeights() for the forces.
 int collidePartWithPlane(int part, const Eigen::Isometry3d& pose, const Eigen::Vector3d& normal,
                          double offset, std::array<PlaneContact, kMaxPlaneContacts>& out);
@@ -51,7 +54,7 @@ int collidePartWithPlane(int part, const Eigen::Isometry3d& pose, const Eigen::V
 /// each, except a deepest rim point that comes with fixed rim points, which carries only its
 /// depth beyond the deepest of them (d0 - max di) / d0 — it and the nearest fixed point then
 /// push like one spring at the deepest depth, and nothing jumps when the disk tilts (lying
-/// flat, the deepest point carries nothing: the four fixed points hold the part).
+/// flat, the deepest point carries nothing: the three fixed points hold the part).
 void contactWeights(const double* depths, int n, double* weights);
 
 }  // namespace roombots::sim

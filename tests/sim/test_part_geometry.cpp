@@ -113,14 +113,14 @@ private Q_SLOTS:
         QCOMPARE(collidePartWithPlane(1, pose, Vector3d::UnitZ(), offset - 0.01, out), 0);
     }
 
-    void lyingOnAFaceGivesFourContacts() {
+    void lyingOnAFaceRestsOnThreeRimPoints() {
         // P0 at rest: its A-z face (normal -z) flat on the plane z = -a/2 + depth
         const Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
         std::array<PlaneContact, kMaxPlaneContacts> out;
         const double depth = 0.0005;
         const int n = collidePartWithPlane(0, pose, Vector3d::UnitZ(), -kH + depth, out);
-        // the deepest rim point, which counts for nothing lying flat, and the four fixed ones
-        QCOMPARE(n, 5);
+        // the deepest rim point, which counts for nothing lying flat, and the three fixed ones
+        QCOMPARE(n, 4);
         std::array<double, kMaxPlaneContacts> depths, weights;
         for (int i = 0; i < n; ++i)
             depths[static_cast<size_t>(i)] = out[static_cast<size_t>(i)].depth;
@@ -136,6 +136,18 @@ private Q_SLOTS:
                              model::flatDiskRadius()) < 1e-12);
             QVERIFY(std::abs(out[static_cast<size_t>(i)].position.z() + kH) < 1e-12);
         }
+        // the fixed points stand 120 degrees apart around the face centre, so each carries
+        // a third of a load on the centre (a stool, not a redundant table)
+        Vector3d sum = Vector3d::Zero();
+        for (int i = 1; i < n; ++i) {
+            sum += out[static_cast<size_t>(i)].position - faceCentre;
+            for (int j = i + 1; j < n; ++j)
+                QVERIFY(std::abs((out[static_cast<size_t>(i)].position -
+                                  out[static_cast<size_t>(j)].position)
+                                     .norm() -
+                                 std::sqrt(3.0) * model::flatDiskRadius()) < 1e-12);
+        }
+        QVERIFY(sum.norm() < 1e-12);
     }
 
     void tiltedFaceTouchesOnTheRim() {
@@ -166,8 +178,8 @@ private Q_SLOTS:
     }
 
     void contactForceIsContinuousAsADiskTilts() {
-        // P0 on its A-z face, tilted step by step about an axis between two fixed rim points
-        // and about one through them: the spring force (sum of weight * depth) and its moment
+        // P0 on its A-z face, tilted step by step about three axes, through and between
+        // fixed rim points: the spring force (sum of weight * depth) and its moment
         // change smoothly, with no jump where a contact appears or the deepest point moves
         for (const Vector3d& axis : std::array<Vector3d, 3>{Vector3d(1, 1, 0).normalized(),
                                                             Vector3d(1, 0.2, 0).normalized(),
