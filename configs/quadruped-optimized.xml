@@ -2,9 +2,11 @@
 <!DOCTYPE roombot_config PUBLIC "-//Roombots Studio//DTD Roombot Config 1//EN" "roombot_config.dtd">
 <!-- The quadruped (configs/quadruped.xml) with the gait the seed's first chapter-3 experiment
      finds: PSO, 20 particles x 50 iterations, seed 1, frequency fixed at 0.25 Hz (roombots
-     optimize on configs/quadruped.xml). It walked 1.60 m in 30 s from this start; from 8
-     starts turned 45 degrees apart, 1.42 m on average (standard error 0.10) at 1 ms / 40
-     iterations and 1.28 m (0.06) at 0.5 ms / 160. -->
+     optimize on configs/quadruped.xml). It walked 1.97 m in 30 s from this start; from 8
+     starts turned 45 degrees apart, 1.94 m on average (standard error 0.006) at 1 ms / 40
+     iterations and 1.74 m (0.008) at 0.5 ms / 160. The optimizer stilled the hips and the
+     thorax: the legs swing 88 degrees about -33 degrees, legs a and c together and b and d
+     half a period later. -->
 <roombot_config version="1" name="quadruped-optimized">
   <module_tree>
     <cpg model="phase">
@@ -16,25 +18,25 @@
       <joints j0="60" j1="180" j2="-60"/>
       <neuron_list>
         <neuron id="thorax" joint="1" sign="1" servo_offset="180">
-          <param name="amplitude" value="51.9203059891127" open="true" min="0" max="60"/>
+          <param name="amplitude" value="1.305425830868395" open="true" min="0" max="60"/>
           <param name="frequency" value="0.25"/>
           <param name="offset" value="0"/>
         </neuron>
         <neuron id="hip_a" joint="0" sign="1" servo_offset="60">
-          <param name="amplitude" value="32.032472121445714" open="true" min="0" max="60" share="hip_amplitude"/>
+          <param name="amplitude" value="0" open="true" min="0" max="60" share="hip_amplitude"/>
           <param name="frequency" value="0.25"/>
           <param name="offset" value="0"/>
           <link from="thorax">
-            <param name="phase_bias" value="-18.181333073987247" open="true" min="-180" max="180" share="hip_thorax_bias"/>
+            <param name="phase_bias" value="164.80676207519008" open="true" min="-180" max="180" share="hip_thorax_bias"/>
             <param name="weight" value="1"/>
           </link>
         </neuron>
         <neuron id="hip_b" joint="2" sign="-1" servo_offset="-60">
-          <param name="amplitude" value="32.032472121445714" open="true" min="0" max="60" share="hip_amplitude"/>
+          <param name="amplitude" value="0" open="true" min="0" max="60" share="hip_amplitude"/>
           <param name="frequency" value="0.25"/>
           <param name="offset" value="0"/>
           <link from="thorax">
-            <param name="phase_bias" value="-18.181333073987247" open="true" min="-180" max="180" share="hip_thorax_bias"/>
+            <param name="phase_bias" value="164.80676207519008" open="true" min="-180" max="180" share="hip_thorax_bias"/>
             <param name="weight" value="1"/>
           </link>
         </neuron>
@@ -44,9 +46,9 @@
         <joints j0="0" j1="0" j2="0"/>
         <neuron_list>
           <neuron id="leg_a.j0" joint="0" sign="1" servo_offset="0">
-            <param name="amplitude" value="65.34853087282275" open="true" min="0" max="90" share="leg_amplitude"/>
+            <param name="amplitude" value="87.94937508189476" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
-            <param name="offset" value="86.08960891883385" open="true" min="-90" max="90" share="leg_offset"/>
+            <param name="offset" value="-33.46197883867815" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_a">
               <param name="phase_bias" value="90"/>
               <param name="weight" value="1"/>
@@ -59,9 +61,9 @@
         <joints j0="0" j1="0" j2="0"/>
         <neuron_list>
           <neuron id="leg_b.j0" joint="0" sign="-1" servo_offset="0">
-            <param name="amplitude" value="65.34853087282275" open="true" min="0" max="90" share="leg_amplitude"/>
+            <param name="amplitude" value="87.94937508189476" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
-            <param name="offset" value="86.08960891883385" open="true" min="-90" max="90" share="leg_offset"/>
+            <param name="offset" value="-33.46197883867815" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_a">
               <param name="phase_bias" value="-90"/>
               <param name="weight" value="1"/>
@@ -74,9 +76,9 @@
         <joints j0="0" j1="0" j2="0"/>
         <neuron_list>
           <neuron id="leg_c.j0" joint="0" sign="-1" servo_offset="0">
-            <param name="amplitude" value="65.34853087282275" open="true" min="0" max="90" share="leg_amplitude"/>
+            <param name="amplitude" value="87.94937508189476" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
-            <param name="offset" value="86.08960891883385" open="true" min="-90" max="90" share="leg_offset"/>
+            <param name="offset" value="-33.46197883867815" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_b">
               <param name="phase_bias" value="90"/>
               <param name="weight" value="1"/>
@@ -89,9 +91,9 @@
         <joints j0="0" j1="0" j2="0"/>
         <neuron_list>
           <neuron id="leg_d.j0" joint="0" sign="1" servo_offset="0">
-            <param name="amplitude" value="65.34853087282275" open="true" min="0" max="90" share="leg_amplitude"/>
+            <param name="amplitude" value="87.94937508189476" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
-            <param name="offset" value="86.08960891883385" open="true" min="-90" max="90" share="leg_offset"/>
+            <param name="offset" value="-33.46197883867815" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_b">
               <param name="phase_bias" value="-90"/>
               <param name="weight" value="1"/>
