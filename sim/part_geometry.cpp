@@ -86,8 +86,8 @@ int diskContacts(const Vector3d& centre, const Vector3d& diskNormal, double radi
                  std::array<PlaneContact, kMaxPlaneContacts>& out) {
     const Vector3d axis2 = diskNormal.cross(axis1);
     const double c120 = -0.5, s120 = std::sqrt(3.0) / 2;
-    const std::array<Vector3d, kFixedRimPoints> fixedDirs = {
-        axis1, c120 * axis1 + s120 * axis2, c120 * axis1 - s120 * axis2};
+    const std::array<Vector3d, kFixedRimPoints> fixedDirs = {axis1, c120 * axis1 + s120 * axis2,
+                                                             c120 * axis1 - s120 * axis2};
     std::array<PlaneContact, kFixedRimPoints> fixedPoints;
     double bestFixed = -1e9;
     for (size_t i = 0; i < kFixedRimPoints; ++i) {

@@ -71,6 +71,7 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     speed_->addItems({tr("\u00d71 (real time)"), tr("\u00d74"), tr("As fast as possible")});
     joint_ = new QComboBox(this);
     status_ = new QLabel(this);
+    status_->setObjectName(QStringLiteral("simulationStatus"));
     auto* controls = new QHBoxLayout;
     controls->addWidget(play_);
     controls->addWidget(step_);
@@ -396,8 +397,10 @@ void SimulationPanel::updateStatus() {
     if (!checkProgress_.isEmpty())
         text += QStringLiteral(" \u2014 ") + checkProgress_;
     else if (!convergenceReport_.isEmpty())
-        text += QLatin1Char('\n') + convergenceReport_;
+        // the verdict (the report's last line) keeps the dock short; the table is the tooltip
+        text += QLatin1Char('\n') + convergenceReport_.section(QLatin1Char('\n'), -1).trimmed();
     status_->setText(text);
+    status_->setToolTip(convergenceReport_);
 }
 
 }  // namespace roombots::widgets

@@ -9,6 +9,7 @@
 #include "widgets/simulation_panel.h"
 
 #include <QComboBox>
+#include <QLabel>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QtCharts/QLineSeries>
@@ -166,6 +167,14 @@ private Q_SLOTS:
         QCOMPARE(done.first().first().toString(), expected);
         QCOMPARE(panel.lastConvergenceReport(), expected);
         QVERIFY(expected.contains(QStringLiteral("0.25ms/160")));
+        // the status line shows the verdict only, the whole table is its tooltip
+        const auto* status = panel.findChild<QLabel*>(QStringLiteral("simulationStatus"));
+        QVERIFY(status);
+        const QString verdict = expected.section(QLatin1Char('\n'), -1).trimmed();
+        QVERIFY(verdict.contains(QStringLiteral("converged")));
+        QVERIFY(status->text().endsWith(QLatin1Char('\n') + verdict));
+        QCOMPARE(status->text().count(QLatin1Char('\n')), 1);
+        QCOMPARE(status->toolTip(), expected);
     }
 
     // the button stops a study (no report), and closing the panel stops one too
