@@ -15,7 +15,7 @@ void configureWorld(dWorldID world, const model::SimulationSettings& s) {
     dWorldSetERP(world, 0.2);
     dWorldSetCFM(world, 1e-5);
     dWorldSetQuickStepNumIterations(world, s.solverIterations);
-    dWorldSetContactSurfaceLayer(world, 1e-4);
+    dWorldSetContactSurfaceLayer(world, kContactSurfaceLayer);
     // no cap on the velocity that pushes a contact out: ODE's spring term ERP/h * depth is
     // capped there, and a cap of 1 cm/s (as for rigid contacts) limits a contact's static force
     // to 0.01 * (h k + c), 8.5 N at the defaults; a robot then sank up to 30 mm into the ground

@@ -17,6 +17,9 @@ namespace roombots::sim {
 /// after at most ~7 mm of interpenetration (the part's radius is 0.061 m) [m].
 constexpr double kProxyRadius = 0.054;
 
+/// Depth a contact may reach before its spring pushes (ODE's contact surface layer) [m].
+constexpr double kContactSurfaceLayer = 1e-4;
+
 /// The contact spring (contactStiffness k) and damper (contactDamping c) of s as ODE's soft
 /// ERP and CFM at its time step h: erp = h k / (h k + c), cfm = 1 / (h k + c).
 struct ContactSoftness {

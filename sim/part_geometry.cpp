@@ -82,7 +82,7 @@ PartMass integrate(int part) {
 // iterative solver spreads the load among redundant rows slowly (a gait's distance moved
 // by up to half between 40 and 160 iterations; with three it moves by under 5%).
 int diskContacts(const Vector3d& centre, const Vector3d& diskNormal, double radius,
-                 const Vector3d& axis1, const Vector3d& planeNormal, double offset,
+                 const Vector3d& axis1, const Vector3d& planeNormal, double offset, double margin,
                  std::array<PlaneContact, kMaxPlaneContacts>& out) {
     const Vector3d axis2 = diskNormal.cross(axis1);
     const double c120 = -0.5, s120 = std::sqrt(3.0) / 2;
@@ -100,12 +100,12 @@ int diskContacts(const Vector3d& centre, const Vector3d& diskNormal, double radi
     down = flat ? axis1 : down.normalized();
     const Vector3d deepest = centre + radius * down;
     const double deepestDepth = offset - planeNormal.dot(deepest);
-    if (deepestDepth <= 0)
+    if (deepestDepth <= -margin)
         return 0;
     int n = 0;
     out[static_cast<size_t>(n++)] = {deepest, std::max(deepestDepth, bestFixed)};
     for (size_t i = 0; i < kFixedRimPoints; ++i)
-        if (fixedPoints[i].depth > 0)
+        if (fixedPoints[i].depth > -margin)
             out[static_cast<size_t>(n++)] = fixedPoints[i];
     return n;
 }
@@ -118,11 +118,14 @@ void contactWeights(const double* depths, int n, double* weights) {
     if (n < 2)
         return;
     // a single contact is the sphere's or a lone deepest rim point; with more, the first is
-    // the deepest rim point and the others fixed rim points no deeper
+    // the deepest rim point and the others fixed rim points no deeper. A deepest point that
+    // does not yet touch (a gap, depth <= 0) carries its whole spring: it is what lands first.
+    if (depths[0] <= 0)
+        return;
     double deepestFixed = 0;
     for (int i = 1; i < n; ++i)
         deepestFixed = std::max(deepestFixed, depths[i]);
-    weights[0] = depths[0] > 0 ? std::max(0.0, depths[0] - deepestFixed) / depths[0] : 0.0;
+    weights[0] = std::max(0.0, depths[0] - deepestFixed) / depths[0];
 }
 
 const PartMass& partMass(int part) {
@@ -136,12 +139,13 @@ const PartMass& partMass(int part) {
 }
 
 int collidePartWithPlane(int part, const Eigen::Isometry3d& pose, const Vector3d& normal,
-                         double offset, std::array<PlaneContact, kMaxPlaneContacts>& out) {
+                         double offset, std::array<PlaneContact, kMaxPlaneContacts>& out,
+                         double margin) {
     const model::PartShape& s = model::partShape(part);
     const Eigen::Matrix3d& rot = pose.linear();
     const Vector3d c = pose * s.centre;
     // quick reject: the whole ball is clear of the plane
-    if (normal.dot(c) - kSphereRadius > offset)
+    if (normal.dot(c) - kSphereRadius > offset + margin)
         return 0;
     // the plane normal in the rest frame
     const Vector3d n = rot.transpose() * normal;
@@ -150,7 +154,7 @@ int collidePartWithPlane(int part, const Eigen::Isometry3d& pose, const Vector3d
     if (s.cut.dot(-n) < 0) {
         const Vector3d cutNormal = rot * (-s.cut);
         return diskContacts(c, cutNormal, kSphereRadius, rot * s.cut.unitOrthogonal(), normal,
-                            offset, out);
+                            offset, margin, out);
     }
     // one face disk faces the plane
     const double diskRadius = model::flatDiskRadius();
@@ -158,13 +162,13 @@ int collidePartWithPlane(int part, const Eigen::Isometry3d& pose, const Vector3d
         if (-n.dot(f) * kSphereRadius > kHalfEdge) {
             const Vector3d faceNormal = rot * f;
             return diskContacts(c + kHalfEdge * faceNormal, faceNormal, diskRadius,
-                                rot * f.unitOrthogonal(), normal, offset, out);
+                                rot * f.unitOrthogonal(), normal, offset, margin, out);
         }
     }
     // the sphere itself
     const Vector3d p = c - kSphereRadius * normal;
     const double depth = offset - normal.dot(p);
-    if (depth < 0)
+    if (depth < -margin)
         return 0;
     out[0] = {p, depth};
     return 1;

@@ -31,7 +31,7 @@ const PartMass& partMass(int part);
 /// One contact point of a part with a plane.
 struct PlaneContact {
     Eigen::Vector3d position;  ///< on the part's surface [m]
-    double depth = 0;          ///< penetration along the plane normal [m], >= 0
+    double depth = 0;          ///< penetration along the plane normal [m]; < 0: a gap
 };
 
 /// Rim points fixed in a part on each flat disk (120 degrees apart).
@@ -45,16 +45,20 @@ constexpr int kMaxPlaneContacts = 1 + static_cast<int>(kFixedRimPoints);
 /// One contact on the sphere; on a flat disk the exact deepest rim point first, then those of
 /// three rim points fixed in the part, 120 degrees apart, that penetrate (a part lying on a
 /// face rests on three points, like a stool). Every depth is exact. Returns the number written.
-/// See contactWeights() for the forces.
+/// With margin > 0 [m], points up to margin above the plane count too, with their gap as a
+/// negative depth: contacts found before impact (a simulation passes the distance a part can
+/// travel in one step, see Simulation). See contactWeights() for the forces.
 int collidePartWithPlane(int part, const Eigen::Isometry3d& pose, const Eigen::Vector3d& normal,
-                         double offset, std::array<PlaneContact, kMaxPlaneContacts>& out);
+                         double offset, std::array<PlaneContact, kMaxPlaneContacts>& out,
+                         double margin = 0);
 
 /// The share of the contact stiffness each of the n contacts of one collidePartWithPlane()
 /// call carries (depths[i]: their depths), so that the force is continuous in the pose: 1 for
 /// each, except a deepest rim point that comes with fixed rim points, which carries only its
 /// depth beyond the deepest of them (d0 - max di) / d0 — it and the nearest fixed point then
 /// push like one spring at the deepest depth, and nothing jumps when the disk tilts (lying
-/// flat, the deepest point carries nothing: the three fixed points hold the part).
+/// flat, the deepest point carries nothing: the three fixed points hold the part). A deepest
+/// point above the plane (depth <= 0, see margin) carries its whole spring.
 void contactWeights(const double* depths, int n, double* weights);
 
 }  // namespace roombots::sim

@@ -13,6 +13,7 @@ namespace {
 struct GeomData {
     int part;
     int module;
+    double margin;  // gaps up to this count as contacts [m]
 };
 
 int classNumber = -1;
@@ -36,7 +37,8 @@ int collideWithPlane(dGeomID part, dGeomID plane, int flags, dContactGeom* conta
     dGeomPlaneGetParams(plane, params);
     const Eigen::Vector3d normal(params[0], params[1], params[2]);
     std::array<PlaneContact, kMaxPlaneContacts> found;
-    const int n = collidePartWithPlane(data->part, poseOf(part), normal, params[3], found);
+    const int n =
+        collidePartWithPlane(data->part, poseOf(part), normal, params[3], found, data->margin);
     const int max = flags & 0xffff;
     int written = 0;
     for (int i = 0; i < n && written < max; ++i) {
@@ -64,9 +66,10 @@ dColliderFn* colliderFor(int otherClass) {
 void aabb(dGeomID g, dReal box[6]) {
     const auto* data = static_cast<const GeomData*>(dGeomGetClassData(g));
     const Eigen::Vector3d c = poseOf(g) * model::partShape(data->part).centre;
+    const double r = model::kSphereRadius + data->margin;
     for (int k = 0; k < 3; ++k) {
-        box[2 * k] = c[k] - model::kSphereRadius;
-        box[2 * k + 1] = c[k] + model::kSphereRadius;
+        box[2 * k] = c[k] - r;
+        box[2 * k + 1] = c[k] + r;
     }
 }
 
@@ -91,6 +94,7 @@ dGeomID createRoombotGeom(dSpaceID space, int part, int module) {
     auto* data = static_cast<GeomData*>(dGeomGetClassData(g));
     data->part = part;
     data->module = module;
+    data->margin = 0;
     if (space)
         dSpaceAdd(space, g);
     return g;
@@ -102,6 +106,10 @@ int roombotGeomPart(dGeomID geom) {
 
 int roombotGeomModule(dGeomID geom) {
     return static_cast<const GeomData*>(dGeomGetClassData(geom))->module;
+}
+
+void setRoombotGeomMargin(dGeomID geom, double margin) {
+    static_cast<GeomData*>(dGeomGetClassData(geom))->margin = margin;
 }
 
 }  // namespace roombots::sim

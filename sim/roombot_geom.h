@@ -19,4 +19,8 @@ dxGeom* createRoombotGeom(dxSpace* space, int part, int module);
 int roombotGeomPart(dxGeom* geom);
 int roombotGeomModule(dxGeom* geom);
 
+/// Points of the part up to margin [m] (default 0) above a plane are contacts too, with their
+/// gap as a negative depth (collidePartWithPlane()).
+void setRoombotGeomMargin(dxGeom* geom, double margin);
+
 }  // namespace roombots::sim

@@ -5,6 +5,7 @@
 #include "sim/ode_thread.h"
 #include "sim/ode_world.h"
 #include "sim/part_geometry.h"
+#include "sim/roombot_geom.h"
 
 #include <ode/ode.h>
 
@@ -83,7 +84,9 @@ struct Simulation::Ode {
     std::vector<std::pair<size_t, size_t>> proxyPairs;  // the pairs that may collide
     double friction = 1.0;
     double softErp = 0, softCfm = 0;
-    bool broken = false;  // an ODE error interrupted a step
+    double timeStep = 0.001;  // [s]
+    double gravity = 9.81;    // [m/s^2]
+    bool broken = false;      // an ODE error interrupted a step
 
     ~Ode() {
         for (dGeomID g : parts)
@@ -103,7 +106,31 @@ struct Simulation::Ode {
             dThreadingFreeImplementation(threading);
     }
 
-    // a contact whose spring and damper are weight (0, 1] times the settings'
+    // twice the distance a point of part geometry g can move in one step [m]: the speed of its
+    // ball's centre, plus the spin times the ball's radius, plus what gravity adds in a step
+    double reach(dGeomID g) const {
+        const dReal* p = dGeomGetPosition(g);
+        const dReal* r = dGeomGetRotation(g);  // 3x4, row major
+        const Eigen::Vector3d& local = model::partShape(roombotGeomPart(g)).centre;
+        dReal c[3];
+        for (int i = 0; i < 3; ++i)
+            c[i] =
+                p[i] + r[4 * i] * local.x() + r[4 * i + 1] * local.y() + r[4 * i + 2] * local.z();
+        const dBodyID b = dGeomGetBody(g);
+        dVector3 v;
+        dBodyGetPointVel(b, c[0], c[1], c[2], v);
+        const dReal* w = dBodyGetAngularVel(b);
+        const double speed =
+            std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) +
+            std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * model::kSphereRadius +
+            gravity * timeStep;
+        return 2 * speed * timeStep;
+    }
+
+    // a contact whose spring and damper are weight (0, 1] times the settings'. A gap (its depth
+    // below the surface layer, or negative: found ahead of impact) may close freely within the
+    // step, and only what the step would go beyond it meets the spring and damper: ODE clips a
+    // contact's depth at zero, so the gap enters as the normal motion -gap / h.
     void addContact(const dContactGeom& g, dBodyID a, dBodyID b, double weight = 1.0) {
         dContact c{};
         c.surface.mode = dContactApprox1;
@@ -112,6 +139,12 @@ struct Simulation::Ode {
         c.surface.soft_erp = softErp;  // k h / (k h + c): the same for k and c scaled alike
         c.surface.soft_cfm = softCfm / weight;
         c.geom = g;
+        const double depth = g.depth - kContactSurfaceLayer;
+        if (depth < 0) {
+            c.surface.mode |= dContactMotionN;
+            c.surface.motionN = depth / timeStep;
+            c.geom.depth = 0;
+        }
         // ODE's friction is a pyramid with edges along the first friction direction, which by
         // default is fixed in the world: a contact sliding diagonally to it gets up to sqrt(2)
         // more friction, and a gait's distance depends on its heading. Aligning the first
@@ -149,6 +182,8 @@ Simulation::Simulation(const model::RobotConfig& config)
     ode_ = std::make_unique<Ode>();
     Ode& o = *ode_;
     o.friction = s.friction;
+    o.timeStep = s.timeStep;
+    o.gravity = s.gravity;
     o.world = dWorldCreate();
     // a stepping "threading implementation" of its own: ODE's default one is shared by all
     // worlds and breaks when worlds step in parallel threads
@@ -233,8 +268,12 @@ void Simulation::physicsStep() {
     Ode& o = *ode_;
     int contacts = 0;
     dContactGeom found[kMaxContacts];
-    // parts against the ground: the exact part geometry
+    // parts against the ground: the exact part geometry, with the points that may reach the
+    // ground within this step. Found only once they touch, the parts sank up to v h before their
+    // contacts existed, and a gait's distance moved with the step (first order: 1.94 m at 1 ms,
+    // 1.67 m at 0.25 ms, for the optimized quadruped).
     for (dGeomID g : o.parts) {
+        setRoombotGeomMargin(g, o.reach(g));
         const int n = dCollide(g, o.ground, kMaxContacts, found, sizeof(dContactGeom));
         // the share of the contact spring each carries: the force is continuous in the pose
         double depths[kMaxContacts], weights[kMaxContacts];

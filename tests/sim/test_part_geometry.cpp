@@ -113,6 +113,52 @@ private Q_SLOTS:
         QCOMPARE(collidePartWithPlane(1, pose, Vector3d::UnitZ(), offset - 0.01, out), 0);
     }
 
+    void gapsWithinTheMarginAreContactsAheadOfImpact() {
+        std::array<PlaneContact, kMaxPlaneContacts> out;
+        std::array<double, kMaxPlaneContacts> depths, weights;
+        // P0's A-z face 1 mm above the plane: nothing without a margin, with 2 mm the three
+        // fixed rim points and the deepest one, each at a gap of exactly 1 mm
+        const Eigen::Isometry3d flat = Eigen::Isometry3d::Identity();
+        QCOMPARE(collidePartWithPlane(0, flat, Vector3d::UnitZ(), -kH - 0.001, out), 0);
+        QCOMPARE(collidePartWithPlane(0, flat, Vector3d::UnitZ(), -kH - 0.001, out, 0.0009), 0);
+        int n = collidePartWithPlane(0, flat, Vector3d::UnitZ(), -kH - 0.001, out, 0.002);
+        QCOMPARE(n, 4);
+        for (int i = 0; i < n; ++i) {
+            QVERIFY(std::abs(out[size_t(i)].depth + 0.001) < 1e-12);
+            depths[size_t(i)] = out[size_t(i)].depth;
+        }
+        // a gap carries its whole spring: it is what lands first
+        contactWeights(depths.data(), n, weights.data());
+        for (int i = 0; i < n; ++i)
+            QCOMPARE(weights[size_t(i)], 1.0);
+        // tilted by 0.1 rad about x: the rim points reach down differently, and only those
+        // within the margin count
+        Eigen::Isometry3d tilted = Eigen::Isometry3d::Identity();
+        tilted.linear() = Eigen::AngleAxisd(0.1, Vector3d::UnitX()).toRotationMatrix();
+        std::array<PlaneContact, kMaxPlaneContacts> all;
+        const int every = collidePartWithPlane(0, tilted, Vector3d::UnitZ(), 0.0, all, 1.0);
+        double lowest = 1, highest = -1;
+        for (int i = 0; i < every; ++i) {
+            lowest = std::min(lowest, -all[size_t(i)].depth);
+            highest = std::max(highest, -all[size_t(i)].depth);
+        }
+        QVERIFY(highest - lowest > 0.005);
+        // the plane 0.1 mm below the lowest point, the margin half way up to the highest
+        const double margin = (highest - lowest) / 2;
+        n = collidePartWithPlane(0, tilted, Vector3d::UnitZ(), lowest - 1e-4, out, margin);
+        QVERIFY(n >= 1 && n < every);
+        for (int i = 0; i < n; ++i)
+            QVERIFY(out[size_t(i)].depth > -margin && out[size_t(i)].depth < 0);
+        // the sphere: a point 3 mm clear counts with a 5 mm margin, as a 3 mm gap
+        Eigen::Isometry3d round = Eigen::Isometry3d::Identity();
+        round.linear() = Eigen::Quaterniond::FromTwoVectors(Vector3d(1, 1, 1), -Vector3d::UnitZ())
+                             .toRotationMatrix();
+        const double bottom = (round * model::partShape(1).centre).z() - kRho;
+        QCOMPARE(collidePartWithPlane(1, round, Vector3d::UnitZ(), bottom - 0.003, out, 0.002), 0);
+        QCOMPARE(collidePartWithPlane(1, round, Vector3d::UnitZ(), bottom - 0.003, out, 0.005), 1);
+        QVERIFY(std::abs(out[0].depth + 0.003) < 1e-12);
+    }
+
     void lyingOnAFaceRestsOnThreeRimPoints() {
         // P0 at rest: its A-z face (normal -z) flat on the plane z = -a/2 + depth
         const Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();

@@ -101,6 +101,32 @@ private Q_SLOTS:
                  qPrintable(QStringLiteral("%1 vs %2").arg(other).arg(along)));
     }
 
+    void aFallIsCaughtAtTheSameDepthWhateverTheStep() {
+        // a module lying on its faces falls from 30 cm and lands at 2.4 m/s. Its contacts are
+        // found before impact, so the deepest it sinks is the contact spring-damper's, not
+        // that plus the distance it falls in the step in which it first touches (4.9 mm at
+        // 2 ms, five times the damper's own; the coarse step's damping is a little stiffer)
+        auto deepest = [](double timeStep) {
+            model::RootPose pose;
+            pose.z = model::kHalfEdge + 0.3;
+            model::RobotConfig c = loneModule(pose);
+            c.simulation.timeStep = timeStep;
+            c.simulation.controlStep = timeStep;
+            sim::Simulation s(c);
+            double lowest = 1;
+            for (int i = 0; i < static_cast<int>(std::lround(0.4 / timeStep)); ++i) {
+                s.step();
+                lowest = std::min(lowest, s.centerOfMass().z());
+            }
+            return model::kHalfEdge - lowest;
+        };
+        const double fine = deepest(0.00025), coarse = deepest(0.002);
+        QVERIFY2(fine > 0 && fine < 0.003, qPrintable(QString::number(fine)));
+        QVERIFY2(coarse > 0.5 * fine && coarse < 1.5 * fine,
+                 qPrintable(
+                     QStringLiteral("%1 m at 2 ms against %2 m at 0.25 ms").arg(coarse).arg(fine)));
+    }
+
     void odeErrorsAreThrownNotFatal() {
         // ODE aborts the process after reporting an error; here it is thrown, and the
         // simulations after it run as usual
