@@ -43,7 +43,12 @@ SolverSetting settingOf(const model::SimulationSettings& s) {
 
 std::vector<SolverSetting> defaultStudySettings(const model::SimulationSettings& s) {
     const SolverSetting file = settingOf(s);
-    return {file, {file.timeStep / 2, file.iterations}, {file.timeStep / 4, file.iterations * 4}};
+    if (!file.iterations)
+        return {file, {file.timeStep / 2, 0}, {file.timeStep / 4, 0}};
+    return {file,
+            {file.timeStep, file.iterations * 4},
+            {file.timeStep / 2, file.iterations},
+            {file.timeStep / 4, file.iterations * 4}};
 }
 
 std::vector<SettingResult> runConvergenceStudy(const model::RobotConfig& config,
@@ -142,6 +147,22 @@ ConvergenceVerdict convergenceVerdict(const std::vector<SettingResult>& rows,
     // K headings are a sample: a difference within two standard errors could be chance
     v.significant = std::abs(first.mean - reference.mean) >
                     2 * std::hypot(first.standardError, reference.standardError);
+    if (rows.size() < 3 || v.failed || !reference.setting.iterations ||
+        first.setting.iterations == reference.setting.iterations ||
+        first.setting.timeStep == reference.setting.timeStep)
+        return v;
+    for (size_t i = 1; i + 1 < rows.size(); ++i) {
+        const SettingResult& between = rows[i];
+        if (between.setting.timeStep != first.setting.timeStep ||
+            between.setting.iterations != reference.setting.iterations)
+            continue;
+        v.split = true;
+        v.between = between.setting;
+        const double scale = std::max(1e-9, std::abs(reference.mean));
+        v.iterationError = std::abs(first.mean - between.mean) / scale;
+        v.stepError = std::abs(between.mean - reference.mean) / scale;
+        break;
+    }
     return v;
 }
 
@@ -175,6 +196,12 @@ QString convergenceReport(const std::vector<SettingResult>& rows, double toleran
         text += QStringLiteral(
             "; the difference is within two standard errors, more headings "
             "would tell");
+    if (v.split)
+        text += QStringLiteral("; iterations %1% (to %2), time step %3% (%2 to %4)")
+                    .arg(100 * v.iterationError, 0, 'f', 1)
+                    .arg(v.between.label())
+                    .arg(100 * v.stepError, 0, 'f', 1)
+                    .arg(rows.back().setting.label());
     return text + QLatin1Char('\n');
 }
 

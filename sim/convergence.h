@@ -37,8 +37,10 @@ std::optional<SolverSetting> parseSolverSetting(const QString& text, QString* er
 /// The setting of a configuration's simulation settings.
 SolverSetting settingOf(const model::SimulationSettings& s);
 
-/// The settings a study checks by default: the file's, its step halved, and its step quartered
-/// with four times the iterations (the reference).
+/// The settings a study checks by default: the file's, its step with four times the iterations,
+/// its step halved, and its step quartered with four times the iterations (the reference). The
+/// second tells the iterations' error from the time step's (ConvergenceVerdict). For the exact
+/// solver, which has no iterations: the file's, its step halved and quartered.
 std::vector<SolverSetting> defaultStudySettings(const model::SimulationSettings& s);
 
 /// One setting's runs.
@@ -69,12 +71,20 @@ struct ConvergenceVerdict {
     bool converged = false;    ///< no run failed, and the first setting's mean is within the
                                ///< tolerance of the reference's
     bool significant = false;  ///< the two means differ by more than two standard errors
+    /// With a setting at the first one's time step and the reference's iterations (between),
+    /// the first setting's error splits into the iterations' (first to between) and the time
+    /// step's (between to the reference), each relative to the reference's mean.
+    bool split = false;
+    SolverSetting between;
+    double iterationError = 0;
+    double stepError = 0;
 };
 ConvergenceVerdict convergenceVerdict(const std::vector<SettingResult>& rows,
                                       double tolerancePercent);
 
 /// The study as text: a line per setting (mean, standard error, error against the reference,
-/// failures) and the verdict.
+/// failures) and the verdict, with its split into the iterations' and time step's errors when
+/// the study has one, on the last line.
 QString convergenceReport(const std::vector<SettingResult>& rows, double tolerancePercent);
 
 }  // namespace roombots::sim

@@ -61,7 +61,7 @@ public:
     const std::vector<ServoState>& servos() const { return servos_; }
     /// Index of the neuron driving joint j (3 * module + joint), or -1 when it holds its posture.
     int neuronOfJoint(int j) const { return neuronOfJoint_[static_cast<size_t>(j)]; }
-    /// Contacts created during the last physics step.
+    /// Contacts created during the last physics step (touching, or found ahead of impact).
     int lastContactCount() const { return lastContacts_; }
     /// Mean contacts per physics step so far.
     double meanContactCount() const;

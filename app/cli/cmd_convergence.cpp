@@ -27,8 +27,9 @@ int runConvergence(const QStringList& args) {
         QStringLiteral("settings"),
         QStringLiteral("Comma-separated time steps [ms] and QuickStep iterations, MS/IT (MS/LCP "
                        "for ODE's exact solver); the first is compared with the last, the "
-                       "reference (default: the file's, its step halved, its step quartered "
-                       "with 4x the iterations)."),
+                       "reference (default: the file's, its step with 4x the iterations, its "
+                       "step halved, its step quartered with 4x the iterations; the second "
+                       "splits the error into the iterations' and the time step's)."),
         QStringLiteral("LIST"));
     const QCommandLineOption headings(
         QStringLiteral("headings"),
@@ -53,7 +54,9 @@ int runConvergence(const QStringList& args) {
         QStringLiteral("Print one JSON object: headings, duration [s], tolerance, converged, "
                        "and settings: per setting label, time_step [s], iterations (0: exact), "
                        "mean_distance [m], standard_error [m], relative_error, failures, "
-                       "distances [m] (null: failed)."));
+                       "distances [m] (null: failed); with a setting at the first's step and "
+                       "the reference's iterations, error_split: between (its label), "
+                       "iterations and time_step (relative errors)."));
     parser.addOptions({settings, headings, threads, duration, tolerance, json});
     const int exit = parseOrExit(
         parser, args,
@@ -64,7 +67,9 @@ int runConvergence(const QStringList& args) {
             "Many gaits are chaotic (a start turned by 1e-4 degrees can change one run's\n"
             "distance by a third), so the mean over headings is what is compared. A gait found\n"
             "by an optimizer is worth checking: it may exploit the solver's error at the file's\n"
-            "setting."));
+            "setting. With the default settings the verdict also says how much of the error is\n"
+            "the solver iterations' and how much the time step's: more iterations cannot fix\n"
+            "the latter."));
     if (exit >= 0)
         return exit;
     if (!expectOneFile(parser, args))
@@ -126,6 +131,13 @@ int runConvergence(const QStringList& args) {
         o[QStringLiteral("tolerance")] = tol / 100;
         o[QStringLiteral("converged")] = verdict.converged;
         o[QStringLiteral("difference_significant")] = verdict.significant;
+        if (verdict.split) {
+            QJsonObject split;
+            split[QStringLiteral("between")] = verdict.between.label();
+            split[QStringLiteral("iterations")] = verdict.iterationError;
+            split[QStringLiteral("time_step")] = verdict.stepError;
+            o[QStringLiteral("error_split")] = split;
+        }
         QJsonArray list;
         for (const sim::SettingResult& r : rows) {
             QJsonObject s;

@@ -138,10 +138,34 @@ private Q_SLOTS:
         QCOMPARE(text.exitCode, 0);
         const QString report = QString::fromUtf8(text.out);
         QVERIFY2(report.contains(QStringLiteral("1ms/40")) &&
+                     report.contains(QStringLiteral("1ms/160")) &&
                      report.contains(QStringLiteral("0.5ms/40")) &&
                      report.contains(QStringLiteral("0.25ms/160")) &&
-                     report.contains(QStringLiteral("converged")),
+                     report.contains(QStringLiteral("converged")) &&
+                     report.contains(QStringLiteral("time step")),
                  qPrintable(report));
+
+        // with a setting at the first one's step and the reference's iterations, the JSON
+        // splits the error into the iterations' and the time step's
+        const Run split = roombots({QStringLiteral("convergence"), config("single.xml"),
+                                    QStringLiteral("--duration"), QStringLiteral("0.5"),
+                                    QStringLiteral("--headings"), QStringLiteral("2"),
+                                    QStringLiteral("--settings"), QStringLiteral("2/5,2/20,1/20"),
+                                    QStringLiteral("--json")});
+        QCOMPARE(split.exitCode, 0);
+        const QJsonObject so = QJsonDocument::fromJson(split.out).object();
+        const QJsonArray sr = so.value(QStringLiteral("settings")).toArray();
+        QCOMPARE(sr.size(), 3);
+        double m[3];
+        for (int i = 0; i < 3; ++i)
+            m[i] = sr[i].toObject().value(QStringLiteral("mean_distance")).toDouble();
+        const QJsonObject e = so.value(QStringLiteral("error_split")).toObject();
+        QCOMPARE(e.value(QStringLiteral("between")).toString(), QStringLiteral("2ms/20"));
+        QVERIFY(std::abs(e.value(QStringLiteral("iterations")).toDouble() -
+                         std::abs(m[0] - m[1]) / m[2]) < 1e-12);
+        QVERIFY(std::abs(e.value(QStringLiteral("time_step")).toDouble() -
+                         std::abs(m[1] - m[2]) / m[2]) < 1e-12);
+        QVERIFY(!o.contains(QStringLiteral("error_split")));
     }
 
     void convergenceBadInput() {

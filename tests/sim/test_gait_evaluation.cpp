@@ -158,15 +158,61 @@ private Q_SLOTS:
             QVERIFY2(!sim::parseSolverSetting(QLatin1String(bad), &error), bad);
             QVERIFY2(error.contains(QLatin1String(bad)), qPrintable(error));
         }
-        // the default study: the file's setting, its step halved, quartered with 4x iterations
+        // the default study: the file's setting, its step with 4x iterations, its step halved,
+        // quartered with 4x iterations; for the exact solver, the step halved and quartered
         model::SimulationSettings file;
         file.timeStep = 0.002;
         file.solverIterations = 30;
         const std::vector<sim::SolverSetting> d = sim::defaultStudySettings(file);
-        QCOMPARE(static_cast<int>(d.size()), 3);
+        QCOMPARE(static_cast<int>(d.size()), 4);
         QVERIFY((d[0] == sim::SolverSetting{0.002, 30}));
-        QVERIFY((d[1] == sim::SolverSetting{0.001, 30}));
-        QVERIFY((d[2] == sim::SolverSetting{0.0005, 120}));
+        QVERIFY((d[1] == sim::SolverSetting{0.002, 120}));
+        QVERIFY((d[2] == sim::SolverSetting{0.001, 30}));
+        QVERIFY((d[3] == sim::SolverSetting{0.0005, 120}));
+        file.solver = QStringLiteral("exact");
+        const std::vector<sim::SolverSetting> e = sim::defaultStudySettings(file);
+        QCOMPARE(static_cast<int>(e.size()), 3);
+        QVERIFY((e[1] == sim::SolverSetting{0.001, 0}));
+        QVERIFY((e[2] == sim::SolverSetting{0.0005, 0}));
+    }
+
+    void verdictSplitsTheErrorIntoIterationsAndTimeStep() {
+        auto row = [](double ms, int iterations, double mean) {
+            sim::SettingResult r;
+            r.setting = {ms / 1000, iterations};
+            r.mean = mean;
+            r.distances = {mean, mean};
+            return r;
+        };
+        auto study = [](std::vector<sim::SettingResult> rows) {
+            for (sim::SettingResult& r : rows)
+                r.relativeError = std::abs(r.mean - rows.back().mean) / rows.back().mean;
+            return rows;
+        };
+        // 1 ms / 40 walks 2.0 m, 1 ms / 160 1.92 m, 0.25 ms / 160 (the reference) 1.6 m
+        const auto rows =
+            study({row(1, 40, 2.0), row(1, 160, 1.92), row(0.5, 40, 1.8), row(0.25, 160, 1.6)});
+        const sim::ConvergenceVerdict v = sim::convergenceVerdict(rows, 5);
+        QVERIFY(!v.converged);
+        QVERIFY(v.split);
+        QVERIFY((v.between == sim::SolverSetting{0.001, 160}));
+        QVERIFY(std::abs(v.iterationError - 0.08 / 1.6) < 1e-12);
+        QVERIFY(std::abs(v.stepError - 0.32 / 1.6) < 1e-12);
+        const QString report = sim::convergenceReport(rows, 5).trimmed();
+        const QString verdict = report.section(QLatin1Char('\n'), -1);
+        QVERIFY2(verdict.contains(QStringLiteral("not converged")), qPrintable(verdict));
+        QVERIFY2(verdict.endsWith(
+                     QStringLiteral("iterations 5.0% (to 1ms/160), time step 20.0% (1ms/160 to "
+                                    "0.25ms/160)")),
+                 qPrintable(verdict));
+        // without a setting at the first one's step and the reference's iterations, no split
+        const auto plain = study({row(1, 40, 2.0), row(0.5, 40, 1.8), row(0.25, 160, 1.6)});
+        QVERIFY(!sim::convergenceVerdict(plain, 5).split);
+        QVERIFY(!sim::convergenceReport(plain, 5).contains(QStringLiteral("time step")));
+        // nor when a run failed
+        auto failed = rows;
+        failed[1].failures = 1;
+        QVERIFY(!sim::convergenceVerdict(failed, 5).split);
     }
 
     void openParametersChangeTheGait() {
