@@ -72,6 +72,8 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     joint_ = new QComboBox(this);
     status_ = new QLabel(this);
     status_->setObjectName(QStringLiteral("simulationStatus"));
+    // a convergence verdict is one long line: wrapped, it does not widen the dock
+    status_->setWordWrap(true);
     auto* controls = new QHBoxLayout;
     controls->addWidget(play_);
     controls->addWidget(step_);

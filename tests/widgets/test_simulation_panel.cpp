@@ -175,6 +175,14 @@ private Q_SLOTS:
         QVERIFY(status->text().endsWith(QLatin1Char('\n') + verdict));
         QCOMPARE(status->text().count(QLatin1Char('\n')), 1);
         QCOMPARE(status->toolTip(), expected);
+        // the verdict (with its split into iterations and time step) is wrapped, not a dock
+        // as wide as its line
+        QVERIFY2(verdict.contains(QStringLiteral("time step")), qPrintable(verdict));
+        const int lineWidth = status->fontMetrics().horizontalAdvance(verdict);
+        QVERIFY2(panel.minimumSizeHint().width() < lineWidth,
+                 qPrintable(QStringLiteral("%1 px for a %2 px line")
+                                .arg(panel.minimumSizeHint().width())
+                                .arg(lineWidth)));
     }
 
     // the button stops a study (no report), and closing the panel stops one too
