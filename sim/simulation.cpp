@@ -269,9 +269,9 @@ void Simulation::physicsStep() {
     int contacts = 0;
     dContactGeom found[kMaxContacts];
     // parts against the ground: the exact part geometry, with the points that may reach the
-    // ground within this step. Found only once they touch, the parts sank up to v h before their
-    // contacts existed, and a gait's distance moved with the step (first order: 1.94 m at 1 ms,
-    // 1.67 m at 0.25 ms, for the optimized quadruped).
+    // ground within this step. Found only once they touched, parts sank up to v h before their
+    // contacts existed (a fall from 30 cm: 4.1 mm at 2 ms, 0.8 mm at 0.25 ms), and the
+    // hexapod's distance at 1 ms was 8.6% from 0.25 ms (now 1.9%).
     for (dGeomID g : o.parts) {
         setRoombotGeomMargin(g, o.reach(g));
         const int n = dCollide(g, o.ground, kMaxContacts, found, sizeof(dContactGeom));
