@@ -65,7 +65,7 @@ dColliderFn* colliderFor(int otherClass) {
 // bound of the part: its ball
 void aabb(dGeomID g, dReal box[6]) {
     const auto* data = static_cast<const GeomData*>(dGeomGetClassData(g));
-    const Eigen::Vector3d c = poseOf(g) * model::partShape(data->part).centre;
+    const Eigen::Vector3d c = roombotGeomBallCentre(g);
     const double r = model::kSphereRadius + data->margin;
     for (int k = 0; k < 3; ++k) {
         box[2 * k] = c[k] - r;
@@ -106,6 +106,10 @@ int roombotGeomPart(dGeomID geom) {
 
 int roombotGeomModule(dGeomID geom) {
     return static_cast<const GeomData*>(dGeomGetClassData(geom))->module;
+}
+
+Eigen::Vector3d roombotGeomBallCentre(dGeomID geom) {
+    return poseOf(geom) * model::partShape(roombotGeomPart(geom)).centre;
 }
 
 void setRoombotGeomMargin(dGeomID geom, double margin) {

@@ -3,6 +3,8 @@
 // exactly with planes (sim/part_geometry.h). Collisions between parts of different bodies
 // use separate proxy spheres (see Simulation), so this class answers planes only.
 
+#include <Eigen/Core>
+
 struct dxGeom;
 struct dxSpace;
 
@@ -18,6 +20,10 @@ dxGeom* createRoombotGeom(dxSpace* space, int part, int module);
 /// The part index and module of a part geometry.
 int roombotGeomPart(dxGeom* geom);
 int roombotGeomModule(dxGeom* geom);
+
+/// The world position of the centre of the part's ball (radius model::kSphereRadius), which
+/// bounds the part [m].
+Eigen::Vector3d roombotGeomBallCentre(dxGeom* geom);
 
 /// Points of the part up to margin [m] (default 0) above a plane are contacts too, with their
 /// gap as a negative depth (collidePartWithPlane()).

@@ -109,16 +109,10 @@ struct Simulation::Ode {
     // twice the distance a point of part geometry g can move in one step [m]: the speed of its
     // ball's centre, plus the spin times the ball's radius, plus what gravity adds in a step
     double reach(dGeomID g) const {
-        const dReal* p = dGeomGetPosition(g);
-        const dReal* r = dGeomGetRotation(g);  // 3x4, row major
-        const Eigen::Vector3d& local = model::partShape(roombotGeomPart(g)).centre;
-        dReal c[3];
-        for (int i = 0; i < 3; ++i)
-            c[i] =
-                p[i] + r[4 * i] * local.x() + r[4 * i + 1] * local.y() + r[4 * i + 2] * local.z();
+        const Eigen::Vector3d c = roombotGeomBallCentre(g);
         const dBodyID b = dGeomGetBody(g);
         dVector3 v;
-        dBodyGetPointVel(b, c[0], c[1], c[2], v);
+        dBodyGetPointVel(b, c.x(), c.y(), c.z(), v);
         const dReal* w = dBodyGetAngularVel(b);
         const double speed =
             std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) +
