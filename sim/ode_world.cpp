@@ -3,6 +3,8 @@
 #include "core/model/module.h"
 #include "sim/roombot_geom.h"
 
+#include <set>
+
 namespace roombots::sim {
 
 ContactSoftness contactSoftness(const model::SimulationSettings& s) {
@@ -24,7 +26,7 @@ void configureWorld(dWorldID world, const model::SimulationSettings& s) {
 }
 
 dBodyID createBody(dWorldID world, const BodyModel& bm, std::vector<dGeomID>* parts,
-                   std::vector<dGeomID>* proxies) {
+                   std::vector<Proxy>* proxies) {
     dBodyID b = dBodyCreate(world);
     dMass m;
     dMassSetZero(&m);
@@ -49,13 +51,46 @@ dBodyID createBody(dWorldID world, const BodyModel& bm, std::vector<dGeomID>* pa
                                     pose.translation().z());
         dGeomSetOffsetWorldRotation(g, r);
         parts->push_back(g);
+        if (ref.part % 2 != 0)
+            continue;
         const Eigen::Vector3d c = pose * model::partShape(ref.part).centre;
         dGeomID sphere = dCreateSphere(nullptr, kProxyRadius);
         dGeomSetBody(sphere, b);
         dGeomSetOffsetWorldPosition(sphere, c.x(), c.y(), c.z());
-        proxies->push_back(sphere);
+        proxies->push_back({sphere, ref.module, ref.part / 2});
     }
     return b;
+}
+
+std::vector<std::pair<size_t, size_t>> proxyPairs(const std::vector<Proxy>& proxies,
+                                                  const PhysicsModel& pm,
+                                                  const model::RobotDesign& design) {
+    auto cubeId = [](int module, int cube) { return 2 * module + cube; };
+    std::set<std::pair<int, int>> joined;
+    const auto& modules = design.modules();
+    for (size_t i = 0; i < modules.size(); ++i)
+        if (const auto& c = modules[i].connection) {
+            const int a = cubeId(design.indexOf(c->parent), model::halfOfFace(c->parentFace));
+            const int b = cubeId(static_cast<int>(i), model::halfOfFace(c->childFace));
+            joined.insert({std::min(a, b), std::max(a, b)});
+        }
+    auto rigidlyApart = [&pm](const Proxy& p, const Proxy& q) {
+        for (int i = 0; i < 2; ++i)
+            for (int k = 0; k < 2; ++k)
+                if (pm.bodyOf(p.module, 2 * p.cube + i) == pm.bodyOf(q.module, 2 * q.cube + k))
+                    return true;
+        return false;
+    };
+    std::vector<std::pair<size_t, size_t>> pairs;
+    for (size_t a = 0; a < proxies.size(); ++a)
+        for (size_t b = a + 1; b < proxies.size(); ++b) {
+            const Proxy &p = proxies[a], &q = proxies[b];
+            const int ca = cubeId(p.module, p.cube), cb = cubeId(q.module, q.cube);
+            if (p.module != q.module && !joined.count({std::min(ca, cb), std::max(ca, cb)}) &&
+                !rigidlyApart(p, q))
+                pairs.emplace_back(a, b);
+        }
+    return pairs;
 }
 
 dJointID createHinge(dWorldID world, const std::vector<dBodyID>& bodies, const JointModel& jm,

@@ -12,9 +12,9 @@
 
 namespace roombots::sim {
 
-/// Radius of a part's proxy sphere for part-part collisions, centred on the part's cube: 1 mm
-/// inside the cube's faces, so cubes side by side on the lattice do not touch, and parts meet
-/// after at most ~7 mm of interpenetration (the part's radius is 0.061 m) [m].
+/// Radius of a cube's proxy sphere for part-part collisions, centred on the cube: 1 mm inside
+/// the cube's faces, so cubes side by side on the lattice do not touch, and parts meet after at
+/// most ~7 mm of interpenetration (the part's radius is 0.061 m) [m].
 constexpr double kProxyRadius = 0.054;
 
 /// Depth a contact may reach before its spring pushes (ODE's contact surface layer) [m].
@@ -31,10 +31,29 @@ ContactSoftness contactSoftness(const model::SimulationSettings& s);
 /// Gravity, joint ERP and CFM, QuickStep iterations and contact layer of s for world.
 void configureWorld(dWorldID world, const model::SimulationSettings& s);
 
+/// The collision proxy of one cube (parts 0-1 or 2-3 of a module): a sphere of kProxyRadius at
+/// the cube's centre. The joint between the cube's two parts turns about an axis through that
+/// centre, so the sphere is the same on either part's body; it is on the body of the cube's
+/// first part (0 or 2). One sphere per cube, not per part: two parts per cube gave four
+/// coincident contacts where two cubes touch.
+struct Proxy {
+    dGeomID geom = nullptr;
+    int module = 0;  ///< module index in the design
+    int cube = 0;    ///< 0 (parts 0-1) or 1 (parts 2-3)
+};
+
 /// The body of bm at its initial pose, with bm's part geometries (dRoombotShape, appended to
-/// parts) and proxy spheres (appended to proxies), both in bm.parts order.
+/// parts in bm.parts order) and the proxies of the cubes whose first part it holds (appended
+/// to proxies).
 dBodyID createBody(dWorldID world, const BodyModel& bm, std::vector<dGeomID>* parts,
-                   std::vector<dGeomID>* proxies);
+                   std::vector<Proxy>* proxies);
+
+/// The pairs of proxies (indices into proxies) that may collide: cubes of different modules,
+/// not joined by a connection, and not held rigidly apart (a part of one in the same body as a
+/// part of the other: their centres never move relative to each other).
+std::vector<std::pair<size_t, size_t>> proxyPairs(const std::vector<Proxy>& proxies,
+                                                  const PhysicsModel& pm,
+                                                  const model::RobotDesign& design);
 
 /// The hinge of jm between its bodies, its motor at rest and limited to maxTorque [N m].
 /// ODE's angle is body2 (the P3 side) turning relative to body1, as ours.

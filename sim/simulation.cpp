@@ -11,16 +11,14 @@
 
 #include <cmath>
 #include <optional>
-#include <set>
 
 namespace roombots::sim {
 
 namespace {
 
-// part-part collisions use an approximation: a sphere at the centre of the part's cube
-// (kProxyRadius, sim/ode_world.h). Parts of one module never collide (its mechanics keep them
-// apart), nor parts of one rigid body, nor the four parts of the two cubes joined at a
-// connection.
+// part-part collisions use an approximation: a sphere at the centre of each cube (Proxy,
+// sim/ode_world.h). Cubes of one module never collide (its mechanics keep them apart), nor
+// cubes held rigidly apart, nor the two cubes joined at a connection (proxyPairs()).
 constexpr int kMaxContacts = 8;
 // instability limits
 constexpr double kMaxSpeed = 50.0;   // [m/s]
@@ -78,9 +76,7 @@ struct Simulation::Ode {
     std::vector<dBodyID> bodies;
     std::vector<dJointID> hinges;
     std::vector<dGeomID> parts;                         // part geometries (collide with the ground)
-    std::vector<dGeomID> proxies;                       // proxy spheres (collide with each other)
-    std::vector<int> proxyModule;                       // module of each proxy
-    std::vector<int> proxyCube;                         // cube of each proxy: 2 * module + half
+    std::vector<Proxy> proxies;                         // cube spheres (collide with each other)
     std::vector<std::pair<size_t, size_t>> proxyPairs;  // the pairs that may collide
     double friction = 1.0;
     double softErp = 0, softCfm = 0;
@@ -91,8 +87,8 @@ struct Simulation::Ode {
     ~Ode() {
         for (dGeomID g : parts)
             dGeomDestroy(g);
-        for (dGeomID g : proxies)
-            dGeomDestroy(g);
+        for (const Proxy& p : proxies)
+            dGeomDestroy(p.geom);
         if (ground)
             dGeomDestroy(ground);
         if (contacts)
@@ -192,16 +188,12 @@ Simulation::Simulation(const model::RobotConfig& config)
     o.contacts = dJointGroupCreate(0);
     o.ground = dCreatePlane(nullptr, 0, 0, 1, 0);
 
-    // bodies with their part geometries and proxy spheres
-    for (const BodyModel& bm : model_.bodies) {
+    // bodies with their part geometries and cube proxies
+    for (const BodyModel& bm : model_.bodies)
         o.bodies.push_back(createBody(o.world, bm, &o.parts, &o.proxies));
-        for (const PartRef& ref : bm.parts) {
-            o.proxyModule.push_back(ref.module);
-            o.proxyCube.push_back(2 * ref.module + (ref.part < 2 ? 0 : 1));
-        }
-    }
+    o.proxyPairs = proxyPairs(o.proxies, model_, config_.design);
 
-    // a hinge with a motor per joint (the proxy pairs are chosen once the joints exist)
+    // a hinge with a motor per joint
     const model::ServoSettings& servo = config_.servo;
     servos_.resize(model_.joints.size());
     rawAngles_.assign(model_.joints.size(), 0.0);
@@ -212,23 +204,6 @@ Simulation::Simulation(const model::RobotConfig& config)
         servos_[j].angle = jm.initialAngle;
         servos_[j].target = jm.initialAngle;
     }
-    // proxies collide unless in one module, in one body, or in the two cubes of a connection
-    std::set<std::pair<int, int>> joinedCubes;
-    const auto& modules = config_.design.modules();
-    for (size_t i = 0; i < modules.size(); ++i)
-        if (const auto& c = modules[i].connection) {
-            const int a = 2 * config_.design.indexOf(c->parent) + model::halfOfFace(c->parentFace);
-            const int b = 2 * static_cast<int>(i) + model::halfOfFace(c->childFace);
-            joinedCubes.insert({std::min(a, b), std::max(a, b)});
-        }
-    for (size_t a = 0; a < o.proxies.size(); ++a)
-        for (size_t b = a + 1; b < o.proxies.size(); ++b) {
-            const int ca = o.proxyCube[a], cb = o.proxyCube[b];
-            if (o.proxyModule[a] != o.proxyModule[b] &&
-                dGeomGetBody(o.proxies[a]) != dGeomGetBody(o.proxies[b]) &&
-                !joinedCubes.count({std::min(ca, cb), std::max(ca, cb)}))
-                o.proxyPairs.emplace_back(a, b);
-        }
 }
 
 Simulation::~Simulation() = default;
@@ -280,12 +255,13 @@ void Simulation::physicsStep() {
                 ++contacts;
             }
     }
-    // parts of different bodies against each other: proxy spheres
+    // cubes of different bodies against each other: proxy spheres
     for (const auto& [a, b] : o.proxyPairs) {
-        const int n = dCollide(o.proxies[a], o.proxies[b], 1, found, sizeof(dContactGeom));
-        for (int i = 0; i < n; ++i)
-            o.addContact(found[i], dGeomGetBody(o.proxies[a]), dGeomGetBody(o.proxies[b]));
-        contacts += n;
+        const dGeomID ga = o.proxies[a].geom, gb = o.proxies[b].geom;
+        if (dCollide(ga, gb, 1, found, sizeof(dContactGeom))) {
+            o.addContact(found[0], dGeomGetBody(ga), dGeomGetBody(gb));
+            ++contacts;
+        }
     }
     if (exactSolver_)
         dWorldStep(o.world, timeStep_);

@@ -45,9 +45,9 @@ std::vector<std::vector<double>> servoTargets(const model::RobotConfig& config) 
 
 // The same bodies (mass, inertia), hinges and ground contacts (the part geometry, the
 // contact spring and damper, the solver settings), the motors following the simulation's
-// recorded servo targets with a bare P loop, parts of different modules and bodies colliding
-// as spheres (as the simulation's proxies do), and nothing else: no CPG, friction direction
-// or contact weights, no stability checks. What ODE costs for this robot and gait, against
+// recorded servo targets with a bare P loop, cubes colliding as spheres (the simulation's
+// proxies and pairs), and nothing else: no CPG, friction direction or contact weights, no
+// stability checks. What ODE costs for this robot and gait, against
 // which the simulation's overhead is measured.
 double bareOdeLoop(const model::RobotConfig& config,
                    const std::vector<std::vector<double>>& targets, double* contactsOut) {
@@ -64,13 +64,11 @@ double bareOdeLoop(const model::RobotConfig& config,
     dJointGroupID contacts = dJointGroupCreate(0);
     dGeomID ground = dCreatePlane(nullptr, 0, 0, 1, 0);
     std::vector<dBodyID> bodies;
-    std::vector<dGeomID> geoms, spheres;
-    std::vector<int> sphereModule;
-    for (const sim::BodyModel& bm : pm.bodies) {
+    std::vector<dGeomID> geoms;
+    std::vector<sim::Proxy> spheres;
+    for (const sim::BodyModel& bm : pm.bodies)
         bodies.push_back(sim::createBody(world, bm, &geoms, &spheres));
-        for (const sim::PartRef& ref : bm.parts)
-            sphereModule.push_back(ref.module);
-    }
+    const auto spherePairs = sim::proxyPairs(spheres, pm, config.design);
     std::vector<dJointID> hinges;
     for (const sim::JointModel& jm : pm.joints)
         hinges.push_back(sim::createHinge(world, bodies, jm, config.servo.maxTorque));
@@ -101,21 +99,19 @@ double bareOdeLoop(const model::RobotConfig& config,
             }
             contactSum += n;
         }
-        for (size_t a = 0; a < spheres.size(); ++a)
-            for (size_t b = a + 1; b < spheres.size(); ++b) {
-                dBodyID ba = dGeomGetBody(spheres[a]), bb = dGeomGetBody(spheres[b]);
-                if (sphereModule[a] == sphereModule[b] || ba == bb ||
-                    !dCollide(spheres[a], spheres[b], 1, found, sizeof(dContactGeom)))
-                    continue;
-                dContact c{};
-                c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
-                c.surface.mu = s.friction;
-                c.surface.soft_erp = soft.erp;
-                c.surface.soft_cfm = soft.cfm;
-                c.geom = found[0];
-                dJointAttach(dJointCreateContact(world, contacts, &c), ba, bb);
-                ++contactSum;
-            }
+        for (const auto& [a, b] : spherePairs) {
+            dBodyID ba = dGeomGetBody(spheres[a].geom), bb = dGeomGetBody(spheres[b].geom);
+            if (!dCollide(spheres[a].geom, spheres[b].geom, 1, found, sizeof(dContactGeom)))
+                continue;
+            dContact c{};
+            c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+            c.surface.mu = s.friction;
+            c.surface.soft_erp = soft.erp;
+            c.surface.soft_cfm = soft.cfm;
+            c.geom = found[0];
+            dJointAttach(dJointCreateContact(world, contacts, &c), ba, bb);
+            ++contactSum;
+        }
         dWorldQuickStep(world, dt);
         dJointGroupEmpty(contacts);
     }
@@ -123,8 +119,8 @@ double bareOdeLoop(const model::RobotConfig& config,
     *contactsOut = double(contactSum) / std::max(1, steps);
     for (dGeomID g : geoms)
         dGeomDestroy(g);
-    for (dGeomID g : spheres)
-        dGeomDestroy(g);
+    for (const sim::Proxy& p : spheres)
+        dGeomDestroy(p.geom);
     dGeomDestroy(ground);
     dJointGroupDestroy(contacts);
     dWorldDestroy(world);

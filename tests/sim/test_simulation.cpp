@@ -2,12 +2,14 @@
 #include "core/model/config_xml.h"
 #include "core/util/error.h"
 #include "sim/ode_thread.h"
+#include "sim/ode_world.h"
 #include "sim/part_geometry.h"
 #include "sim/simulation.h"
 
 #include <ode/ode.h>
 
 #include <QtTest>
+#include <set>
 #include <thread>
 
 using namespace roombots;
@@ -31,6 +33,66 @@ model::RobotConfig loneModule(const model::RootPose& pose,
     d.setJoints(QStringLiteral("m"), joints);
     c.design = d;
     return c;
+}
+
+// a second module on the first, floating, its CPG driving one joint towards the angle that
+// brings one of its cubes nearest one of the first module's (by kinematics): where they
+// would overlap, as near as nearest [m]
+struct Collision {
+    model::RobotConfig config;
+    int joint = 0;
+    int degrees = 0;
+    double nearest = 1e9;
+};
+Collision collidingModules() {
+    Collision best;
+    for (model::Face pf : model::allFaces())
+        for (model::Face cf : {model::Face::AmX, model::Face::AmY, model::Face::AmZ})
+            for (int rot = 0; rot < 4; ++rot) {
+                model::RobotDesign d(QStringLiteral("m0"));
+                model::RootPose pose;
+                pose.z = 0.3;
+                d.setRootPose(pose);
+                if (!d.addModule(QStringLiteral("m0"), pf, QStringLiteral("m1"), cf, rot).ok())
+                    continue;
+                for (int joint = 0; joint < 3; ++joint)
+                    for (int deg = 10; deg < 360; deg += 10) {
+                        model::JointAngles angles = model::designJointAngles(d);
+                        angles[1][size_t(joint)] = deg * M_PI / 180;
+                        const auto target = model::forwardKinematics(d, angles);
+                        for (const auto& a : model::cubeCentres(target[0]))
+                            for (const auto& b : model::cubeCentres(target[1]))
+                                if ((a - b).norm() < best.nearest) {
+                                    best.config.design = d;
+                                    best.joint = joint;
+                                    best.degrees = deg;
+                                    best.nearest = (a - b).norm();
+                                }
+                    }
+            }
+    roombots::cpg::NetworkSpec net;
+    roombots::cpg::NeuronSpec n;
+    n.id = QStringLiteral("n");
+    n.module = QStringLiteral("m1");
+    n.joint = best.joint;
+    n.servoOffset = best.degrees;
+    for (const char* p : {"frequency", "amplitude", "offset"})
+        n.params[QLatin1String(p)].value = 0.0;
+    net.neurons.push_back(n);
+    if (!best.config.design.setNetwork(net).ok())
+        qFatal("the colliding case's CPG is invalid");
+    best.config.simulation.gravity = 0;  // floating: only the joint moves things
+    return best;
+}
+
+// the distance between the nearest cube centres of modules 0 and 1 [m]
+double closestCubes(const sim::Simulation& s) {
+    const auto parts = s.partPoses();
+    double closest = 1e9;
+    for (const auto& a : model::cubeCentres(parts[0]))
+        for (const auto& b : model::cubeCentres(parts[1]))
+            closest = std::min(closest, (a - b).norm());
+    return closest;
 }
 
 double run(sim::Simulation& s, double seconds) {
@@ -207,63 +269,81 @@ private Q_SLOTS:
     }
 
     void partsOfDifferentModulesDoNotPassThroughEachOther() {
-        // find, by kinematics, the joint angle of a second module that brings one of its cubes
-        // closest to one of the first module's; then drive it there in the physics: the parts
-        // collide, so the joint stops short and the cubes stay further apart
-        struct Case {
-            model::RobotDesign design{QStringLiteral("m0")};
-            int joint = 0;
-            int degrees = 0;
-            double nearest = 1e9;
-        } best;
-        for (model::Face pf : model::allFaces())
-            for (model::Face cf : {model::Face::AmX, model::Face::AmY, model::Face::AmZ})
-                for (int rot = 0; rot < 4; ++rot) {
-                    model::RobotDesign d(QStringLiteral("m0"));
-                    model::RootPose pose;
-                    pose.z = 0.3;
-                    d.setRootPose(pose);
-                    if (!d.addModule(QStringLiteral("m0"), pf, QStringLiteral("m1"), cf, rot).ok())
-                        continue;
-                    for (int joint = 0; joint < 3; ++joint)
-                        for (int deg = 10; deg < 360; deg += 10) {
-                            model::JointAngles angles = model::designJointAngles(d);
-                            angles[1][size_t(joint)] = deg * M_PI / 180;
-                            const auto target = model::forwardKinematics(d, angles);
-                            for (const auto& a : model::cubeCentres(target[0]))
-                                for (const auto& b : model::cubeCentres(target[1]))
-                                    if ((a - b).norm() < best.nearest)
-                                        best = {d, joint, deg, (a - b).norm()};
-                        }
-                }
-        QVERIFY(best.nearest < 0.1);  // the balls of the two cubes (radius 0.061 m) would overlap
-        model::RobotConfig c;
-        c.design = best.design;
-        roombots::cpg::NetworkSpec net;
-        roombots::cpg::NeuronSpec n;
-        n.id = QStringLiteral("n");
-        n.module = QStringLiteral("m1");
-        n.joint = best.joint;
-        n.servoOffset = best.degrees;
-        for (const char* p : {"frequency", "amplitude", "offset"})
-            n.params[QLatin1String(p)].value = 0.0;
-        net.neurons.push_back(n);
-        QVERIFY(c.design.setNetwork(net).ok());
-        c.simulation.gravity = 0;  // floating: only the joint moves things
-        sim::Simulation s(c);
+        // a second module's joint driven where one of its cubes would overlap one of the
+        // first module's: the parts collide, so the joint stops short and the cubes stay
+        // further apart
+        const Collision case_ = collidingModules();
+        QVERIFY(case_.nearest < 0.1);  // the balls of the two cubes (radius 0.061 m) would overlap
+        sim::Simulation s(case_.config);
         double closest = 1e9;
+        int most = 0;
         for (int i = 0; i < 300; ++i) {
             s.step();
-            const auto parts = s.partPoses();
-            for (const auto& a : model::cubeCentres(parts[0]))
-                for (const auto& b : model::cubeCentres(parts[1]))
-                    closest = std::min(closest, (a - b).norm());
+            closest = std::min(closest, closestCubes(s));
+            most = std::max(most, s.lastContactCount());
         }
         QVERIFY2(
-            std::abs(s.servos()[size_t(3 + best.joint)].angle - best.degrees * M_PI / 180) > 0.05,
+            std::abs(s.servos()[size_t(3 + case_.joint)].angle - case_.degrees * M_PI / 180) > 0.05,
             "the joint reached a target where the modules overlap");
-        QVERIFY2(closest > best.nearest + 0.01,
-                 qPrintable(QStringLiteral("%1 vs %2").arg(closest).arg(best.nearest)));
+        QVERIFY2(closest > case_.nearest + 0.01,
+                 qPrintable(QStringLiteral("%1 vs %2").arg(closest).arg(case_.nearest)));
+        // one contact where two cubes touch, not one per pair of their parts (four)
+        QCOMPARE(most, 1);
+    }
+
+    void aProxyPerCubeAndOnlyPairsThatCanMeet() {
+        // the quadruped: two cube spheres per module, on the body of the cube's first part;
+        // no pair within a module, none across a connection, none held rigidly apart
+        const model::RobotConfig c = loadConfig("quadruped.xml");
+        const sim::PhysicsModel pm = sim::PhysicsModel::build(c.design);
+        sim::ensureOdeThread();
+        dWorldID world = dWorldCreate();
+        std::vector<dGeomID> parts;
+        std::vector<sim::Proxy> proxies;
+        std::vector<dBodyID> bodies;
+        for (const sim::BodyModel& bm : pm.bodies)
+            bodies.push_back(sim::createBody(world, bm, &parts, &proxies));
+        QCOMPARE(int(parts.size()), 5 * 4);
+        QCOMPARE(int(proxies.size()), 5 * 2);
+        const auto fk = model::forwardKinematics(c.design);
+        std::set<std::pair<int, int>> cubes;
+        for (const sim::Proxy& p : proxies) {
+            cubes.insert({p.module, p.cube});
+            QVERIFY(dGeomGetBody(p.geom) == bodies[size_t(pm.bodyOf(p.module, 2 * p.cube))]);
+            const Eigen::Vector3d centre = model::cubeCentres(fk[size_t(p.module)])[size_t(p.cube)];
+            const dReal* at = dGeomGetPosition(p.geom);
+            QVERIFY((centre - Eigen::Vector3d(at[0], at[1], at[2])).norm() < 1e-12);
+        }
+        QCOMPARE(int(cubes.size()), 10);
+        const auto pairs = sim::proxyPairs(proxies, pm, c.design);
+        auto paired = [&](int m1, int c1, int m2, int c2) {
+            for (const auto& [a, b] : pairs)
+                for (const auto& [p, q] :
+                     {std::pair(proxies[a], proxies[b]), std::pair(proxies[b], proxies[a])})
+                    if (p.module == m1 && p.cube == c1 && q.module == m2 && q.cube == c2)
+                        return true;
+            return false;
+        };
+        for (const auto& [a, b] : pairs) {
+            const sim::Proxy &p = proxies[a], &q = proxies[b];
+            QVERIFY(p.module != q.module);
+            for (int i = 0; i < 2; ++i)
+                for (int k = 0; k < 2; ++k)
+                    QVERIFY(pm.bodyOf(p.module, 2 * p.cube + i) !=
+                            pm.bodyOf(q.module, 2 * q.cube + k));
+        }
+        // each leg's cube on the body is joined to it; the legs' cubes meet as legs swing
+        for (int leg = 1; leg <= 4; ++leg) {
+            const model::Connection& joint = *c.design.modules()[size_t(leg)].connection;
+            QVERIFY(!paired(0, model::halfOfFace(joint.parentFace), leg,
+                            model::halfOfFace(joint.childFace)));
+        }
+        QVERIFY(paired(1, 1, 2, 0));
+        for (const sim::Proxy& p : proxies)
+            dGeomDestroy(p.geom);
+        for (dGeomID g : parts)
+            dGeomDestroy(g);
+        dWorldDestroy(world);
     }
 
     void jointSignsFollowTheKinematics() {
