@@ -3,8 +3,6 @@
 #include "core/model/module.h"
 #include "sim/roombot_geom.h"
 
-#include <set>
-
 namespace roombots::sim {
 
 ContactSoftness contactSoftness(const model::SimulationSettings& s) {
@@ -63,17 +61,9 @@ dBodyID createBody(dWorldID world, const BodyModel& bm, std::vector<dGeomID>* pa
 }
 
 std::vector<std::pair<size_t, size_t>> proxyPairs(const std::vector<Proxy>& proxies,
-                                                  const PhysicsModel& pm,
-                                                  const model::RobotDesign& design) {
-    auto cubeId = [](int module, int cube) { return 2 * module + cube; };
-    std::set<std::pair<int, int>> joined;
-    const auto& modules = design.modules();
-    for (size_t i = 0; i < modules.size(); ++i)
-        if (const auto& c = modules[i].connection) {
-            const int a = cubeId(design.indexOf(c->parent), model::halfOfFace(c->parentFace));
-            const int b = cubeId(static_cast<int>(i), model::halfOfFace(c->childFace));
-            joined.insert({std::min(a, b), std::max(a, b)});
-        }
+                                                  const PhysicsModel& pm) {
+    // a part of one in the same body as a part of the other; this includes the two cubes of a
+    // connection, whose faces' parts it fuses
     auto rigidlyApart = [&pm](const Proxy& p, const Proxy& q) {
         for (int i = 0; i < 2; ++i)
             for (int k = 0; k < 2; ++k)
@@ -83,13 +73,9 @@ std::vector<std::pair<size_t, size_t>> proxyPairs(const std::vector<Proxy>& prox
     };
     std::vector<std::pair<size_t, size_t>> pairs;
     for (size_t a = 0; a < proxies.size(); ++a)
-        for (size_t b = a + 1; b < proxies.size(); ++b) {
-            const Proxy &p = proxies[a], &q = proxies[b];
-            const int ca = cubeId(p.module, p.cube), cb = cubeId(q.module, q.cube);
-            if (p.module != q.module && !joined.count({std::min(ca, cb), std::max(ca, cb)}) &&
-                !rigidlyApart(p, q))
+        for (size_t b = a + 1; b < proxies.size(); ++b)
+            if (proxies[a].module != proxies[b].module && !rigidlyApart(proxies[a], proxies[b]))
                 pairs.emplace_back(a, b);
-        }
     return pairs;
 }
 

@@ -49,11 +49,10 @@ dBodyID createBody(dWorldID world, const BodyModel& bm, std::vector<dGeomID>* pa
                    std::vector<Proxy>* proxies);
 
 /// The pairs of proxies (indices into proxies) that may collide: cubes of different modules,
-/// not joined by a connection, and not held rigidly apart (a part of one in the same body as a
-/// part of the other: their centres never move relative to each other).
+/// not held rigidly apart (a part of one in the same body as a part of the other, as the two
+/// cubes of a connection are: their centres never move relative to each other).
 std::vector<std::pair<size_t, size_t>> proxyPairs(const std::vector<Proxy>& proxies,
-                                                  const PhysicsModel& pm,
-                                                  const model::RobotDesign& design);
+                                                  const PhysicsModel& pm);
 
 /// The hinge of jm between its bodies, its motor at rest and limited to maxTorque [N m].
 /// ODE's angle is body2 (the P3 side) turning relative to body1, as ours.

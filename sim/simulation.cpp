@@ -18,7 +18,7 @@ namespace {
 
 // part-part collisions use an approximation: a sphere at the centre of each cube (Proxy,
 // sim/ode_world.h). Cubes of one module never collide (its mechanics keep them apart), nor
-// cubes held rigidly apart, nor the two cubes joined at a connection (proxyPairs()).
+// cubes held rigidly apart, as the two cubes joined at a connection are (proxyPairs()).
 constexpr int kMaxContacts = 8;
 // instability limits
 constexpr double kMaxSpeed = 50.0;   // [m/s]
@@ -191,7 +191,7 @@ Simulation::Simulation(const model::RobotConfig& config)
     // bodies with their part geometries and cube proxies
     for (const BodyModel& bm : model_.bodies)
         o.bodies.push_back(createBody(o.world, bm, &o.parts, &o.proxies));
-    o.proxyPairs = proxyPairs(o.proxies, model_, config_.design);
+    o.proxyPairs = proxyPairs(o.proxies, model_);
 
     // a hinge with a motor per joint
     const model::ServoSettings& servo = config_.servo;

@@ -47,8 +47,8 @@ std::vector<std::vector<double>> servoTargets(const model::RobotConfig& config) 
 // contact spring and damper, the solver settings), the motors following the simulation's
 // recorded servo targets with a bare P loop, cubes colliding as spheres (the simulation's
 // proxies and pairs), and nothing else: no CPG, friction direction or contact weights, no
-// stability checks. What ODE costs for this robot and gait, against
-// which the simulation's overhead is measured.
+// stability checks. What ODE costs for this robot and gait, against which the simulation's
+// overhead is measured.
 double bareOdeLoop(const model::RobotConfig& config,
                    const std::vector<std::vector<double>>& targets, double* contactsOut) {
     sim::ensureOdeThread();
@@ -68,7 +68,7 @@ double bareOdeLoop(const model::RobotConfig& config,
     std::vector<sim::Proxy> spheres;
     for (const sim::BodyModel& bm : pm.bodies)
         bodies.push_back(sim::createBody(world, bm, &geoms, &spheres));
-    const auto spherePairs = sim::proxyPairs(spheres, pm, config.design);
+    const auto spherePairs = sim::proxyPairs(spheres, pm);
     std::vector<dJointID> hinges;
     for (const sim::JointModel& jm : pm.joints)
         hinges.push_back(sim::createHinge(world, bodies, jm, config.servo.maxTorque));

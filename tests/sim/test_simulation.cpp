@@ -315,7 +315,7 @@ private Q_SLOTS:
             QVERIFY((centre - Eigen::Vector3d(at[0], at[1], at[2])).norm() < 1e-12);
         }
         QCOMPARE(int(cubes.size()), 10);
-        const auto pairs = sim::proxyPairs(proxies, pm, c.design);
+        const auto pairs = sim::proxyPairs(proxies, pm);
         auto paired = [&](int m1, int c1, int m2, int c2) {
             for (const auto& [a, b] : pairs)
                 for (const auto& [p, q] :
