@@ -8,6 +8,7 @@ target_sources(roombots_sim PRIVATE
   roombot_geom.h roombot_geom.cpp
   physics_model.h physics_model.cpp
   ode_world.h ode_world.cpp
+  warm_start.h warm_start.cpp
   simulation.h simulation.cpp
   gait_evaluation.h gait_evaluation.cpp
   convergence.h convergence.cpp

@@ -6,6 +6,7 @@
 #include "sim/ode_world.h"
 #include "sim/part_geometry.h"
 #include "sim/roombot_geom.h"
+#include "sim/warm_start.h"
 
 #include <ode/ode.h>
 
@@ -75,8 +76,9 @@ struct Simulation::Ode {
     dGeomID ground = nullptr;
     std::vector<dBodyID> bodies;
     std::vector<dJointID> hinges;
-    std::vector<dGeomID> parts;                         // part geometries (collide with the ground)
-    std::vector<Proxy> proxies;                         // cube spheres (collide with each other)
+    std::unique_ptr<HingeWarmStart> warmStart;  // QuickStep only: the exact solver needs none
+    std::vector<dGeomID> parts;                 // part geometries (collide with the ground)
+    std::vector<Proxy> proxies;                 // cube spheres (collide with each other)
     std::vector<std::pair<size_t, size_t>> proxyPairs;  // the pairs that may collide
     double friction = 1.0;
     double softErp = 0, softCfm = 0;
@@ -204,6 +206,8 @@ Simulation::Simulation(const model::RobotConfig& config)
         servos_[j].angle = jm.initialAngle;
         servos_[j].target = jm.initialAngle;
     }
+    if (!exactSolver_)
+        o.warmStart = std::make_unique<HingeWarmStart>(o.hinges);
 }
 
 Simulation::~Simulation() = default;
@@ -263,10 +267,13 @@ void Simulation::physicsStep() {
             ++contacts;
         }
     }
-    if (exactSolver_)
+    if (exactSolver_) {
         dWorldStep(o.world, timeStep_);
-    else
+    } else {
+        o.warmStart->apply();
         dWorldQuickStep(o.world, timeStep_);
+        o.warmStart->update();
+    }
     dJointGroupEmpty(o.contacts);
     lastContacts_ = contacts;
     contactSum_ += contacts;

@@ -268,6 +268,42 @@ private Q_SLOTS:
         QVERIFY2(deepest < 0.003, qPrintable(QString::number(deepest)));
     }
 
+    void hingesHoldTogetherWithFewIterations() {
+        // QuickStep's hinges are warm started (sim/warm_start.h). At 10 iterations the walking
+        // quadruped's hinges opened by 6.8 um on average, 0.17 mm at most; without it 23 um and
+        // 0.47 mm (3.7 um and 0.084 mm at 40 iterations), and the gait walked 0.76 m, not 1.8.
+        model::RobotConfig c = loadConfig("quadruped-optimized.xml");
+        c.simulation.solverIterations = 10;
+        sim::Simulation s(c);
+        const sim::PhysicsModel& pm = s.physicsModel();
+        // each hinge's anchor in the frames of its two bodies
+        const std::vector<Eigen::Isometry3d> start = s.bodyPoses();
+        std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> local;
+        for (const sim::JointModel& j : pm.joints)
+            local.emplace_back(start[size_t(j.body1)].inverse() * j.anchor,
+                               start[size_t(j.body2)].inverse() * j.anchor);
+        double widest = 0, sum = 0;
+        int n = 0;
+        for (int i = 0; i < 500; ++i) {  // 5 s
+            s.step();
+            QVERIFY(!s.instability());
+            const std::vector<Eigen::Isometry3d> poses = s.bodyPoses();
+            for (size_t k = 0; k < pm.joints.size(); ++k) {
+                const sim::JointModel& j = pm.joints[k];
+                const double g = (poses[size_t(j.body1)] * local[k].first -
+                                  poses[size_t(j.body2)] * local[k].second)
+                                     .norm();
+                widest = std::max(widest, g);
+                sum += g;
+                ++n;
+            }
+        }
+        const double mean = sum / n;
+        qInfo("hinge gaps: mean %.3g um, widest %.3g um", mean * 1e6, widest * 1e6);
+        QVERIFY(mean < 12e-6);
+        QVERIFY(widest < 0.3e-3);
+    }
+
     void partsOfDifferentModulesDoNotPassThroughEachOther() {
         // a second module's joint driven where one of its cubes would overlap one of the
         // first module's: the parts collide, so the joint stops short and the cubes stay
