@@ -2,12 +2,13 @@
 <!DOCTYPE roombot_config PUBLIC "-//Roombots Studio//DTD Roombot Config 1//EN" "roombot_config.dtd">
 <!-- The quadruped (configs/quadruped.xml) with the gait the seed's first chapter-3 experiment
      finds: PSO, 20 particles x 50 iterations, seed 1, frequency fixed at 0.25 Hz (roombots
-     optimize on configs/quadruped.xml). It walked 1.97 m in 30 s from this start (1.95 m with
-     contacts found ahead of impact and one collision sphere per cube, which came after); from
-     8 starts turned 45 degrees apart, 1.93 m on average (standard error 0.006) at 1 ms / 40
-     iterations and 1.68 m (0.012) at 0.5 ms / 160. The optimizer stilled the hips and the
-     thorax: the legs swing 88 degrees about -33 degrees, legs a and c together and b and d
-     half a period later. -->
+     optimize on configs/quadruped.xml). It walked 1.97 m in 30 s from this start with the
+     physics of that time, and walks 2.04 m with what came after (contacts found ahead of
+     impact, one collision sphere per cube, warm-started hinges, compliant friction); from 8
+     starts turned 45 degrees apart, 1.98 m on average (standard error 0.003) at 1 ms / 40
+     iterations and 1.95 m at 0.25 ms / 40. The optimizer stilled the hips and the thorax: the
+     legs swing 88 degrees about -33 degrees, legs a and c together and b and d half a period
+     later. -->
 <roombot_config version="1" name="quadruped-optimized">
   <module_tree>
     <cpg model="phase">

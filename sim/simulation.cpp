@@ -130,6 +130,9 @@ struct Simulation::Ode {
         c.surface.mode |= dContactSoftERP | dContactSoftCFM;
         c.surface.soft_erp = softErp;  // k h / (k h + c): the same for k and c scaled alike
         c.surface.soft_cfm = softCfm / weight;
+        // friction's compliance (kFrictionSlip), scaled like the spring
+        c.surface.mode |= dContactSlip1 | dContactSlip2;
+        c.surface.slip1 = c.surface.slip2 = kFrictionSlip / weight;
         c.geom = g;
         const double depth = g.depth - kContactSurfaceLayer;
         if (depth < 0) {

@@ -304,6 +304,25 @@ private Q_SLOTS:
         QVERIFY(widest < 0.3e-3);
     }
 
+    void aGaitWalksAsFarAtAQuarterOfTheStep() {
+        // friction is compliant (kFrictionSlip), so it has one solution, whatever the solver and
+        // its step find: the 0.25-Hz gait walked 0.546 m in 10 s at 1 ms / 20 iterations and
+        // 0.519 m at 0.25 ms / 40 with rigid friction (5.3%), 0.527 and 0.524 m (0.6%) with it
+        auto walk = [](double step, int iterations) {
+            model::RobotConfig c = loadConfig("quadruped-optimized.xml");
+            c.simulation.timeStep = step;
+            c.simulation.solverIterations = iterations;
+            sim::Simulation s(c);
+            const Eigen::Vector3d start = s.centerOfMass();
+            run(s, 10.0);
+            return (s.centerOfMass() - start).head<2>().norm();
+        };
+        const double coarse = walk(0.001, 20), fine = walk(0.00025, 40);
+        qInfo("10 s: %.4g m at 1 ms / 20, %.4g m at 0.25 ms / 40", coarse, fine);
+        QVERIFY(fine > 0.3);
+        QVERIFY2(std::abs(coarse / fine - 1) < 0.02, qPrintable(QString::number(coarse / fine)));
+    }
+
     void partsOfDifferentModulesDoNotPassThroughEachOther() {
         // a second module's joint driven where one of its cubes would overlap one of the
         // first module's: the parts collide, so the joint stops short and the cubes stay
