@@ -270,8 +270,9 @@ private Q_SLOTS:
 
     void hingesHoldTogetherWithFewIterations() {
         // QuickStep's hinges are warm started (sim/warm_start.h). At 10 iterations the walking
-        // quadruped's hinges opened by 6.8 um on average, 0.17 mm at most; without it 23 um and
-        // 0.47 mm (3.7 um and 0.084 mm at 40 iterations), and the gait walked 0.76 m, not 1.8.
+        // quadruped's hinges open by 6.5 um on average, 0.11 mm at most. Without it (and with
+        // rigid friction) 23 um and 0.47 mm, 3.7 um and 0.084 mm at 40 iterations, and the
+        // gait walked 0.76 m at 10 iterations, 1.8 m at 640.
         model::RobotConfig c = loadConfig("quadruped-optimized.xml");
         c.simulation.solverIterations = 10;
         sim::Simulation s(c);
