@@ -10,8 +10,8 @@
 // Only the five rows that hold a hinge together are warm started, not its motor: a motor's
 // torque limit would no longer bound a torque applied outside the solver. The force is kept in
 // the frame of the hinge's first body and applied at the hinge's current anchors, so it stays a
-// force the hinge itself could exert (applied as it was, in the world frame, it turned into a
-// torque about the hinge axis as the bodies moved, and the robots blew up).
+// force the hinge itself could exert (applied in the world frame, as ODE reports it, it drifted
+// from such a force as the bodies moved, and the robots blew up, even under the exact solver).
 
 #include <ode/ode.h>
 
@@ -24,8 +24,8 @@ namespace roombots::sim {
 class HingeWarmStart {
 public:
     /// Asks ODE for the constraint force of every hinge (dJointSetFeedback). A hinge's first
-    /// body must not be null (its second may be: the static world); the hinges must outlive
-    /// this object.
+    /// body must not be null (its second may be: the static world). ODE writes the feedback
+    /// into this object: the hinges' world must not step once it is gone.
     explicit HingeWarmStart(const std::vector<dJointID>& hinges);
     HingeWarmStart(const HingeWarmStart&) = delete;
     HingeWarmStart& operator=(const HingeWarmStart&) = delete;
