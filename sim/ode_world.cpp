@@ -23,6 +23,14 @@ void configureWorld(dWorldID world, const model::SimulationSettings& s) {
     dWorldSetContactMaxCorrectingVel(world, dInfinity);
 }
 
+Eigen::Matrix3d rotationFromOde(const dReal* r) {
+    Eigen::Matrix3d m;
+    for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k)
+            m(i, k) = r[i * 4 + k];
+    return m;
+}
+
 dBodyID createBody(dWorldID world, const BodyModel& bm, std::vector<dGeomID>* parts,
                    std::vector<Proxy>* proxies) {
     dBodyID b = dBodyCreate(world);

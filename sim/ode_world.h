@@ -52,6 +52,9 @@ struct Proxy {
     int cube = 0;    ///< 0 (parts 0-1) or 1 (parts 2-3)
 };
 
+/// ODE's rotation r (3x4, row major, as dBodyGetRotation gives it) as a matrix.
+Eigen::Matrix3d rotationFromOde(const dReal* r);
+
 /// The body of bm at its initial pose, with bm's part geometries (dRoombotShape, appended to
 /// parts in bm.parts order) and the proxies of the cubes whose first part it holds (appended
 /// to proxies).

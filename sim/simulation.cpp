@@ -354,13 +354,9 @@ std::vector<Eigen::Isometry3d> Simulation::bodyPoses() const {
     poses.reserve(ode_->bodies.size());
     for (dBodyID b : ode_->bodies) {
         const dReal* p = dBodyGetPosition(b);
-        const dReal* r = dBodyGetRotation(b);
         Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-        for (int i = 0; i < 3; ++i) {
-            for (int k = 0; k < 3; ++k)
-                t.linear()(i, k) = r[i * 4 + k];
-            t.translation()[i] = p[i];
-        }
+        t.linear() = rotationFromOde(dBodyGetRotation(b));
+        t.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
         poses.push_back(t);
     }
     return poses;

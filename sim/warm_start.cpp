@@ -1,5 +1,7 @@
 #include "sim/warm_start.h"
 
+#include "sim/ode_world.h"
+
 #include <Eigen/Geometry>
 
 namespace roombots::sim {
@@ -8,15 +10,6 @@ namespace {
 
 Eigen::Vector3d vec(const dReal* v) {
     return {v[0], v[1], v[2]};
-}
-
-Eigen::Matrix3d rotation(dBodyID b) {
-    const dReal* r = dBodyGetRotation(b);
-    Eigen::Matrix3d m;
-    for (int i = 0; i < 3; ++i)
-        for (int k = 0; k < 3; ++k)
-            m(i, k) = r[i * 4 + k];
-    return m;
 }
 
 }  // namespace
@@ -36,18 +29,17 @@ void HingeWarmStart::apply() {
         dJointGetHingeAnchor2(h.joint, a2);
         dJointGetHingeAxis(h.joint, axis);
         h.r1 = vec(a1) - vec(dBodyGetPosition(b1));
-        h.r2 = b2 ? Eigen::Vector3d(vec(a2) - vec(dBodyGetPosition(b2))) : Eigen::Vector3d::Zero();
         h.axis = vec(axis);
-        h.rotation1 = rotation(b1);
+        h.rotation1 = rotationFromOde(dBodyGetRotation(b1));
         // the hinge's rows act on body 1 as the force f at anchor 1 and a torque t perpendicular
         // to the axis, on body 2 as -f at anchor 2 and -t
         const Eigen::Vector3d f = h.rotation1 * h.force;
         const Eigen::Vector3d t = h.rotation1 * h.torque;
         const Eigen::Vector3d t1 = h.r1.cross(f) + t;
-        const Eigen::Vector3d t2 = -h.r2.cross(f) - t;
         dBodyAddForce(b1, f.x(), f.y(), f.z());
         dBodyAddTorque(b1, t1.x(), t1.y(), t1.z());
         if (b2) {
+            const Eigen::Vector3d t2 = -(vec(a2) - vec(dBodyGetPosition(b2))).cross(f) - t;
             dBodyAddForce(b2, -f.x(), -f.y(), -f.z());
             dBodyAddTorque(b2, t2.x(), t2.y(), t2.z());
         }

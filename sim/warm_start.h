@@ -49,9 +49,9 @@ private:
         // held force and torque, in body 1's frame
         Eigen::Vector3d force = Eigen::Vector3d::Zero();
         Eigen::Vector3d torque = Eigen::Vector3d::Zero();
-        // the step's geometry, as apply() found it: anchor minus centre of mass on either
-        // body, body 1's rotation and the hinge axis, in the world
-        Eigen::Vector3d r1, r2, axis;
+        // the step's geometry, as apply() found it: anchor 1 minus body 1's centre of mass,
+        // body 1's rotation and the hinge axis, in the world (update() needs them)
+        Eigen::Vector3d r1, axis;
         Eigen::Matrix3d rotation1;
     };
     std::vector<Hinge> hinges_;
