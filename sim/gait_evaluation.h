@@ -28,7 +28,7 @@ struct GaitResult {
     double timeStep = 0;          ///< physics step [s]
     int bodies = 0;               ///< ODE bodies
     int joints = 0;               ///< ODE hinge joints
-    double contactsMean = 0;      ///< mean contacts per physics step
+    double contactsMean = 0;      ///< mean touching contacts per physics step
     double trackingErrorRms = 0;  ///< RMS of servo target - servo angle over driven joints [rad]
     std::vector<double> trialDistances;  ///< the distance of each trial [m] (those run)
 };

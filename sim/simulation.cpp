@@ -259,7 +259,9 @@ void Simulation::physicsStep() {
         for (int i = 0; i < n; ++i)
             if (weights[i] > 0) {
                 o.addContact(found[i], dGeomGetBody(g), nullptr, weights[i]);
-                ++contacts;
+                // counted once it touches, not while it is only near (a gap: depth < 0)
+                if (found[i].depth >= 0)
+                    ++contacts;
             }
     }
     // cubes of different bodies against each other: proxy spheres

@@ -61,9 +61,10 @@ public:
     const std::vector<ServoState>& servos() const { return servos_; }
     /// Index of the neuron driving joint j (3 * module + joint), or -1 when it holds its posture.
     int neuronOfJoint(int j) const { return neuronOfJoint_[static_cast<size_t>(j)]; }
-    /// Contacts created during the last physics step (touching, or found ahead of impact).
+    /// Contacts touching during the last physics step (those found ahead of impact, still
+    /// above the ground, are left out).
     int lastContactCount() const { return lastContacts_; }
-    /// Mean contacts per physics step so far.
+    /// Mean touching contacts per physics step so far.
     double meanContactCount() const;
 
     /// Why the simulation is no longer physical (NaN, exploding speeds, parts flying off or

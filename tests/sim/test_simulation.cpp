@@ -189,6 +189,35 @@ private Q_SLOTS:
                      QStringLiteral("%1 m at 2 ms against %2 m at 0.25 ms").arg(coarse).arg(fine)));
     }
 
+    void contactsAreCountedOnceTheyTouch() {
+        // the falling module's contacts exist a few steps ahead of impact (its reach is
+        // 2 (v + g h) h, 4.8 mm at 2.4 m/s); they count only once its face is on the ground
+        model::RootPose pose;
+        pose.z = model::kHalfEdge + 0.3;
+        model::RobotConfig c = loneModule(pose);
+        c.simulation.controlStep = c.simulation.timeStep;  // one physics step per step()
+        sim::Simulation s(c);
+        int airborne = 0, nearGround = 0, touching = 0;
+        for (int i = 0; i < 400; ++i) {
+            const double gap = s.centerOfMass().z() - model::kHalfEdge;  // before the step
+            s.step();
+            if (gap > 1e-6) {
+                ++airborne;
+                nearGround += gap < 0.004;
+                QVERIFY2(s.lastContactCount() == 0,
+                         qPrintable(QStringLiteral("%1 contacts %2 mm above the ground")
+                                        .arg(s.lastContactCount())
+                                        .arg(gap * 1000)));
+            } else {
+                touching += s.lastContactCount() > 0;
+            }
+        }
+        QVERIFY(nearGround > 0);  // the look-ahead steps were seen
+        QVERIFY(airborne > 200);
+        QVERIFY(touching > 100);
+        QVERIFY(s.meanContactCount() > 0);
+    }
+
     void odeErrorsAreThrownNotFatal() {
         // ODE aborts the process after reporting an error; here it is thrown, and the
         // simulations after it run as usual
