@@ -5,8 +5,8 @@
      optimize on configs/quadruped.xml). It walked 1.97 m in 30 s from this start with the
      physics of that time, and walks 2.04 m with what came after (contacts found ahead of
      impact, one collision sphere per cube, warm-started hinges, compliant friction); from 8
-     starts turned 45 degrees apart, 1.98 m on average (standard error 0.003) at 1 ms / 40
-     iterations and 1.95 m at 0.25 ms / 40. The optimizer stilled the hips and the thorax: the
+     starts turned 45 degrees apart, 2.02 m on average (standard error 0.005) at 1 ms / 40
+     iterations and 1.96 m at 0.25 ms / 40. The optimizer stilled the hips and the thorax: the
      legs swing 88 degrees about -33 degrees, legs a and c together and b and d half a period
      later. -->
 <roombot_config version="1" name="quadruped-optimized">

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -171,11 +172,22 @@ QString convergenceReport(const std::vector<SettingResult>& rows, double toleran
         return {};
     QString text;
     for (const SettingResult& r : rows) {
-        text += QStringLiteral("  %1 %2 m (standard error %3)  %4%")
+        text += QStringLiteral("  %1 %2 m (standard error %3")
                     .arg(r.setting.label().leftJustified(12))
                     .arg(r.mean, 0, 'f', 4)
-                    .arg(r.standardError, 0, 'f', 4)
-                    .arg(100 * r.relativeError, 0, 'f', 1);
+                    .arg(r.standardError, 0, 'f', 4);
+        // the range shows a gait that goes one way from some starts and another from others
+        // (one that turns back walks half as far), which a mean and its error hide
+        double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+        for (double d : r.distances)
+            if (std::isfinite(d)) {
+                lowest = std::min(lowest, d);
+                highest = std::max(highest, d);
+            }
+        if (highest > lowest)
+            text +=
+                QStringLiteral(", runs %1 to %2 m").arg(lowest, 0, 'f', 3).arg(highest, 0, 'f', 3);
+        text += QStringLiteral(")  %1%").arg(100 * r.relativeError, 0, 'f', 1);
         if (r.failures)
             text += QStringLiteral("  %1 failed: %2").arg(r.failures).arg(r.firstError);
         text += QLatin1Char('\n');

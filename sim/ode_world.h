@@ -26,8 +26,8 @@ constexpr double kContactSurfaceLayer = 1e-4;
 /// several contacts of a part is indeterminate (any split of the friction among them solves
 /// it), so what the solver found depended on its iterations, its relaxation and the time step:
 /// the 0.25-Hz quadruped gait walked 1.86, 1.72 and 1.65 m at 1, 0.5 and 0.25 ms (160
-/// iterations). Compliant, friction has one solution, as in MuJoCo's soft constraints: 1.98,
-/// 1.99 and 1.95 m (40 iterations).
+/// iterations). Compliant, friction has one solution, as in MuJoCo's soft constraints: 2.02,
+/// 2.01 and 1.96 m (40 iterations).
 constexpr double kFrictionSlip = 1e-4;
 
 /// The contact spring (contactStiffness k) and damper (contactDamping c) of s as ODE's soft

@@ -63,7 +63,8 @@ int runConvergence(const QStringList& args) {
         QStringLiteral(
             "Checks whether a gait's distance depends on the time step and solver: for each\n"
             "setting it simulates the gait from K starts turned 360/K degrees apart and prints\n"
-            "the mean distance, its standard error and its error against the last setting.\n"
+            "the mean distance, its standard error, the range of the runs and its error\n"
+            "against the last setting.\n"
             "Many gaits are chaotic (a start turned by 1e-4 degrees can change one run's\n"
             "distance by a third), so the mean over headings is what is compared. A gait found\n"
             "by an optimizer is worth checking: it may exploit the solver's error at the file's\n"

@@ -205,6 +205,12 @@ private Q_SLOTS:
                      QStringLiteral("iterations 5.0% (to 1ms/160), time step 20.0% (1ms/160 to "
                                     "0.25ms/160)")),
                  qPrintable(verdict));
+        // each row with the range of its runs, where they differ
+        auto spread = rows;
+        spread[0].distances = {1.7, std::nan(""), 3.4};
+        const QString first = sim::convergenceReport(spread, 5).section(QLatin1Char('\n'), 0, 0);
+        QVERIFY2(first.contains(QStringLiteral("runs 1.700 to 3.400 m")), qPrintable(first));
+        QVERIFY2(!report.contains(QStringLiteral("runs ")), qPrintable(report));
         // without a setting at the first one's step and the reference's iterations, no split
         const auto plain = study({row(1, 40, 2.0), row(0.5, 40, 1.8), row(0.25, 160, 1.6)});
         QVERIFY(!sim::convergenceVerdict(plain, 5).split);
