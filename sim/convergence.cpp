@@ -17,6 +17,12 @@ QString SolverSetting::label() const {
         .arg(iterations ? QString::number(iterations) : QStringLiteral("LCP"));
 }
 
+void applySetting(const SolverSetting& setting, model::SimulationSettings* s) {
+    s->timeStep = setting.timeStep;
+    s->solver = setting.iterations ? QStringLiteral("quickstep") : QStringLiteral("exact");
+    s->solverIterations = std::max(1, setting.iterations);
+}
+
 std::optional<SolverSetting> parseSolverSetting(const QString& text, QString* error) {
     const QStringList parts = text.trimmed().split(QLatin1Char('/'));
     bool okStep = false, okIterations = parts.size() == 2;
@@ -71,15 +77,10 @@ std::vector<SettingResult> runConvergenceStudy(const model::RobotConfig& config,
             if (stop && *stop)
                 return;
             const SolverSetting& s = settings[k / perSetting];
-            model::RobotConfig c = config;
+            model::RobotConfig c =
+                turnedStart(config, 360.0 * static_cast<double>(k % perSetting) / headings);
             c.simulation.trials = 1;
-            c.simulation.timeStep = s.timeStep;
-            c.simulation.solver =
-                s.iterations ? QStringLiteral("quickstep") : QStringLiteral("exact");
-            c.simulation.solverIterations = std::max(1, s.iterations);
-            model::RootPose pose = c.design.rootPose();
-            pose.yaw += 360.0 * static_cast<double>(k % perSetting) / headings;
-            c.design.setRootPose(pose);
+            applySetting(s, &c.simulation);
             const GaitResult r = evaluateGait(c, duration);
             if (r.ok)
                 distance[k] = r.distance;

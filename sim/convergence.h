@@ -34,6 +34,9 @@ struct SolverSetting {
 /// saying what is wrong, for anything else.
 std::optional<SolverSetting> parseSolverSetting(const QString& text, QString* error);
 
+/// s with setting's time step and solver (its other settings kept).
+void applySetting(const SolverSetting& setting, model::SimulationSettings* s);
+
 /// The setting of a configuration's simulation settings.
 SolverSetting settingOf(const model::SimulationSettings& s);
 

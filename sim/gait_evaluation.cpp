@@ -68,6 +68,14 @@ GaitResult runOnce(const model::RobotConfig& config, double duration,
 
 }  // namespace
 
+model::RobotConfig turnedStart(const model::RobotConfig& config, double degrees) {
+    model::RobotConfig turned = config;
+    model::RootPose pose = turned.design.rootPose();
+    pose.yaw += degrees;
+    turned.design.setRootPose(pose);
+    return turned;
+}
+
 GaitResult evaluateGait(const model::RobotConfig& config, double duration,
                         const StepObserver& observer) {
     const int trials = std::max(1, config.simulation.trials);
@@ -79,11 +87,8 @@ GaitResult evaluateGait(const model::RobotConfig& config, double duration,
     for (int k = 0; k < trials; ++k) {
         // the same experiment turned about the vertical: the ground is isotropic
         const double turn = 360.0 * k / trials;  // [deg]
-        model::RobotConfig turned = config;
-        model::RootPose pose = turned.design.rootPose();
-        pose.yaw += turn;
-        turned.design.setRootPose(pose);
-        GaitResult r = runOnce(turned, duration, k == 0 ? observer : StepObserver());
+        GaitResult r =
+            runOnce(turnedStart(config, turn), duration, k == 0 ? observer : StepObserver());
         wallTime += r.wallTime;
         if (!r.ok) {
             r.error = QStringLiteral("trial %1 of %2 (turned %3 deg): %4")

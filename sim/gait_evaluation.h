@@ -36,6 +36,10 @@ struct GaitResult {
 /// Called after every control step (for traces and live views).
 using StepObserver = std::function<void(const Simulation&)>;
 
+/// config with its start turned by degrees about the vertical (the yaw of its root pose): as
+/// the ground is isotropic, the same experiment.
+model::RobotConfig turnedStart(const model::RobotConfig& config, double degrees);
+
 /// Simulates config for duration seconds (<= 0: the config's own duration), as many times as
 /// its simulation settings' trials, each start turned 360/trials degrees further about the
 /// vertical; the distance is the mean. observer sees the first trial. Never throws: problems

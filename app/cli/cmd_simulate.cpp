@@ -4,6 +4,7 @@
 #include "core/cpg/network.h"
 #include "core/model/config_xml.h"
 #include "core/util/atomic_file.h"
+#include "sim/convergence.h"
 #include "sim/gait_evaluation.h"
 #include "sim/simulation.h"
 
@@ -72,13 +73,24 @@ int runSimulate(const QStringList& args) {
         QStringLiteral("Runs from starts turned 360/N degrees apart; the distance is their mean "
                        "(default: the file's trials, usually 1). The trace is the first run's."),
         QStringLiteral("N"));
+    const QCommandLineOption heading(
+        QStringLiteral("heading"),
+        QStringLiteral("Start turned by DEG degrees about the vertical (roombots convergence's "
+                       "k-th of K starts is turned 360 k/K)."),
+        QStringLiteral("DEG"));
+    const QCommandLineOption setting(
+        QStringLiteral("setting"),
+        QStringLiteral("Time step [ms] and QuickStep iterations, MS/IT (MS/LCP for ODE's "
+                       "Dantzig solver), instead of the file's: a run of roombots "
+                       "convergence."),
+        QStringLiteral("MS/IT"));
     const QCommandLineOption json(
         QStringLiteral("json"),
         QStringLiteral("Print one JSON object: distance [m], speed [m/s], objective, "
                        "duration [s], wall_time [s], real_time_factor, time_step [s], "
                        "bodies, joints, contacts_mean, tracking_error_rms [rad], trials, "
                        "trial_distances [m]."));
-    parser.addOptions({duration, trials, trace, json});
+    parser.addOptions({duration, trials, heading, setting, trace, json});
     const int exit =
         parseOrExit(parser, args,
                     QStringLiteral("Simulates a configuration in ODE with its CPG and prints the "
@@ -94,6 +106,17 @@ int runSimulate(const QStringList& args) {
                                : 0;
     const int runs =
         parser.isSet(trials) ? intOption(parser, QStringLiteral("trials"), 1, 1000, &ok) : 0;
+    const double turn =
+        parser.isSet(heading) ? numberOption(parser, QStringLiteral("heading"), -360, 360, &ok) : 0;
+    std::optional<sim::SolverSetting> chosen;
+    if (parser.isSet(setting)) {
+        QString error;
+        chosen = sim::parseSolverSetting(parser.value(setting), &error);
+        if (!chosen) {
+            err() << "--setting: " << error << "\n";
+            return 2;
+        }
+    }
     if (!ok)
         return 2;
     const QString file = parser.positionalArguments().first();
@@ -104,6 +127,10 @@ int runSimulate(const QStringList& args) {
     }
     if (runs > 0)
         cfg.config->simulation.trials = runs;
+    if (turn != 0)
+        *cfg.config = sim::turnedStart(*cfg.config, turn);
+    if (chosen)
+        sim::applySetting(*chosen, &cfg.config->simulation);
     TraceWriter writer;
     sim::StepObserver observer;
     if (parser.isSet(trace))

@@ -188,6 +188,41 @@ private Q_SLOTS:
         QVERIFY(missing.err.contains(QStringLiteral("cannot open")));
     }
 
+    void simulateOneRunOfTheStudy() {
+        // --heading and --setting repeat one run of the convergence study, bit for bit (the
+        // quadruped's distance depends on its heading and setting; a lone module's would not)
+        const QString file = config("quadruped-optimized.xml");
+        const Run study = roombots(
+            {QStringLiteral("convergence"), file, QStringLiteral("--duration"), QStringLiteral("1"),
+             QStringLiteral("--headings"), QStringLiteral("4"), QStringLiteral("--settings"),
+             QStringLiteral("2/10,1/20"), QStringLiteral("--json")});
+        QCOMPARE(study.exitCode, 0);
+        const QJsonArray rows =
+            QJsonDocument::fromJson(study.out).object().value(QStringLiteral("settings")).toArray();
+        const QJsonArray coarse = rows[0].toObject().value(QStringLiteral("distances")).toArray();
+        QCOMPARE(coarse.size(), 4);
+        QVERIFY(coarse[0].toDouble() != coarse[1].toDouble());
+        const Run run = roombots({QStringLiteral("simulate"), file, QStringLiteral("--duration"),
+                                  QStringLiteral("1"), QStringLiteral("--heading"),
+                                  QStringLiteral("90"), QStringLiteral("--setting"),
+                                  QStringLiteral("2/10"), QStringLiteral("--json")});
+        QCOMPARE(run.exitCode, 0);
+        const QJsonObject o = QJsonDocument::fromJson(run.out).object();
+        QCOMPARE(o.value(QStringLiteral("time_step")).toDouble(), 0.002);
+        QCOMPARE(o.value(QStringLiteral("distance")).toDouble(), coarse[1].toDouble());
+
+        const Run badSetting = roombots({QStringLiteral("simulate"), file,
+                                         QStringLiteral("--setting"), QStringLiteral("2/many")});
+        QCOMPARE(badSetting.exitCode, 2);
+        QVERIFY2(badSetting.err.contains(QStringLiteral("--setting")) &&
+                     badSetting.err.contains(QStringLiteral("2/many")),
+                 qPrintable(badSetting.err));
+        const Run badHeading = roombots({QStringLiteral("simulate"), file,
+                                         QStringLiteral("--heading"), QStringLiteral("north")});
+        QCOMPARE(badHeading.exitCode, 2);
+        QVERIFY2(badHeading.err.contains(QStringLiteral("--heading")), qPrintable(badHeading.err));
+    }
+
     void simulateTrace() {
         QTemporaryDir dir;
         const QString csv = dir.filePath(QStringLiteral("trace.csv"));
