@@ -102,6 +102,18 @@ double run(sim::Simulation& s, double seconds) {
     return s.maxBodySpeed();
 }
 
+// the distance the gait of the config file walks in 10 s from its start at a time step [s]
+// and QuickStep iterations [m]
+double walk10s(const char* file, double step, int iterations) {
+    model::RobotConfig c = loadConfig(file);
+    c.simulation.timeStep = step;
+    c.simulation.solverIterations = iterations;
+    sim::Simulation s(c);
+    const Eigen::Vector3d start = s.centerOfMass();
+    run(s, 10.0);
+    return (s.centerOfMass() - start).head<2>().norm();
+}
+
 }  // namespace
 
 class TestSimulation : public QObject {
@@ -338,19 +350,21 @@ private Q_SLOTS:
         // friction is compliant (kFrictionSlip), so it has one solution, whatever the solver and
         // its step find: the 0.25-Hz gait walked 0.546 m in 10 s at 1 ms / 20 iterations and
         // 0.519 m at 0.25 ms / 40 with rigid friction (5.3%), 0.527 and 0.524 m (0.6%) with it
-        auto walk = [](double step, int iterations) {
-            model::RobotConfig c = loadConfig("quadruped-optimized.xml");
-            c.simulation.timeStep = step;
-            c.simulation.solverIterations = iterations;
-            sim::Simulation s(c);
-            const Eigen::Vector3d start = s.centerOfMass();
-            run(s, 10.0);
-            return (s.centerOfMass() - start).head<2>().norm();
-        };
-        const double coarse = walk(0.001, 20), fine = walk(0.00025, 40);
+        const double coarse = walk10s("quadruped-optimized.xml", 0.001, 20),
+                     fine = walk10s("quadruped-optimized.xml", 0.00025, 40);
         qInfo("10 s: %.4g m at 1 ms / 20, %.4g m at 0.25 ms / 40", coarse, fine);
         QVERIFY(fine > 0.3);
         QVERIFY2(std::abs(coarse / fine - 1) < 0.02, qPrintable(QString::number(coarse / fine)));
+    }
+
+    void theFastGaitWalksAsFarAtAQuarterOfTheStep() {
+        // the 0.89-Hz gait, its legs and thorax near the servos' speed limit, at the defaults
+        // (1 ms / 40) and at a quarter of the step with 4x the iterations: 0.794 and 0.794 m
+        const char* file = "quadruped-frequency-optimized.xml";
+        const double coarse = walk10s(file, 0.001, 40), fine = walk10s(file, 0.00025, 160);
+        qInfo("10 s: %.4g m at 1 ms / 40, %.4g m at 0.25 ms / 160", coarse, fine);
+        QVERIFY(fine > 0.5);
+        QVERIFY2(std::abs(coarse / fine - 1) < 0.05, qPrintable(QString::number(coarse / fine)));
     }
 
     void partsOfDifferentModulesDoNotPassThroughEachOther() {
