@@ -26,10 +26,10 @@ int runConvergence(const QStringList& args) {
     const QCommandLineOption settings(
         QStringLiteral("settings"),
         QStringLiteral("Comma-separated time steps [ms] and QuickStep iterations, MS/IT (MS/LCP "
-                       "for ODE's Dantzig solver, exact but for friction); the first is compared with the last, the "
-                       "reference (default: the file's, its step with 4x the iterations, its "
-                       "step halved, its step quartered with 4x the iterations; the second "
-                       "splits the error into the iterations' and the time step's)."),
+                       "for ODE's Dantzig solver, exact but for friction); the first is compared "
+                       "with the last, the reference (default: the file's, its step with 4x the "
+                       "iterations, its step halved, its step quartered with 4x the iterations; "
+                       "the second splits the error into the iterations' and the time step's)."),
         QStringLiteral("LIST"));
     const QCommandLineOption headings(
         QStringLiteral("headings"),
