@@ -52,6 +52,11 @@ struct Proxy {
     int cube = 0;    ///< 0 (parts 0-1) or 1 (parts 2-3)
 };
 
+/// ODE's vector v (dBodyGetPosition, dJointGetHingeAnchor, ...) as an Eigen one.
+inline Eigen::Vector3d vectorFromOde(const dReal* v) {
+    return {v[0], v[1], v[2]};
+}
+
 /// ODE's rotation r (3x4, row major, as dBodyGetRotation gives it) as a matrix.
 Eigen::Matrix3d rotationFromOde(const dReal* r);
 

@@ -345,8 +345,7 @@ void Simulation::checkStability() {
 Eigen::Vector3d Simulation::centerOfMass() const {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     for (size_t i = 0; i < ode_->bodies.size(); ++i) {
-        const dReal* p = dBodyGetPosition(ode_->bodies[i]);
-        sum += model_.bodies[i].mass * Eigen::Vector3d(p[0], p[1], p[2]);
+        sum += model_.bodies[i].mass * vectorFromOde(dBodyGetPosition(ode_->bodies[i]));
     }
     return sum / model_.totalMass;
 }
@@ -355,10 +354,9 @@ std::vector<Eigen::Isometry3d> Simulation::bodyPoses() const {
     std::vector<Eigen::Isometry3d> poses;
     poses.reserve(ode_->bodies.size());
     for (dBodyID b : ode_->bodies) {
-        const dReal* p = dBodyGetPosition(b);
         Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
         t.linear() = rotationFromOde(dBodyGetRotation(b));
-        t.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+        t.translation() = vectorFromOde(dBodyGetPosition(b));
         poses.push_back(t);
     }
     return poses;

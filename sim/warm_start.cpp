@@ -6,14 +6,6 @@
 
 namespace roombots::sim {
 
-namespace {
-
-Eigen::Vector3d vec(const dReal* v) {
-    return {v[0], v[1], v[2]};
-}
-
-}  // namespace
-
 HingeWarmStart::HingeWarmStart(const std::vector<dJointID>& hinges) : hinges_(hinges.size()) {
     for (size_t i = 0; i < hinges.size(); ++i) {
         hinges_[i].joint = hinges[i];
@@ -28,8 +20,8 @@ void HingeWarmStart::apply() {
         dJointGetHingeAnchor(h.joint, a1);
         dJointGetHingeAnchor2(h.joint, a2);
         dJointGetHingeAxis(h.joint, axis);
-        h.r1 = vec(a1) - vec(dBodyGetPosition(b1));
-        h.axis = vec(axis);
+        h.r1 = vectorFromOde(a1) - vectorFromOde(dBodyGetPosition(b1));
+        h.axis = vectorFromOde(axis);
         h.rotation1 = rotationFromOde(dBodyGetRotation(b1));
         // the hinge's rows act on body 1 as the force f at anchor 1 and a torque t perpendicular
         // to the axis, on body 2 as -f at anchor 2 and -t
@@ -39,7 +31,8 @@ void HingeWarmStart::apply() {
         dBodyAddForce(b1, f.x(), f.y(), f.z());
         dBodyAddTorque(b1, t1.x(), t1.y(), t1.z());
         if (b2) {
-            const Eigen::Vector3d t2 = -(vec(a2) - vec(dBodyGetPosition(b2))).cross(f) - t;
+            const Eigen::Vector3d t2 =
+                -(vectorFromOde(a2) - vectorFromOde(dBodyGetPosition(b2))).cross(f) - t;
             dBodyAddForce(b2, -f.x(), -f.y(), -f.z());
             dBodyAddTorque(b2, t2.x(), t2.y(), t2.z());
         }
@@ -50,8 +43,8 @@ void HingeWarmStart::update() {
     for (Hinge& h : hinges_) {
         // body 1's feedback torque is r1 x f, plus the rows' torque, plus the motor's along
         // the axis, which stays with the solver
-        const Eigen::Vector3d f = vec(h.feedback.f1);
-        Eigen::Vector3d t = vec(h.feedback.t1) - h.r1.cross(f);
+        const Eigen::Vector3d f = vectorFromOde(h.feedback.f1);
+        Eigen::Vector3d t = vectorFromOde(h.feedback.t1) - h.r1.cross(f);
         t -= t.dot(h.axis) * h.axis;
         h.force += h.rotation1.transpose() * f;
         h.torque += h.rotation1.transpose() * t;
