@@ -17,6 +17,17 @@ QString SolverSetting::label() const {
         .arg(iterations ? QString::number(iterations) : QStringLiteral("LCP"));
 }
 
+std::optional<QString> settingProblem(const SolverSetting& setting,
+                                      const model::SimulationSettings& s) {
+    // the configuration reader's rule (core/model/config_xml.cpp)
+    const double ratio = s.controlStep / setting.timeStep;
+    if (ratio < 1 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-6)
+        return QStringLiteral("%1: the time step must divide the control step, %2 ms")
+            .arg(setting.label())
+            .arg(s.controlStep * 1000, 0, 'g', 6);
+    return std::nullopt;
+}
+
 void applySetting(const SolverSetting& setting, model::SimulationSettings* s) {
     s->timeStep = setting.timeStep;
     s->solver = setting.iterations ? QStringLiteral("quickstep") : QStringLiteral("exact");

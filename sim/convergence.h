@@ -34,6 +34,11 @@ struct SolverSetting {
 /// saying what is wrong, for anything else.
 std::optional<SolverSetting> parseSolverSetting(const QString& text, QString* error);
 
+/// Why setting cannot run with s, or nothing: its time step must divide s's control step (the
+/// CPG's period), as the configuration file requires.
+std::optional<QString> settingProblem(const SolverSetting& setting,
+                                      const model::SimulationSettings& s);
+
 /// s with setting's time step and solver (its other settings kept).
 void applySetting(const SolverSetting& setting, model::SimulationSettings* s);
 

@@ -34,12 +34,18 @@ GaitResult runOnce(const model::RobotConfig& config, double duration,
                 r.error = *sim.instability();
                 break;
             }
-            for (size_t j = 0; j < sim.servos().size(); ++j)
+            const PhysicsModel& pm = sim.physicsModel();
+            for (size_t j = 0; j < sim.servos().size(); ++j) {
+                const ServoState& servo = sim.servos()[j];
                 if (sim.neuronOfJoint(static_cast<int>(j)) >= 0) {
-                    const double e = sim.servos()[j].target - sim.servos()[j].angle;
+                    const double e = servo.target - servo.angle;
                     squaredError += e * e;
                     ++samples;
+                } else if (pm.isHinge(j)) {
+                    r.idleDeflectionMax = std::max(
+                        r.idleDeflectionMax, std::abs(servo.angle - pm.joints[j].initialAngle));
                 }
+            }
             if (observer)
                 observer(sim);
         }
@@ -47,7 +53,9 @@ GaitResult runOnce(const model::RobotConfig& config, double duration,
         r.duration = sim.time();
         r.timeStep = sim.timeStep();
         r.bodies = static_cast<int>(sim.physicsModel().bodies.size());
-        r.joints = static_cast<int>(sim.physicsModel().joints.size());
+        r.joints = 0;
+        for (size_t j = 0; j < sim.physicsModel().joints.size(); ++j)
+            r.joints += sim.physicsModel().isHinge(j) ? 1 : 0;
         r.contactsMean = sim.meanContactCount();
         r.trackingErrorRms = samples ? std::sqrt(squaredError / static_cast<double>(samples)) : 0.0;
         if (r.error.isEmpty()) {
@@ -83,7 +91,8 @@ GaitResult evaluateGait(const model::RobotConfig& config, double duration,
         return runOnce(config, duration, observer);
     GaitResult total;  // the first trial's counts, the means of the measures
     std::vector<double> distances;
-    double wallTime = 0, distance = 0, speed = 0, contacts = 0, squaredError = 0;
+    double wallTime = 0, distance = 0, speed = 0, contacts = 0, squaredError = 0,
+           idleDeflection = 0;
     for (int k = 0; k < trials; ++k) {
         // the same experiment turned about the vertical: the ground is isotropic
         const double turn = 360.0 * k / trials;  // [deg]
@@ -107,6 +116,7 @@ GaitResult evaluateGait(const model::RobotConfig& config, double duration,
         speed += r.speed;
         contacts += r.contactsMean;
         squaredError += r.trackingErrorRms * r.trackingErrorRms;
+        idleDeflection = std::max(idleDeflection, r.idleDeflectionMax);
     }
     total.trialDistances = distances;
     total.wallTime = wallTime;
@@ -115,6 +125,7 @@ GaitResult evaluateGait(const model::RobotConfig& config, double duration,
     total.objective = 1.0 / (1.0 + total.distance);
     total.contactsMean = contacts / trials;
     total.trackingErrorRms = std::sqrt(squaredError / trials);
+    total.idleDeflectionMax = idleDeflection;
     total.realTimeFactor = total.wallTime > 0 ? trials * total.duration / total.wallTime : 0.0;
     return total;
 }

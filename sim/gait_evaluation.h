@@ -30,6 +30,10 @@ struct GaitResult {
     int joints = 0;               ///< ODE hinge joints
     double contactsMean = 0;      ///< mean touching contacts per physics step
     double trackingErrorRms = 0;  ///< RMS of servo target - servo angle over driven joints [rad]
+    /// Largest turn of a joint no neuron drives away from its design angle, over the run (over
+    /// all trials), while its servo holds it [rad]; 0 when such joints are rigid. Where it stays
+    /// small, idle_joints="rigid" simulates the same robot faster.
+    double idleDeflectionMax = 0;
     std::vector<double> trialDistances;  ///< the distance of each trial [m] (those run)
 };
 

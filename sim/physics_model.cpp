@@ -25,7 +25,7 @@ struct Groups {
 
 }  // namespace
 
-PhysicsModel PhysicsModel::build(const model::RobotDesign& design) {
+PhysicsModel PhysicsModel::build(const model::RobotDesign& design, const std::vector<bool>& rigid) {
     const int modules = design.moduleCount();
     const std::vector<model::PartPoses> poses = model::forwardKinematics(design);
 
@@ -40,6 +40,13 @@ PhysicsModel PhysicsModel::build(const model::RobotDesign& design) {
         groups.join(node(i, model::partOfFace(m.connection->childFace)),
                     node(p, model::partOfFace(m.connection->parentFace)));
     }
+    // and so are the two sides of a rigid joint (joint j is between parts j and j + 1)
+    for (size_t j = 0; j < rigid.size() && j < size_t(modules * model::kJointCount); ++j)
+        if (rigid[j]) {
+            const int i = static_cast<int>(j) / model::kJointCount;
+            const int k = static_cast<int>(j) % model::kJointCount;
+            groups.join(node(i, k), node(i, k + 1));
+        }
 
     PhysicsModel pm;
     pm.bodyOfPart_.assign(static_cast<size_t>(modules), {-1, -1, -1, -1});

@@ -31,7 +31,7 @@ struct JointModel {
     int module = 0;           ///< module index
     int joint = 0;            ///< 0..2
     int body1 = 0;            ///< body on the P0 side
-    int body2 = 0;            ///< body on the P3 side
+    int body2 = 0;            ///< body on the P3 side (body1 when the joint is rigid)
     Eigen::Vector3d anchor;   ///< world point on the axis at the start [m]
     Eigen::Vector3d axis;     ///< world direction at the start
     double initialAngle = 0;  ///< the joint position of the design [rad]
@@ -43,8 +43,14 @@ struct PhysicsModel {
     std::vector<JointModel> joints;  ///< index = 3 * module + joint
     double totalMass = 0;
 
-    /// Compiles a design: groups parts into bodies and sets up the joints.
-    static PhysicsModel build(const model::RobotDesign& design);
+    /// Compiles a design: groups parts into bodies and sets up the joints. A joint j (index
+    /// 3 * module + joint) with rigid[j] set is held at its design angle: its two sides are one
+    /// body (the joint stays in joints, with body1 == body2). rigid may be empty: none.
+    static PhysicsModel build(const model::RobotDesign& design,
+                              const std::vector<bool>& rigid = {});
+
+    /// Whether joint j turns (its sides are different bodies).
+    bool isHinge(size_t j) const { return joints[j].body1 != joints[j].body2; }
 
     /// Index of the body holding part `part` of module `module`.
     int bodyOf(int module, int part) const;

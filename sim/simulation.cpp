@@ -26,6 +26,24 @@ constexpr double kMaxSpeed = 50.0;   // [m/s]
 constexpr double kMaxHeight = 20.0;  // [m]
 constexpr double kMinHeight = -0.5;  // [m]
 
+}  // namespace
+
+std::vector<bool> rigidJoints(const model::RobotConfig& config) {
+    const model::RobotDesign& d = config.design;
+    std::vector<bool> rigid(static_cast<size_t>(d.moduleCount() * model::kJointCount), false);
+    if (config.simulation.idleJoints != QLatin1String("rigid"))
+        return rigid;
+    rigid.assign(rigid.size(), true);
+    for (const cpg::NeuronSpec& n : d.network().neurons) {
+        const int m = d.indexOf(n.module);
+        if (m >= 0 && n.joint >= 0 && n.joint < model::kJointCount)
+            rigid[static_cast<size_t>(m * model::kJointCount + n.joint)] = false;
+    }
+    return rigid;
+}
+
+namespace {
+
 double wrapAngle(double a) {
     return std::remainder(a, 2 * M_PI);
 }
@@ -157,7 +175,7 @@ struct Simulation::Ode {
 };
 
 Simulation::Simulation(const model::RobotConfig& config)
-    : config_(config), model_(PhysicsModel::build(config.design)) {
+    : config_(config), model_(PhysicsModel::build(config.design, rigidJoints(config))) {
     ensureOdeThread();
     odeRandomSeed = 0;
     const model::SimulationSettings& s = config_.simulation;
@@ -198,25 +216,32 @@ Simulation::Simulation(const model::RobotConfig& config)
         o.bodies.push_back(createBody(o.world, bm, &o.parts, &o.proxies));
     o.proxyPairs = proxyPairs(o.proxies, model_);
 
-    // a hinge with a motor per joint
+    // a hinge with a motor per joint that turns; a rigid joint has none (null) and stays at its
+    // design angle
     const model::ServoSettings& servo = config_.servo;
     servos_.resize(model_.joints.size());
     rawAngles_.assign(model_.joints.size(), 0.0);
+    std::vector<dJointID> hinges;
     for (size_t j = 0; j < model_.joints.size(); ++j) {
         const JointModel& jm = model_.joints[j];
-        dJointID h = createHinge(o.world, o.bodies, jm, servo.maxTorque);
+        dJointID h =
+            model_.isHinge(j) ? createHinge(o.world, o.bodies, jm, servo.maxTorque) : nullptr;
         o.hinges.push_back(h);
+        if (h)
+            hinges.push_back(h);
         servos_[j].angle = jm.initialAngle;
         servos_[j].target = jm.initialAngle;
     }
     if (!exactSolver_)
-        o.warmStart = std::make_unique<HingeWarmStart>(o.hinges);
+        o.warmStart = std::make_unique<HingeWarmStart>(hinges);
 }
 
 Simulation::~Simulation() = default;
 
 void Simulation::readJointAngles() {
     for (size_t j = 0; j < servos_.size(); ++j) {
+        if (!ode_->hinges[j])
+            continue;
         const double raw = dJointGetHingeAngle(ode_->hinges[j]);
         servos_[j].angle += wrapAngle(raw - rawAngles_[j]);
         rawAngles_[j] = raw;
@@ -227,6 +252,8 @@ void Simulation::updateServos(double dt) {
     const model::ServoSettings& s = config_.servo;
     const bool pid = s.controller == QLatin1String("pid");
     for (size_t j = 0; j < servos_.size(); ++j) {
+        if (!ode_->hinges[j])
+            continue;
         ServoState& sv = servos_[j];
         const double error = sv.target - sv.angle;
         double velocity = s.kp * error;

@@ -27,6 +27,10 @@ struct ServoState {
     double lastError = 0;  ///< [rad]
 };
 
+/// The joints (index 3 * module + joint) that config's simulation holds rigid: those no neuron
+/// drives, when its settings' idle_joints is "rigid"; none otherwise.
+std::vector<bool> rigidJoints(const model::RobotConfig& config);
+
 class Simulation {
 public:
     /// Builds the world for config; throws roombots::Error when the CPG is invalid.

@@ -115,6 +115,11 @@ int runConvergence(const QStringList& args) {
     }
     if (chosen.empty())
         chosen = sim::defaultStudySettings(cfg.config->simulation);
+    for (const sim::SolverSetting& s : chosen)
+        if (const std::optional<QString> problem = sim::settingProblem(s, cfg.config->simulation)) {
+            err() << "--settings: " << *problem << "\n";
+            return 2;
+        }
     const double simulated = seconds > 0 ? seconds : cfg.config->simulation.duration;
 
     const std::vector<sim::SettingResult> rows =

@@ -88,8 +88,10 @@ int runSimulate(const QStringList& args) {
         QStringLiteral("json"),
         QStringLiteral("Print one JSON object: distance [m], speed [m/s], objective, "
                        "duration [s], wall_time [s], real_time_factor, time_step [s], "
-                       "bodies, joints, contacts_mean, tracking_error_rms [rad], trials, "
-                       "trial_distances [m]."));
+                       "bodies, joints, contacts_mean, tracking_error_rms [rad], "
+                       "idle_deflection_max [rad] (the most a joint no neuron drives turned "
+                       "from its design angle, held by its servo), trials, trial_distances "
+                       "[m]."));
     parser.addOptions({duration, trials, heading, setting, trace, json});
     const int exit =
         parseOrExit(parser, args,
@@ -129,8 +131,14 @@ int runSimulate(const QStringList& args) {
         cfg.config->simulation.trials = runs;
     if (turn != 0)
         *cfg.config = sim::turnedStart(*cfg.config, turn);
-    if (chosen)
+    if (chosen) {
+        if (const std::optional<QString> problem =
+                sim::settingProblem(*chosen, cfg.config->simulation)) {
+            err() << "--setting: " << *problem << "\n";
+            return 2;
+        }
         sim::applySetting(*chosen, &cfg.config->simulation);
+    }
     TraceWriter writer;
     sim::StepObserver observer;
     if (parser.isSet(trace))
@@ -160,6 +168,7 @@ int runSimulate(const QStringList& args) {
         o[QStringLiteral("joints")] = r.joints;
         o[QStringLiteral("contacts_mean")] = r.contactsMean;
         o[QStringLiteral("tracking_error_rms")] = r.trackingErrorRms;
+        o[QStringLiteral("idle_deflection_max")] = r.idleDeflectionMax;
         o[QStringLiteral("trials")] = static_cast<int>(r.trialDistances.size());
         QJsonArray distances;
         for (double d : r.trialDistances)
@@ -180,8 +189,12 @@ int runSimulate(const QStringList& args) {
     }
     out() << "  " << r.bodies << " bodies, " << r.joints << " joints, "
           << QString::number(r.contactsMean, 'f', 1) << " contacts per step, servo tracking error "
-          << QString::number(r.trackingErrorRms, 'f', 3) << " rad RMS\n"
-          << "  wall time " << QString::number(r.wallTime, 'f', 3) << " s, "
+          << QString::number(r.trackingErrorRms, 'f', 3) << " rad RMS\n";
+    if (r.idleDeflectionMax > 0)
+        out() << "  idle joints (no neuron) held by their servos turned up to "
+              << QString::number(r.idleDeflectionMax, 'f', 3)
+              << " rad from their design angles (idle_joints=\"rigid\" holds them exactly)\n";
+    out() << "  wall time " << QString::number(r.wallTime, 'f', 3) << " s, "
           << QString::number(r.realTimeFactor, 'f', 0) << "x real time, time step " << r.timeStep
           << " s\n";
     out().flush();

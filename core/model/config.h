@@ -21,8 +21,11 @@ struct SimulationSettings {
     QString solver = QStringLiteral("quickstep");  ///< "quickstep" (iterative) or "exact" (ODE's
                                                    ///< dWorldStep LCP: slow, for validation)
     int solverIterations = 40;                     ///< iterations of ODE's QuickStep solver
-    double contactStiffness = 1e5;                 ///< ground and part contacts as springs [N/m]
-    double contactDamping = 750;                   ///< and dampers [N s/m]
+    /// Joints no neuron drives: "servo" (a hinge whose servo holds the design angle) or
+    /// "rigid" (no hinge: its two sides are one body).
+    QString idleJoints = QStringLiteral("servo");
+    double contactStiffness = 1e5;  ///< ground and part contacts as springs [N/m]
+    double contactDamping = 750;    ///< and dampers [N s/m]
     /// Runs per gait evaluation, from starts turned 360/trials degrees apart about the
     /// vertical; the evaluation's distance is their mean. Many gaits are chaotic (a tiny change
     /// of the start changes the distance of one run a lot); the mean is what converges.
@@ -32,7 +35,7 @@ struct SimulationSettings {
         return a.duration == b.duration && a.timeStep == b.timeStep &&
                a.controlStep == b.controlStep && a.settleTime == b.settleTime &&
                a.gravity == b.gravity && a.friction == b.friction && a.solver == b.solver &&
-               a.solverIterations == b.solverIterations &&
+               a.solverIterations == b.solverIterations && a.idleJoints == b.idleJoints &&
                a.contactStiffness == b.contactStiffness && a.contactDamping == b.contactDamping &&
                a.trials == b.trials;
     }

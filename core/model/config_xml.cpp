@@ -576,9 +576,10 @@ struct Reader {
 
 void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     checkChildren(ctx, n, {});
-    Attributes a(ctx, n,
-                 {"duration", "time_step", "control_step", "settle_time", "gravity", "friction",
-                  "solver", "solver_iterations", "contact_stiffness", "contact_damping", "trials"});
+    Attributes a(
+        ctx, n,
+        {"duration", "time_step", "control_step", "settle_time", "gravity", "friction", "solver",
+         "solver_iterations", "idle_joints", "contact_stiffness", "contact_damping", "trials"});
     s.duration = a.number("duration", s.duration, 1e-3, 1e5);
     s.timeStep = a.number("time_step", s.timeStep, 1e-5, 0.1);
     s.controlStep = a.number("control_step", s.controlStep, 1e-5, 1.0);
@@ -588,6 +589,8 @@ void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     s.solver = a.choice("solver", s.solver, {QStringLiteral("quickstep"), QStringLiteral("exact")});
     s.solverIterations =
         static_cast<int>(a.integer("solver_iterations", s.solverIterations, 1, 10000));
+    s.idleJoints =
+        a.choice("idle_joints", s.idleJoints, {QStringLiteral("servo"), QStringLiteral("rigid")});
     s.contactStiffness = a.number("contact_stiffness", s.contactStiffness, 1, 1e9);
     s.contactDamping = a.number("contact_damping", s.contactDamping, 0, 1e7);
     s.trials = static_cast<int>(a.integer("trials", s.trials, 1, 1000));
@@ -889,6 +892,7 @@ QByteArray writeConfig(const RobotConfig& config) {
     w.writeAttribute(QStringLiteral("friction"), num(s.friction));
     w.writeAttribute(QStringLiteral("solver"), s.solver);
     w.writeAttribute(QStringLiteral("solver_iterations"), QString::number(s.solverIterations));
+    w.writeAttribute(QStringLiteral("idle_joints"), s.idleJoints);
     w.writeAttribute(QStringLiteral("contact_stiffness"), num(s.contactStiffness));
     w.writeAttribute(QStringLiteral("contact_damping"), num(s.contactDamping));
     w.writeAttribute(QStringLiteral("trials"), QString::number(s.trials));

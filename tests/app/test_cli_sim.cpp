@@ -178,6 +178,13 @@ private Q_SLOTS:
                                      QStringLiteral("--settings"), QStringLiteral("1/40")});
         QCOMPARE(single.exitCode, 2);
         QVERIFY2(single.err.contains(QStringLiteral("at least two")), qPrintable(single.err));
+        // 4 ms does not divide the 10-ms control step: it would run the CPG every 12 ms
+        const Run step = roombots({QStringLiteral("convergence"), config("single.xml"),
+                                   QStringLiteral("--settings"), QStringLiteral("4/40,1/40")});
+        QCOMPARE(step.exitCode, 2);
+        QVERIFY2(step.err.contains(QStringLiteral("--settings: 4ms/40")) &&
+                     step.err.contains(QStringLiteral("10 ms")),
+                 qPrintable(step.err));
         const Run headings = roombots({QStringLiteral("convergence"), config("single.xml"),
                                        QStringLiteral("--headings"), QStringLiteral("0")});
         QCOMPARE(headings.exitCode, 2);
@@ -221,6 +228,12 @@ private Q_SLOTS:
                                          QStringLiteral("--heading"), QStringLiteral("north")});
         QCOMPARE(badHeading.exitCode, 2);
         QVERIFY2(badHeading.err.contains(QStringLiteral("--heading")), qPrintable(badHeading.err));
+        const Run badStep = roombots({QStringLiteral("simulate"), file, QStringLiteral("--setting"),
+                                      QStringLiteral("3/40")});
+        QCOMPARE(badStep.exitCode, 2);
+        QVERIFY2(badStep.err.contains(QStringLiteral("--setting: 3ms/40")) &&
+                     badStep.err.contains(QStringLiteral("divide")),
+                 qPrintable(badStep.err));
     }
 
     void simulateTrace() {

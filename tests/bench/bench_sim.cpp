@@ -53,7 +53,7 @@ double bareOdeLoop(const model::RobotConfig& config,
                    const std::vector<std::vector<double>>& targets, double* contactsOut) {
     sim::ensureOdeThread();
     const model::SimulationSettings& s = config.simulation;
-    const sim::PhysicsModel pm = sim::PhysicsModel::build(config.design);
+    const sim::PhysicsModel pm = sim::PhysicsModel::build(config.design, sim::rigidJoints(config));
     dWorldID world = dWorldCreate();
     dThreadingImplementationID threading = dThreadingAllocateSelfThreadedImplementation();
     dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading),
@@ -69,9 +69,11 @@ double bareOdeLoop(const model::RobotConfig& config,
     for (const sim::BodyModel& bm : pm.bodies)
         bodies.push_back(sim::createBody(world, bm, &geoms, &spheres));
     const auto spherePairs = sim::proxyPairs(spheres, pm);
-    std::vector<dJointID> hinges;
-    for (const sim::JointModel& jm : pm.joints)
-        hinges.push_back(sim::createHinge(world, bodies, jm, config.servo.maxTorque));
+    std::vector<dJointID> hinges;  // null for a rigid joint
+    for (size_t j = 0; j < pm.joints.size(); ++j)
+        hinges.push_back(pm.isHinge(j)
+                             ? sim::createHinge(world, bodies, pm.joints[j], config.servo.maxTorque)
+                             : nullptr);
     const int perControl = std::max(1, int(std::lround(s.controlStep / dt)));
     const int steps = int(targets.size()) * perControl;
     long long contactSum = 0;
@@ -80,6 +82,8 @@ double bareOdeLoop(const model::RobotConfig& config,
     for (int i = 0; i < steps; ++i) {
         const std::vector<double>& target = targets[size_t(i / perControl)];
         for (size_t j = 0; j < hinges.size(); ++j) {
+            if (!hinges[j])
+                continue;
             const double angle = pm.joints[j].initialAngle + dJointGetHingeAngle(hinges[j]);
             const double v = config.servo.kp * std::remainder(target[j] - angle, 2 * M_PI);
             dJointSetHingeParam(hinges[j], dParamVel,

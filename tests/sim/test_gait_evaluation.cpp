@@ -35,6 +35,30 @@ private Q_SLOTS:
         QVERIFY(r.contactsMean > 0);
     }
 
+    void idleJointsDeflectionIsMeasured() {
+        // the 0.25-Hz quadruped's idle servos (8 joints no neuron drives) give a little under
+        // the walking robot's weight (0.022 rad in 5 s); held rigid they cannot, and ODE has
+        // one hinge per driven joint only
+        model::RobotConfig c = loadConfig("quadruped-optimized.xml");
+        const sim::GaitResult servo = sim::evaluateGait(c, 5.0);
+        QVERIFY2(servo.ok, qPrintable(servo.error));
+        QCOMPARE(servo.joints, 15);
+        QVERIFY2(servo.idleDeflectionMax > 1e-3 && servo.idleDeflectionMax < 0.1,
+                 qPrintable(QString::number(servo.idleDeflectionMax)));
+        c.simulation.idleJoints = QStringLiteral("rigid");
+        const sim::GaitResult rigid = sim::evaluateGait(c, 5.0);
+        QVERIFY2(rigid.ok, qPrintable(rigid.error));
+        QCOMPARE(rigid.joints, 7);
+        QCOMPARE(rigid.bodies, 8);
+        QCOMPARE(rigid.idleDeflectionMax, 0.0);
+        // over trials: the largest of any trial
+        c.simulation.idleJoints = QStringLiteral("servo");
+        c.simulation.trials = 2;
+        const sim::GaitResult two = sim::evaluateGait(c, 5.0);
+        QVERIFY(two.ok);
+        QVERIFY(two.idleDeflectionMax >= servo.idleDeflectionMax);
+    }
+
     void measuresTheCentreOfMassPath() {
         // the distance is the horizontal displacement of the centre of mass between the end of
         // the settle time and the end

@@ -136,6 +136,56 @@ private Q_SLOTS:
                 QVERIFY((fk[i][size_t(k)].matrix() - parts[i][size_t(k)].matrix()).norm() < 1e-9);
     }
 
+    void idleJointsHeldRigidAreNoHinges() {
+        // the 0.25-Hz quadruped: 7 joints driven, 8 idle (legs' J0 and J2, the spine's J1)
+        model::RobotConfig servo = loadConfig("quadruped-optimized.xml");
+        model::RobotConfig rigid = servo;
+        rigid.simulation.idleJoints = QStringLiteral("rigid");
+        sim::Simulation s(rigid);
+        const sim::PhysicsModel& m = s.physicsModel();
+        const std::vector<bool> fused = sim::rigidJoints(rigid);
+        QCOMPARE(int(m.joints.size()), 15);
+        int hinges = 0;
+        for (size_t j = 0; j < m.joints.size(); ++j) {
+            // a joint is a hinge exactly when a neuron drives it
+            QCOMPARE(m.isHinge(j), s.neuronOfJoint(int(j)) >= 0);
+            QCOMPARE(bool(fused[j]), !m.isHinge(j));
+            hinges += m.isHinge(j) ? 1 : 0;
+        }
+        QCOMPARE(hinges, 7);
+        QCOMPARE(int(m.bodies.size()), 16 - 8);  // each rigid joint joins two bodies
+        QVERIFY(std::abs(m.totalMass - 5 * model::kModuleMass) < 1e-12);
+        QVERIFY(sim::rigidJoints(servo) == std::vector<bool>(15, false));
+        // the idle joints keep their design angle: the parts either side keep the design's
+        // relative pose while the robot walks
+        const auto design = model::forwardKinematics(rigid.design);
+        run(s, 5.0);
+        QVERIFY(!s.instability());
+        const auto parts = s.partPoses();
+        for (size_t j = 0; j < m.joints.size(); ++j) {
+            if (m.isHinge(j))
+                continue;
+            const size_t i = j / 3, k = j % 3;
+            const Eigen::Isometry3d was = design[i][k].inverse() * design[i][k + 1],
+                                    is = parts[i][k].inverse() * parts[i][k + 1];
+            QVERIFY((was.matrix() - is.matrix()).norm() < 1e-9);
+        }
+        // the servos held them nearly still: the gait walks as far (10 s: 0.5267 m held by
+        // servos, 0.5268 m rigid)
+        sim::Simulation held(servo);
+        const Eigen::Vector3d start = held.centerOfMass();
+        run(held, 10.0);
+        const double servoDistance = (held.centerOfMass() - start).head<2>().norm();
+        sim::Simulation fast(rigid);
+        run(fast, 10.0);
+        const double rigidDistance = (fast.centerOfMass() - start).head<2>().norm();
+        qInfo("10 s: %.4f m idle joints held by servos, %.4f m rigid", servoDistance,
+              rigidDistance);
+        QVERIFY(servoDistance > 0.3);
+        QVERIFY2(std::abs(rigidDistance / servoDistance - 1) < 0.02,
+                 qPrintable(QString::number(rigidDistance / servoDistance)));
+    }
+
     void moduleLyingOnTwoFacesComesToRest() {
         // flat on A-z and B-z, dropped from 1 cm: the seed's oscillating case
         model::RootPose pose;

@@ -125,13 +125,15 @@ private Q_SLOTS:
         const ConfigReadResult r = parseConfig(
             minimal("",
                     "<parameter><simulation contact_stiffness=\"2e5\" contact_damping=\"300\" "
-                    "trials=\"4\" solver_iterations=\"30\"/></parameter>\n"),
+                    "trials=\"4\" solver_iterations=\"30\" idle_joints=\"rigid\"/>"
+                    "</parameter>\n"),
             QStringLiteral("t.xml"));
         QVERIFY2(r.config, qPrintable(r.errorText()));
         QCOMPARE(r.config->simulation.contactStiffness, 2e5);
         QCOMPARE(r.config->simulation.contactDamping, 300.0);
         QCOMPARE(r.config->simulation.trials, 4);
         QCOMPARE(r.config->simulation.solverIterations, 30);
+        QCOMPARE(r.config->simulation.idleJoints, QStringLiteral("rigid"));
         const ConfigReadResult back = parseConfig(writeConfig(*r.config), QStringLiteral("t.xml"));
         QVERIFY(back.config && back.config->simulation == r.config->simulation);
     }
@@ -154,6 +156,9 @@ private Q_SLOTS:
         QTest::newRow("no trials")
             << minimal("", "<parameter><simulation trials=\"0\"/></parameter>\n")
             << "t.xml:6:|'trials' must be an integer in [1, 1000], got '0'";
+        QTest::newRow("idle joints")
+            << minimal("", "<parameter><simulation idle_joints=\"stiff\"/></parameter>\n")
+            << "t.xml:6:|'idle_joints' must be one of servo, rigid, got 'stiff'";
         QTest::newRow("unknown face")
             << minimal("<module id=\"c\"><connection parent_face=\"C+q\" face=\"A-x\"/></module>")
             << "t.xml:4:|unknown parent_face 'C+q'";
