@@ -5,10 +5,12 @@
      trials="3" starts turned 120 degrees apart: PSO, 20 particles x 50 iterations, seed 1
      (roombots optimize on that file with trials="3", 62 min on both cores). It walks 2.79 m in
      30 s; from 8 starts turned 45 degrees apart, 2.78 m (2.74 to 2.85 m) at 1 ms / 40
-     iterations and 2.69 m at 0.25 ms / 160. At 0.89 Hz the thorax swings 60 degrees, the hips
-     17 degrees, 165 degrees after it, and the legs 34 degrees about -8 degrees. Found with one
-     start per evaluation, the best gait (3.30 m at 0.98 Hz) turned back from some starts, and
-     no time step or solver setting agreed on its distance. -->
+     iterations and 2.69 m at 0.25 ms / 160 (idle joints held by servos). Simulated as this
+     file is now, its idle joints rigid: 2.78 m from 8 starts (2.72 to 2.82 m), and 2.75 m at
+     0.25 ms / 160. At 0.89 Hz the thorax swings 60 degrees, the hips 17 degrees, 165 degrees
+     after it, and the legs 34 degrees about -8 degrees. Found with one start per evaluation,
+     the best gait (3.30 m at 0.98 Hz) turned back from some starts, and no time step or solver
+     setting agreed on its distance. -->
 <roombot_config version="1" name="quadruped-frequency-optimized">
   <module_tree>
     <cpg model="phase">
@@ -106,7 +108,7 @@
     </module>
   </module_tree>
   <parameter>
-    <simulation duration="30" time_step="0.001" control_step="0.01" settle_time="0" gravity="9.81" friction="1" solver="quickstep" solver_iterations="40" idle_joints="servo" contact_stiffness="100000" contact_damping="750" trials="3"/>
+    <simulation duration="30" time_step="0.001" control_step="0.01" settle_time="0" gravity="9.81" friction="1" solver="quickstep" solver_iterations="40" idle_joints="rigid" contact_stiffness="100000" contact_damping="750" trials="3"/>
     <servo controller="p" kp="10" ki="0" kd="0" max_speed="2.618" max_torque="5"/>
   </parameter>
   <optimizer algorithm="pso" seed="1" iterations="50">

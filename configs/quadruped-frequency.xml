@@ -3,7 +3,8 @@
 <!-- The seed's quadruped (configs/quadruped.xml) for its second experiment (seed 3.2.1): the
      same CPG with the frequency of all seven neurons open, shared, up to 1 Hz. With one start
      per evaluation, as the seed, the best gait turns back from some starts; with trials="3" it
-     does not (configs/quadruped-frequency-optimized.xml). -->
+     does not (configs/quadruped-frequency-optimized.xml). Simulated as configs/quadruped.xml,
+     at 1 ms / 40 with the idle joints rigid. -->
 <roombot_config version="1" name="quadruped-frequency">
   <module_tree>
     <cpg model="phase">
@@ -101,7 +102,7 @@
     </module>
   </module_tree>
   <parameter>
-    <simulation duration="30" time_step="0.001" control_step="0.01" settle_time="0" gravity="9.81" friction="1" solver="quickstep" solver_iterations="40" idle_joints="servo" contact_stiffness="100000" contact_damping="750" trials="1"/>
+    <simulation duration="30" time_step="0.001" control_step="0.01" settle_time="0" gravity="9.81" friction="1" solver="quickstep" solver_iterations="40" idle_joints="rigid" contact_stiffness="100000" contact_damping="750" trials="1"/>
     <servo controller="p" kp="10" ki="0" kd="0" max_speed="2.618" max_torque="5"/>
   </parameter>
   <optimizer algorithm="pso" seed="1" iterations="50">

@@ -6,9 +6,10 @@
      physics of that time, and walks 2.04 m with what came after (contacts found ahead of
      impact, one collision sphere per cube, warm-started hinges, compliant friction); from 8
      starts turned 45 degrees apart, 2.02 m on average (standard error 0.005) at 1 ms / 40
-     iterations and 1.96 m at 0.25 ms / 40. The optimizer stilled the hips and the thorax: the
-     legs swing 88 degrees about -33 degrees, legs a and c together and b and d half a period
-     later. -->
+     iterations and 1.96 m at 0.25 ms / 40. Simulated as this file is now, its idle joints
+     rigid: 2.03 m from 8 starts (2.01 to 2.04 m), and 1.97 m at 0.25 ms / 160. The optimizer
+     stilled the hips and the thorax: the legs swing 88 degrees about -33 degrees, legs a and c
+     together and b and d half a period later. -->
 <roombot_config version="1" name="quadruped-optimized">
   <module_tree>
     <cpg model="phase">
@@ -106,7 +107,7 @@
     </module>
   </module_tree>
   <parameter>
-    <simulation duration="30" time_step="0.001" control_step="0.01" settle_time="0" gravity="9.81" friction="1" solver="quickstep" solver_iterations="40" idle_joints="servo" contact_stiffness="100000" contact_damping="750" trials="1"/>
+    <simulation duration="30" time_step="0.001" control_step="0.01" settle_time="0" gravity="9.81" friction="1" solver="quickstep" solver_iterations="40" idle_joints="rigid" contact_stiffness="100000" contact_damping="750" trials="1"/>
     <servo controller="p" kp="10" ki="0" kd="0" max_speed="2.618" max_torque="5"/>
   </parameter>
   <optimizer algorithm="pso" seed="1" iterations="50">

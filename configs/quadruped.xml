@@ -4,7 +4,10 @@
      (body J0, J2) at +60/-60 degrees and thorax (body J1) at 180 degrees give the most
      symmetric posture. The 7-neuron phase-oscillator CPG (seed Fig. 3.2) drives the hips, the
      thorax and one joint per leg at 0.25 Hz; open parameters: leg amplitude and offset (shared
-     by the four legs), hip amplitude (shared), thorax amplitude, hip-thorax phase bias. -->
+     by the four legs), hip amplitude (shared), thorax amplitude, hip-thorax phase bias. It is
+     simulated at 1 ms / 40 iterations with its 8 idle joints (no neuron drives them) rigid,
+     1.8 times faster than with servo-held idle joints; there the chapter-3 gaits walk within
+     2.6% of 0.25 ms / 160 (README, Simulation). -->
 <roombot_config version="1" name="quadruped">
   <module_tree>
     <cpg model="phase">
@@ -102,7 +105,7 @@
     </module>
   </module_tree>
   <parameter>
-    <simulation duration="30" time_step="0.001" control_step="0.01" settle_time="0" gravity="9.81" friction="1" solver="quickstep" solver_iterations="40" idle_joints="servo" contact_stiffness="100000" contact_damping="750" trials="1"/>
+    <simulation duration="30" time_step="0.001" control_step="0.01" settle_time="0" gravity="9.81" friction="1" solver="quickstep" solver_iterations="40" idle_joints="rigid" contact_stiffness="100000" contact_damping="750" trials="1"/>
     <servo controller="p" kp="10" ki="0" kd="0" max_speed="2.618" max_torque="5"/>
   </parameter>
   <optimizer algorithm="pso" seed="1" iterations="50">

@@ -161,14 +161,26 @@ int main(int argc, char** argv) {
     }
     const model::RobotConfig& config = *r.config;
     const double duration = config.simulation.duration;
+    const sim::PhysicsModel pm = sim::PhysicsModel::build(config.design, sim::rigidJoints(config));
+    int hinges = 0;
+    for (size_t j = 0; j < pm.joints.size(); ++j)
+        hinges += pm.isHinge(j) ? 1 : 0;
     std::printf(
-        "quadruped: %d bodies, %d joints, time step %g s, %d solver iterations, %g s simulated\n\n",
-        int(sim::PhysicsModel::build(config.design).bodies.size()), 15, config.simulation.timeStep,
-        config.simulation.solverIterations, duration);
+        "quadruped: %d bodies, %d hinges (idle joints %s), time step %g s, %d solver "
+        "iterations, %g s simulated\n\n",
+        int(pm.bodies.size()), hinges, qPrintable(config.simulation.idleJoints),
+        config.simulation.timeStep, config.simulation.solverIterations, duration);
 
-    // one evaluation vs the bare loop, alternated, best of three each
-    double ours = 1e9, bare = 1e9;
-    double bareContacts = 0, ourContacts = 0;
+    // the same robot and gait at a new robot's defaults: 1 ms, 40 iterations, idle joints held
+    // by their servos
+    model::RobotConfig defaults = config;
+    defaults.simulation.timeStep = model::SimulationSettings().timeStep;
+    defaults.simulation.solverIterations = model::SimulationSettings().solverIterations;
+    defaults.simulation.idleJoints = model::SimulationSettings().idleJoints;
+
+    // one evaluation vs the bare loop (and at the defaults), alternated, best of three each
+    double ours = 1e9, bare = 1e9, slow = 1e9;
+    double bareContacts = 0, ourContacts = 0, slowContacts = 0;
     const std::vector<std::vector<double>> targets = servoTargets(config);
     for (int rep = 0; rep < 3; ++rep) {
         QElapsedTimer clock;
@@ -177,13 +189,20 @@ int main(int argc, char** argv) {
         ours = std::min(ours, seconds(clock));
         ourContacts = g.contactsMean;
         bare = std::min(bare, bareOdeLoop(config, targets, &bareContacts));
+        clock.restart();
+        const sim::GaitResult d = sim::evaluateGait(defaults);
+        slow = std::min(slow, seconds(clock));
+        slowContacts = d.contactsMean;
     }
-    std::printf("%-34s %10s %14s %10s\n", "one 30-s evaluation, one core", "wall [s]",
+    std::printf("%-44s %10s %14s %10s\n", "one 30-s evaluation, one core", "wall [s]",
                 "real-time x", "contacts");
-    std::printf("%-34s %10.3f %14.0f %10.1f\n", "Roombots Studio simulation", ours, duration / ours,
+    std::printf("%-44s %10.3f %14.0f %10.1f\n", "Roombots Studio simulation", ours, duration / ours,
                 ourContacts);
-    std::printf("%-34s %10.3f %14.0f %10.1f\n", "bare ODE loop (same world, P loop)", bare,
+    std::printf("%-44s %10.3f %14.0f %10.1f\n", "bare ODE loop (same world, P loop)", bare,
                 duration / bare, bareContacts);
+    std::printf("%-44s %10.3f %14.0f %10.1f\n", "simulation at 1 ms / 40, idle joints servo", slow,
+                duration / slow, slowContacts);
+    std::printf("speed-up of the file's settings over those defaults: %.2f\n", slow / ours);
     std::printf("overhead ratio: %.2f\n\n", ours / bare);
 
     // thread scaling

@@ -40,6 +40,7 @@ private Q_SLOTS:
         // the walking robot's weight (0.022 rad in 5 s); held rigid they cannot, and ODE has
         // one hinge per driven joint only
         model::RobotConfig c = loadConfig("quadruped-optimized.xml");
+        c.simulation.idleJoints = QStringLiteral("servo");
         const sim::GaitResult servo = sim::evaluateGait(c, 5.0);
         QVERIFY2(servo.ok, qPrintable(servo.error));
         QCOMPARE(servo.joints, 15);

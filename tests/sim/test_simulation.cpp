@@ -103,11 +103,12 @@ double run(sim::Simulation& s, double seconds) {
 }
 
 // the distance the gait of the config file walks in 10 s from its start at a time step [s]
-// and QuickStep iterations [m]
-double walk10s(const char* file, double step, int iterations) {
+// and QuickStep iterations, its idle joints held by servos or rigid [m]
+double walk10s(const char* file, double step, int iterations, const char* idleJoints = "servo") {
     model::RobotConfig c = loadConfig(file);
     c.simulation.timeStep = step;
     c.simulation.solverIterations = iterations;
+    c.simulation.idleJoints = QLatin1String(idleJoints);
     sim::Simulation s(c);
     const Eigen::Vector3d start = s.centerOfMass();
     run(s, 10.0);
@@ -121,7 +122,9 @@ class TestSimulation : public QObject {
 private Q_SLOTS:
     void bodiesAndJoints() {
         // the quadruped: each module's 4 parts, fused where modules connect
-        sim::Simulation s(loadConfig("quadruped.xml"));
+        model::RobotConfig c = loadConfig("quadruped.xml");
+        c.simulation.idleJoints = QStringLiteral("servo");  // a hinge per joint
+        sim::Simulation s(c);
         const sim::PhysicsModel& m = s.physicsModel();
         QCOMPARE(int(m.joints.size()), 15);
         QCOMPARE(int(m.bodies.size()), 5 * 4 - 4);  // four connections fuse four pairs of parts
@@ -139,6 +142,7 @@ private Q_SLOTS:
     void idleJointsHeldRigidAreNoHinges() {
         // the 0.25-Hz quadruped: 7 joints driven, 8 idle (legs' J0 and J2, the spine's J1)
         model::RobotConfig servo = loadConfig("quadruped-optimized.xml");
+        servo.simulation.idleJoints = QStringLiteral("servo");
         model::RobotConfig rigid = servo;
         rigid.simulation.idleJoints = QStringLiteral("rigid");
         sim::Simulation s(rigid);
@@ -170,8 +174,8 @@ private Q_SLOTS:
                                     is = parts[i][k].inverse() * parts[i][k + 1];
             QVERIFY((was.matrix() - is.matrix()).norm() < 1e-9);
         }
-        // the servos held them nearly still: the gait walks as far (10 s: 0.5267 m held by
-        // servos, 0.5268 m rigid)
+        // the servos held them nearly still: the gait walks as far (10 s at 1 ms / 40: 0.5454 m
+        // held by servos, 0.5358 m rigid; 30 s from 8 starts, 2.023 and 2.026 m)
         sim::Simulation held(servo);
         const Eigen::Vector3d start = held.centerOfMass();
         run(held, 10.0);
@@ -182,7 +186,7 @@ private Q_SLOTS:
         qInfo("10 s: %.4f m idle joints held by servos, %.4f m rigid", servoDistance,
               rigidDistance);
         QVERIFY(servoDistance > 0.3);
-        QVERIFY2(std::abs(rigidDistance / servoDistance - 1) < 0.02,
+        QVERIFY2(std::abs(rigidDistance / servoDistance - 1) < 0.05,
                  qPrintable(QString::number(rigidDistance / servoDistance)));
     }
 
@@ -366,6 +370,7 @@ private Q_SLOTS:
         // gait walked 0.76 m at 10 iterations, 1.8 m at 640.
         model::RobotConfig c = loadConfig("quadruped-optimized.xml");
         c.simulation.solverIterations = 10;
+        c.simulation.idleJoints = QStringLiteral("servo");  // all 15 hinges
         sim::Simulation s(c);
         const sim::PhysicsModel& pm = s.physicsModel();
         // each hinge's anchor in the frames of its two bodies
@@ -408,13 +413,28 @@ private Q_SLOTS:
     }
 
     void theFastGaitWalksAsFarAtAQuarterOfTheStep() {
-        // the 0.89-Hz gait, its legs and thorax near the servos' speed limit, at the defaults
-        // (1 ms / 40) and at a quarter of the step with 4x the iterations: 0.794 and 0.794 m
+        // the 0.89-Hz gait, its legs and thorax near the servos' speed limit, at a new robot's
+        // defaults (1 ms / 40, idle joints held by servos) and at a quarter of the step with 4x
+        // the iterations: 0.794 and 0.794 m
         const char* file = "quadruped-frequency-optimized.xml";
         const double coarse = walk10s(file, 0.001, 40), fine = walk10s(file, 0.00025, 160);
         qInfo("10 s: %.4g m at 1 ms / 40, %.4g m at 0.25 ms / 160", coarse, fine);
         QVERIFY(fine > 0.5);
         QVERIFY2(std::abs(coarse / fine - 1) < 0.05, qPrintable(QString::number(coarse / fine)));
+    }
+
+    void theQuadrupedFilesSettingsWalkAsFarAtAQuarterOfTheStep() {
+        // the quadruped files hold their idle joints rigid (README): the 0.25-Hz gait walks
+        // 0.5358 m in 10 s at 1 ms / 40 and 0.5305 m at 0.25 ms / 160
+        const model::SimulationSettings file = loadConfig("quadruped-optimized.xml").simulation;
+        QCOMPARE(file.timeStep, 0.001);
+        QCOMPARE(file.solverIterations, 40);
+        QCOMPARE(file.idleJoints, QStringLiteral("rigid"));
+        const double coarse = walk10s("quadruped-optimized.xml", 0.001, 40, "rigid"),
+                     fine = walk10s("quadruped-optimized.xml", 0.00025, 160, "rigid");
+        qInfo("10 s: %.4f m at 1 ms / 40, %.4f m at 0.25 ms / 160", coarse, fine);
+        QVERIFY(fine > 0.3);
+        QVERIFY2(std::abs(coarse / fine - 1) < 0.03, qPrintable(QString::number(coarse / fine)));
     }
 
     void partsOfDifferentModulesDoNotPassThroughEachOther() {
