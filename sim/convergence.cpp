@@ -19,9 +19,7 @@ QString SolverSetting::label() const {
 
 std::optional<QString> settingProblem(const SolverSetting& setting,
                                       const model::SimulationSettings& s) {
-    // the configuration reader's rule (core/model/config_xml.cpp)
-    const double ratio = s.controlStep / setting.timeStep;
-    if (ratio < 1 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-6)
+    if (!model::controlStepFits(s.controlStep, setting.timeStep))
         return QStringLiteral("%1: the time step must divide the control step, %2 ms")
             .arg(setting.label())
             .arg(s.controlStep * 1000, 0, 'g', 6);

@@ -53,9 +53,7 @@ GaitResult runOnce(const model::RobotConfig& config, double duration,
         r.duration = sim.time();
         r.timeStep = sim.timeStep();
         r.bodies = static_cast<int>(sim.physicsModel().bodies.size());
-        r.joints = 0;
-        for (size_t j = 0; j < sim.physicsModel().joints.size(); ++j)
-            r.joints += sim.physicsModel().isHinge(j) ? 1 : 0;
+        r.joints = sim.physicsModel().hingeCount();
         r.contactsMean = sim.meanContactCount();
         r.trackingErrorRms = samples ? std::sqrt(squaredError / static_cast<double>(samples)) : 0.0;
         if (r.error.isEmpty()) {

@@ -111,6 +111,13 @@ PhysicsModel PhysicsModel::build(const model::RobotDesign& design, const std::ve
     return pm;
 }
 
+int PhysicsModel::hingeCount() const {
+    int n = 0;
+    for (size_t j = 0; j < joints.size(); ++j)
+        n += isHinge(j) ? 1 : 0;
+    return n;
+}
+
 int PhysicsModel::bodyOf(int module, int part) const {
     return bodyOfPart_[static_cast<size_t>(module)][static_cast<size_t>(part)];
 }

@@ -51,6 +51,8 @@ struct PhysicsModel {
 
     /// Whether joint j turns (its sides are different bodies).
     bool isHinge(size_t j) const { return joints[j].body1 != joints[j].body2; }
+    /// The joints that turn: ODE's hinges.
+    int hingeCount() const;
 
     /// Index of the body holding part `part` of module `module`.
     int bodyOf(int module, int part) const;

@@ -6,6 +6,7 @@
 
 #include <QString>
 #include <QStringList>
+#include <cmath>
 #include <map>
 
 namespace roombots::model {
@@ -40,6 +41,13 @@ struct SimulationSettings {
                a.trials == b.trials;
     }
 };
+
+/// Whether controlStep is a whole number (at least 1) of physics steps timeStep [s]: the rule
+/// a configuration's <simulation> follows.
+inline bool controlStepFits(double controlStep, double timeStep) {
+    const double ratio = controlStep / timeStep;
+    return ratio >= 1 - 1e-9 && std::abs(ratio - std::round(ratio)) <= 1e-6;
+}
 
 /// Servo settings, the same for every joint.
 struct ServoSettings {

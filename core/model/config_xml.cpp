@@ -596,8 +596,7 @@ void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     s.trials = static_cast<int>(a.integer("trials", s.trials, 1, 1000));
     if (s.settleTime >= s.duration)
         ctx.error(n, QStringLiteral("<simulation>: settle_time must be less than duration"));
-    const double ratio = s.controlStep / s.timeStep;
-    if (ratio < 1 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-6)
+    if (!controlStepFits(s.controlStep, s.timeStep))
         ctx.error(
             n, QStringLiteral("<simulation>: control_step must be a whole multiple of time_step"));
 }

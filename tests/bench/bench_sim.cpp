@@ -162,13 +162,10 @@ int main(int argc, char** argv) {
     const model::RobotConfig& config = *r.config;
     const double duration = config.simulation.duration;
     const sim::PhysicsModel pm = sim::PhysicsModel::build(config.design, sim::rigidJoints(config));
-    int hinges = 0;
-    for (size_t j = 0; j < pm.joints.size(); ++j)
-        hinges += pm.isHinge(j) ? 1 : 0;
     std::printf(
         "quadruped: %d bodies, %d hinges (idle joints %s), time step %g s, %d solver "
         "iterations, %g s simulated\n\n",
-        int(pm.bodies.size()), hinges, qPrintable(config.simulation.idleJoints),
+        int(pm.bodies.size()), pm.hingeCount(), qPrintable(config.simulation.idleJoints),
         config.simulation.timeStep, config.simulation.solverIterations, duration);
 
     // the same robot and gait at a new robot's defaults: 1 ms, 40 iterations, idle joints held
