@@ -1,6 +1,7 @@
 // Simulation speed, printed as figures (never asserted):
 //   bench_sim            one 30-s quadruped evaluation on one core, side by side with a bare
-//                        ODE loop of the same bodies, joints and ground contacts; thread scaling
+//                        ODE loop of the same bodies, joints and ground contacts; what a step
+//                        costs against the solver iterations; thread scaling
 //   bench_sim --pso      plus a seed-sized PSO run (20 particles x 50 iterations of 30 s)
 #include "core/model/config_xml.h"
 #include "core/optim/factory.h"
@@ -133,6 +134,43 @@ double bareOdeLoop(const model::RobotConfig& config,
 }
 
 // evaluations per second of n evaluations on a pool of threads
+// The wall time of one evaluation of config at time step h and each of iterations, fitted as
+// fixed + perIteration * iterations by least squares; both printed per physics step [us], with
+// the real-time factor the fixed part alone would allow (no solver iterations at all).
+void stepCost(const model::RobotConfig& config, double h, const std::vector<int>& iterations) {
+    std::vector<double> wall;
+    for (int it : iterations) {
+        model::RobotConfig c = config;
+        c.simulation.timeStep = h;
+        c.simulation.solverIterations = it;
+        double best = 1e9;
+        for (int rep = 0; rep < 2; ++rep) {
+            QElapsedTimer clock;
+            clock.start();
+            sim::evaluateGait(c);
+            best = std::min(best, seconds(clock));
+        }
+        wall.push_back(best);
+    }
+    const double n = double(iterations.size());
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (size_t i = 0; i < wall.size(); ++i) {
+        sx += iterations[i];
+        sy += wall[i];
+        sxx += double(iterations[i]) * iterations[i];
+        sxy += iterations[i] * wall[i];
+    }
+    const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    const double fixed = (sy - slope * sx) / n;
+    const double steps = config.simulation.duration / h;
+    std::printf("time step %g ms:", h * 1e3);
+    for (size_t i = 0; i < wall.size(); ++i)
+        std::printf("  %d iterations %.3f s", iterations[i], wall[i]);
+    std::printf(
+        "\n  per step %.2f us + %.3f us per iteration; without any iterations %.0fx real time\n",
+        fixed / steps * 1e6, slope / steps * 1e6, config.simulation.duration / fixed);
+}
+
 double evaluationsPerSecond(const model::RobotConfig& config, int threads, int n) {
     sim::GaitCalculator calc(config);
     const optim::ParameterSpace space = sim::parameterSpace(config);
@@ -201,6 +239,13 @@ int main(int argc, char** argv) {
                 duration / slow, slowContacts);
     std::printf("speed-up of the file's settings over those defaults: %.2f\n", slow / ours);
     std::printf("overhead ratio: %.2f\n\n", ours / bare);
+
+    // what a step costs: the solver's iterations, and all the rest (ODE's other stages,
+    // collisions, servos, the CPG), which no iteration count removes
+    std::printf("one 30-s evaluation against the solver iterations (best of two each)\n");
+    stepCost(config, config.simulation.timeStep, {10, 20, 40, 80});
+    stepCost(config, 2 * config.simulation.timeStep, {10, 20, 40, 80});
+    std::printf("\n");
 
     // thread scaling
     const int n = 8;
