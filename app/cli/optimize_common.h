@@ -35,6 +35,7 @@ struct OptimizeOptions {
     QString checkpointPath;
     QString resumePath;
     SettingsMap settings;  // --set NAME=VALUE
+    int checkStarts = 8;   // CONFIG.xml: starts the best gait is checked from, 0 for none
 };
 
 /// The command-line options of OptimizeOptions, with their help.
@@ -74,12 +75,21 @@ struct OptimizeParser {
                        "FILE."),
         QStringLiteral("FILE")};
 
+    QCommandLineOption checkStarts{
+        QStringLiteral("check-starts"),
+        QStringLiteral("With CONFIG.xml: once the run is over, simulate the best gait from K "
+                       "starts turned 360/K degrees apart and print its mean distance and "
+                       "range (default 8; 0: no check). An optimizer's best is often a lucky "
+                       "run of a gait whose distance depends on its start."),
+        QStringLiteral("K"), QStringLiteral("8")};
+
     /// false: no --threads option (the command says where evaluations run in its own way).
     bool withThreads = true;
 
     /// Adds the options to parser.
     void addTo(QCommandLineParser& parser) const {
-        parser.addOptions({algorithm, budget, seed, set, json, log, checkpoint, resume});
+        parser.addOptions(
+            {algorithm, budget, seed, set, json, log, checkpoint, resume, checkStarts});
         if (withThreads)
             parser.addOption(threads);
     }
@@ -105,6 +115,7 @@ struct OptimizeParser {
         }
         if (withThreads)
             o->threads = intOption(parser, QStringLiteral("threads"), 0, 1024, &ok);
+        o->checkStarts = intOption(parser, QStringLiteral("check-starts"), 0, 360, &ok);
         o->json = parser.isSet(json);
         o->logPath = parser.value(log);
         o->checkpointPath = parser.value(checkpoint);

@@ -104,6 +104,8 @@ private Q_SLOTS:
         QTest::newRow("no mode") << QStringList{} << "expected one CONFIG.xml or --function NAME";
         QTest::newRow("both modes") << QStringList{"configs/quadruped.xml", "--function", "sphere"}
                                     << "expected one CONFIG.xml or --function NAME";
+        QTest::newRow("check starts")
+            << QStringList{"--function", "sphere", "--check-starts", "-1"} << "--check-starts";
         QTest::newRow("iterations without config")
             << QStringList{"--function", "sphere", "--iterations", "3"} << "need a CONFIG.xml";
         QTest::newRow("function") << QStringList{"--function", "banana"} << "got 'banana'";

@@ -289,6 +289,39 @@ private Q_SLOTS:
         QVERIFY(std::abs(a.value(QStringLiteral("best_distance")).toDouble() -
                          (1 / objective - 1)) < 1e-9);
         QVERIFY(a.value(QStringLiteral("wall_time")).toDouble() > 0);
+        // the best gait checked from 8 starts turned 45 degrees apart; the first start is the
+        // one the optimizer ran it from
+        const QJsonObject starts = a.value(QStringLiteral("starts")).toObject();
+        QCOMPARE(starts.value(QStringLiteral("count")).toInt(), 8);
+        const QJsonArray runs = starts.value(QStringLiteral("distances")).toArray();
+        QCOMPARE(runs.size(), 8);
+        QCOMPARE(runs[0].toDouble(), a.value(QStringLiteral("best_distance")).toDouble());
+        double sum = 0, lo = 1e9, hi = -1e9;
+        for (const QJsonValue& v : runs) {
+            sum += v.toDouble();
+            lo = std::min(lo, v.toDouble());
+            hi = std::max(hi, v.toDouble());
+        }
+        const double mean = starts.value(QStringLiteral("mean")).toDouble();
+        QVERIFY(std::abs(mean - sum / 8) < 1e-12);
+        QCOMPARE(starts.value(QStringLiteral("min")).toDouble(), lo);
+        QCOMPARE(starts.value(QStringLiteral("max")).toDouble(), hi);
+        QCOMPARE(starts.value(QStringLiteral("failures")).toInt(), 0);
+        QCOMPARE(starts.value(QStringLiteral("depends_on_start")).toBool(),
+                 lo < 0.9 * mean || hi > 1.1 * mean);
+        // as text, from 2 starts; none with --check-starts 0
+        const Run text =
+            roombots({QStringLiteral("optimize"), file, QStringLiteral("--iterations"),
+                      QStringLiteral("1"), QStringLiteral("--set"), QStringLiteral("swarm_size=6"),
+                      QStringLiteral("--check-starts"), QStringLiteral("2")});
+        QCOMPARE(text.exitCode, 0);
+        QVERIFY2(text.out.contains("from 2 starts turned 180 degrees apart: mean "),
+                 text.out.constData());
+        const Run unchecked =
+            roombots(args + QStringList{QStringLiteral("--check-starts"), QStringLiteral("0")});
+        QCOMPARE(unchecked.exitCode, 0);
+        QVERIFY(
+            !QJsonDocument::fromJson(unchecked.out).object().contains(QStringLiteral("starts")));
         // the best gait written back is a valid configuration that walks that far
         QCOMPARE(roombots({QStringLiteral("validate"), best}).exitCode, 0);
         const Run replay = roombots({QStringLiteral("simulate"), best, QStringLiteral("--json")});
