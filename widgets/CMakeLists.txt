@@ -19,4 +19,5 @@ target_sources(roombots_widgets PRIVATE
   optimization_panel.h optimization_panel.cpp
   remote_worker.h remote_worker.cpp
   cpg_editor.h cpg_editor.cpp
+  simulation_settings_dialog.h simulation_settings_dialog.cpp
 )

@@ -35,6 +35,22 @@ bool DesignSnapshotCommand::mergeWith(const QUndoCommand* other) {
     return true;
 }
 
+SimulationSettingsCommand::SimulationSettingsCommand(DesignDocument* document,
+                                                     const model::SimulationSettings& before,
+                                                     const model::SimulationSettings& after)
+    : QUndoCommand(QObject::tr("Change Simulation Settings")),
+      document_(document),
+      before_(before),
+      after_(after) {}
+
+void SimulationSettingsCommand::undo() {
+    document_->setSimulation(before_);
+}
+
+void SimulationSettingsCommand::redo() {
+    document_->setSimulation(after_);
+}
+
 DesignDocument::DesignDocument(QObject* parent) : QObject(parent) {
     config_.name = QStringLiteral("robot");
     connect(&undoStack_, &QUndoStack::cleanChanged, this,
@@ -88,6 +104,18 @@ bool DesignDocument::save(const QString& path, QString* error) {
 void DesignDocument::setDesign(const model::RobotDesign& design) {
     config_.design = design;
     Q_EMIT designChanged();
+}
+
+QStringList DesignDocument::editSimulation(const model::SimulationSettings& settings) {
+    const QStringList problems = model::simulationSettingsProblems(settings);
+    if (problems.isEmpty() && !(settings == config_.simulation))
+        undoStack_.push(new SimulationSettingsCommand(this, config_.simulation, settings));
+    return problems;
+}
+
+void DesignDocument::setSimulation(const model::SimulationSettings& settings) {
+    config_.simulation = settings;
+    Q_EMIT simulationChanged();
 }
 
 }  // namespace roombots::widgets

@@ -1,7 +1,8 @@
 #pragma once
 // DesignDocument: the configuration the studio edits, its file and its undo history. Every
 // change of the design goes through edit(), which applies it to a copy, refuses what the
-// model refuses, and pushes a snapshot command on the undo stack.
+// model refuses, and pushes a snapshot command on the undo stack; changes of the simulation
+// settings go through editSimulation().
 
 #include "core/model/config.h"
 
@@ -33,6 +34,20 @@ private:
     QString mergeKey_;
     model::RobotDesign before_;
     model::RobotDesign after_;
+};
+
+/// An undoable change of the simulation settings: the settings before and after it.
+class SimulationSettingsCommand : public QUndoCommand {
+public:
+    SimulationSettingsCommand(DesignDocument* document, const model::SimulationSettings& before,
+                              const model::SimulationSettings& after);
+    void undo() override;
+    void redo() override;
+
+private:
+    DesignDocument* document_;
+    model::SimulationSettings before_;
+    model::SimulationSettings after_;
 };
 
 /// The edited configuration with its file path and undo stack.
@@ -70,9 +85,19 @@ public:
     /// Sets the design without recording an undo step (used by the undo commands).
     void setDesign(const model::RobotDesign& design);
 
+    /// Pushes an undoable command that sets the simulation settings to settings, when they
+    /// differ from the document's and break none of the file's rules
+    /// (model::simulationSettingsProblems); returns those problems, empty when done.
+    QStringList editSimulation(const model::SimulationSettings& settings);
+    /// Sets the simulation settings without recording an undo step (used by the command).
+    void setSimulation(const model::SimulationSettings& settings);
+
 Q_SIGNALS:
     /// The design changed (an edit, undo, redo, or a new document).
     void designChanged();
+    /// The simulation settings changed (an edit, undo or redo; a new document emits
+    /// designChanged).
+    void simulationChanged();
     /// The file path changed.
     void filePathChanged(const QString& path);
     /// The modified state changed.

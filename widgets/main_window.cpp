@@ -15,6 +15,7 @@
 #include "widgets/optimization_panel.h"
 #include "widgets/property_panel.h"
 #include "widgets/simulation_panel.h"
+#include "widgets/simulation_settings_dialog.h"
 #include "widgets/symmetry_panel.h"
 
 #include <QAction>
@@ -51,6 +52,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
     // the document drives every view
     connect(document_, &DesignDocument::designChanged, this, &MainWindow::designChanged);
+    connect(document_, &DesignDocument::simulationChanged, this, [this] {
+        simulation_->setConfig(document_->config());
+        optimization_->setConfig(document_->config());
+    });
     connect(document_, &DesignDocument::modifiedChanged, this, &MainWindow::updateTitle);
     connect(document_, &DesignDocument::filePathChanged, this, &MainWindow::updateTitle);
 
@@ -354,6 +359,10 @@ void MainWindow::createActions() {
             Q_EMIT properties_->removeRequested(selectedModule_);
     });
     deleteAction_->setShortcut(QKeySequence::Delete);
+    edit->addSeparator();
+    QAction* settings = edit->addAction(tr("Simulation &Settings\u2026"), this,
+                                        &MainWindow::editSimulationSettings);
+    settings->setObjectName(QStringLiteral("simulationSettingsAction"));
 
     // view menu
     QMenu* viewMenu = menuBar()->addMenu(tr("&View"));
@@ -362,6 +371,19 @@ void MainWindow::createActions() {
     viewMenu->addSeparator();
     for (QDockWidget* dock : findChildren<QDockWidget*>())
         viewMenu->addAction(dock->toggleViewAction());
+}
+
+void MainWindow::editSimulationSettings() {
+    SimulationSettingsDialog dialog(document_->config().simulation, this);
+    dialog.setObjectName(QStringLiteral("simulationSettings"));
+    if (dialog.exec() != QDialog::Accepted)
+        return;
+    // OK is disabled while the settings break a rule; a refusal here would be a bug
+    const QStringList problems = document_->editSimulation(dialog.settings());
+    if (!problems.isEmpty())
+        QMessageBox::warning(this, tr("Simulation Settings"), problems.join(QLatin1Char('\n')));
+    else
+        statusBar()->showMessage(tr("Simulation settings changed (Undo reverts them)."), 5000);
 }
 
 void MainWindow::designChanged() {

@@ -76,6 +76,9 @@ public:
     bool exportFile(const QString& format, const QString& path);
     /// Starts a new design with one module after asking about unsaved changes.
     bool newDocument();
+    /// Edit > Simulation Settings: the <simulation> settings in a dialog; OK changes them as
+    /// one undo step.
+    void editSimulationSettings();
     /// Asks about unsaved changes when there are some; false when the user cancels.
     bool maybeSave();
 

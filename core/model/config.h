@@ -49,6 +49,17 @@ inline bool controlStepFits(double controlStep, double timeStep) {
     return ratio >= 1 - 1e-9 && std::abs(ratio - std::round(ratio)) <= 1e-6;
 }
 
+/// What is wrong with s beyond its single values' ranges, as the configuration file's rules
+/// say it, one phrase each ("settle_time must be less than duration"); empty when nothing is.
+inline QStringList simulationSettingsProblems(const SimulationSettings& s) {
+    QStringList problems;
+    if (s.settleTime >= s.duration)
+        problems << QStringLiteral("settle_time must be less than duration");
+    if (!controlStepFits(s.controlStep, s.timeStep))
+        problems << QStringLiteral("control_step must be a whole multiple of time_step");
+    return problems;
+}
+
 /// Servo settings, the same for every joint.
 struct ServoSettings {
     QString controller = QStringLiteral("p");  ///< "p" (like Webots) or "pid"

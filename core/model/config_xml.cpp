@@ -594,11 +594,8 @@ void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     s.contactStiffness = a.number("contact_stiffness", s.contactStiffness, 1, 1e9);
     s.contactDamping = a.number("contact_damping", s.contactDamping, 0, 1e7);
     s.trials = static_cast<int>(a.integer("trials", s.trials, 1, 1000));
-    if (s.settleTime >= s.duration)
-        ctx.error(n, QStringLiteral("<simulation>: settle_time must be less than duration"));
-    if (!controlStepFits(s.controlStep, s.timeStep))
-        ctx.error(
-            n, QStringLiteral("<simulation>: control_step must be a whole multiple of time_step"));
+    for (const QString& problem : simulationSettingsProblems(s))
+        ctx.error(n, QStringLiteral("<simulation>: ") + problem);
 }
 
 void readServo(Context& ctx, const Node& n, ServoSettings& s) {

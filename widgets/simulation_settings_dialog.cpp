@@ -1,0 +1,129 @@
+#include "widgets/simulation_settings_dialog.h"
+
+#include <QComboBox>
+#include <QDialogButtonBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QVBoxLayout>
+#include <algorithm>
+
+namespace roombots::widgets {
+
+using model::SimulationSettings;
+
+SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& settings,
+                                                   QWidget* parent)
+    : QDialog(parent), original_(settings) {
+    setWindowTitle(tr("Simulation Settings"));
+    auto* layout = new QVBoxLayout(this);
+    form_ = new QFormLayout;
+    layout->addLayout(form_);
+
+    addNumber(tr("Duration [s]"), &SimulationSettings::duration, 1, 0.001, 1e5, 3,
+              tr("Simulated time of one evaluation"));
+    addNumber(tr("Settle time [s]"), &SimulationSettings::settleTime, 1, 0, 1e5, 3,
+              tr("Time before the distance is measured"));
+    addNumber(tr("Time step [ms]"), &SimulationSettings::timeStep, 1e3, 0.01, 100, 3,
+              tr("Physics step; it must divide the control step"));
+    addNumber(tr("Control step [ms]"), &SimulationSettings::controlStep, 1e3, 0.01, 1000, 3,
+              tr("Period of the CPG and of the servo commands"));
+
+    solver_ = new QComboBox(this);
+    solver_->addItem(tr("QuickStep (iterative)"), QStringLiteral("quickstep"));
+    solver_->addItem(tr("Exact (ODE's LCP, slow)"), QStringLiteral("exact"));
+    solver_->setCurrentIndex(std::max(0, solver_->findData(settings.solver)));
+    form_->addRow(tr("Solver"), solver_);
+    iterations_ = new QSpinBox(this);
+    iterations_->setRange(1, 10000);
+    iterations_->setValue(settings.solverIterations);
+    iterations_->setToolTip(tr("Iterations of QuickStep per step"));
+    form_->addRow(tr("Solver iterations"), iterations_);
+
+    idleJoints_ = new QComboBox(this);
+    idleJoints_->addItem(tr("Held by their servos"), QStringLiteral("servo"));
+    idleJoints_->addItem(tr("Rigid (no hinge)"), QStringLiteral("rigid"));
+    idleJoints_->setCurrentIndex(std::max(0, idleJoints_->findData(settings.idleJoints)));
+    idleJoints_->setToolTip(tr("Joints no neuron drives"));
+    form_->addRow(tr("Idle joints"), idleJoints_);
+    trials_ = new QSpinBox(this);
+    trials_->setRange(1, 1000);
+    trials_->setValue(settings.trials);
+    trials_->setToolTip(
+        tr("Runs per evaluation from starts turned 360/trials degrees apart; the distance is "
+           "their mean"));
+    form_->addRow(tr("Trials per evaluation"), trials_);
+
+    addNumber(tr("Gravity [m/s\u00b2]"), &SimulationSettings::gravity, 1, 0, 100, 3, QString());
+    addNumber(tr("Friction"), &SimulationSettings::friction, 1, 0, 100, 3,
+              tr("Coulomb friction coefficient with the ground and between parts"));
+    addNumber(tr("Contact stiffness [N/m]"), &SimulationSettings::contactStiffness, 1, 1, 1e9, 0,
+              QString());
+    addNumber(tr("Contact damping [N s/m]"), &SimulationSettings::contactDamping, 1, 0, 1e7, 1,
+              QString());
+
+    auto* hint = new QLabel(tr("A gait's distance depends on the time step and the solver: "
+                               "after changing them, use Check convergence in the Simulation "
+                               "panel."),
+                            this);
+    hint->setWordWrap(true);
+    layout->addWidget(hint);
+    problem_ = new QLabel(this);
+    problem_->setObjectName(QStringLiteral("problem"));
+    problem_->setStyleSheet(QStringLiteral("color: #b00020"));
+    problem_->setWordWrap(true);
+    layout->addWidget(problem_);
+    buttons_ = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
+    layout->addWidget(buttons_);
+    connect(buttons_, &QDialogButtonBox::accepted, this, &QDialog::accept);
+    connect(buttons_, &QDialogButtonBox::rejected, this, &QDialog::reject);
+    connect(solver_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+            &SimulationSettingsDialog::check);
+    check();
+}
+
+QDoubleSpinBox* SimulationSettingsDialog::addNumber(const QString& label,
+                                                    double SimulationSettings::*member,
+                                                    double scale, double min, double max,
+                                                    int decimals, const QString& tip) {
+    auto* box = new QDoubleSpinBox(this);
+    box->setDecimals(decimals);
+    box->setRange(min, max);
+    box->setValue(original_.*member * scale);
+    box->setToolTip(tip);
+    form_->addRow(label, box);
+    numbers_.push_back({box, scale, member, box->value()});
+    connect(box, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
+            &SimulationSettingsDialog::check);
+    return box;
+}
+
+SimulationSettings SimulationSettingsDialog::settings() const {
+    SimulationSettings s = original_;
+    for (const NumberField& f : numbers_) {
+        // what the box showed at first stands for the original value
+        if (f.box->value() != f.shown)
+            s.*f.member = f.box->value() / f.scale;
+    }
+    s.solver = solver_->currentData().toString();
+    s.solverIterations = iterations_->value();
+    s.idleJoints = idleJoints_->currentData().toString();
+    s.trials = trials_->value();
+    return s;
+}
+
+QStringList SimulationSettingsDialog::problems() const {
+    return model::simulationSettingsProblems(settings());
+}
+
+void SimulationSettingsDialog::check() {
+    iterations_->setEnabled(solver_->currentData().toString() == QLatin1String("quickstep"));
+    const QStringList p = problems();
+    problem_->setText(p.join(QLatin1Char('\n')));
+    problem_->setVisible(!p.isEmpty());
+    buttons_->button(QDialogButtonBox::Ok)->setEnabled(p.isEmpty());
+}
+
+}  // namespace roombots::widgets
