@@ -227,4 +227,42 @@ QString convergenceReport(const std::vector<SettingResult>& rows, double toleran
     return text + QLatin1Char('\n');
 }
 
+QString StartsCheck::summary() const {
+    const int n = static_cast<int>(runs.distances.size());
+    QString text = QStringLiteral("from %1 starts turned %2 degrees apart: ")
+                       .arg(n)
+                       .arg(360.0 / std::max(1, n), 0, 'g', 4);
+    if (runs.failures < n)
+        text += QStringLiteral("mean %1 m, runs %2 to %3 m")
+                    .arg(runs.mean, 0, 'f', 4)
+                    .arg(min, 0, 'f', 3)
+                    .arg(max, 0, 'f', 3);
+    if (runs.failures > 0)
+        text += QStringLiteral("%1%2 failed (%3)")
+                    .arg(runs.failures < n ? QStringLiteral("; ") : QString())
+                    .arg(runs.failures)
+                    .arg(runs.firstError);
+    return text;
+}
+
+std::optional<StartsCheck> checkFromStarts(const model::RobotConfig& config, int starts,
+                                           int threads, const std::atomic<bool>* stop) {
+    const std::vector<SettingResult> rows =
+        runConvergenceStudy(config, {settingOf(config.simulation)}, starts, threads, 0, {}, stop);
+    if (rows.empty())
+        return std::nullopt;
+    StartsCheck c;
+    c.runs = rows.front();
+    c.min = std::numeric_limits<double>::infinity();
+    c.max = -c.min;
+    for (double d : c.runs.distances)
+        if (!std::isnan(d)) {
+            c.min = std::min(c.min, d);
+            c.max = std::max(c.max, d);
+        }
+    c.dependsOnStart =
+        c.runs.failures > 0 || c.min < 0.9 * c.runs.mean || c.max > 1.1 * c.runs.mean;
+    return c;
+}
+
 }  // namespace roombots::sim

@@ -95,4 +95,22 @@ ConvergenceVerdict convergenceVerdict(const std::vector<SettingResult>& rows,
 /// the study has one, on the last line.
 QString convergenceReport(const std::vector<SettingResult>& rows, double tolerancePercent);
 
+/// A gait from K starts turned 360/K degrees apart, at its file's settings: does its distance
+/// depend on the start? An optimizer compares one run per gait (or the file's trials), and the
+/// best of many such runs is often a lucky one of a gait that walks much less from most starts.
+struct StartsCheck {
+    SettingResult runs;           ///< the K runs (runs.mean, runs.failures, ...)
+    double min = 0, max = 0;      ///< of the runs that did not fail [m]
+    bool dependsOnStart = false;  ///< a run 10% or more from the mean, or a failed one
+
+    /// "from 8 starts turned 45 degrees apart: mean 2.0743 m, runs 2.065 to 2.096 m", with the
+    /// failures and the first one's reason when some failed.
+    QString summary() const;
+};
+
+/// Runs config from starts (>= 1) turned 360/starts degrees apart on threads threads (the
+/// result does not depend on their number). Nothing when *stop turned true before the end.
+std::optional<StartsCheck> checkFromStarts(const model::RobotConfig& config, int starts,
+                                           int threads, const std::atomic<bool>* stop = nullptr);
+
 }  // namespace roombots::sim

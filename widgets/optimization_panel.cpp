@@ -7,6 +7,7 @@
 #include "core/optim/run.h"
 #include "core/optim/thread_pool_evaluator.h"
 #include "core/util/error.h"
+#include "sim/convergence.h"
 #include "sim/gait_evaluation.h"
 #include "widgets/remote_worker.h"
 
@@ -243,6 +244,11 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     auto* layout = new QVBoxLayout(this);
     layout->addLayout(columns, 1);
     layout->addWidget(progress_);
+    starts_ = new QLabel(this);
+    starts_->setObjectName(QStringLiteral("startsCheck"));
+    starts_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+    starts_->hide();
+    layout->addWidget(starts_);
 
     connect(algorithm_, &QComboBox::currentTextChanged, this, &OptimizationPanel::fillSettings);
     connect(mode_, &QTabWidget::currentChanged, runButtons_, &QStackedWidget::setCurrentIndex);
@@ -473,19 +479,36 @@ bool OptimizationPanel::launch(std::unique_ptr<optim::Optimizer> optimizer) {
         optim::RunOptions options;
         options.checkpointPath = checkpoint;
         bool cancelled = false;
-        QString reason, error;
+        QString reason, error, check;
         try {
             const optim::RunResult r =
                 optim::runOptimization(*shared, evaluator, callbacks, options);
             cancelled = r.cancelled;
             reason = r.stopReason;
+            // the best gait from 8 starts: the best of many single runs is often a lucky one
+            if (!cancelled && std::isfinite(r.bestValue) &&
+                r.bestParameters.size() == sim::parameterSpace(config).size()) {
+                QMetaObject::invokeMethod(
+                    this,
+                    [this] { showStartsCheck(tr("Checking the best gait from 8 starts\u2026")); },
+                    Qt::QueuedConnection);
+                const std::optional<sim::StartsCheck> c = sim::checkFromStarts(
+                    sim::withParameters(config, r.bestParameters), 8, threads, &cancel_);
+                if (c)
+                    check = tr("Best gait %1").arg(c->summary()) +
+                            (c->dependsOnStart
+                                 ? tr(" \u2014 its distance depends on its start: the best "
+                                      "may be a lucky run (Check convergence tells more)")
+                                 : QString());
+            }
         } catch (const Error& e) {
             error = e.message();
         } catch (const std::exception& e) {
             error = QString::fromLocal8Bit(e.what());
         }
         QMetaObject::invokeMethod(
-            this, [this, cancelled, reason, error] { finish(cancelled, reason, error); },
+            this,
+            [this, cancelled, reason, error, check] { finish(cancelled, reason, error, check); },
             Qt::QueuedConnection);
     });
     thread_->setObjectName(QStringLiteral("optimization"));
@@ -495,6 +518,7 @@ bool OptimizationPanel::launch(std::unique_ptr<optim::Optimizer> optimizer) {
 }
 
 void OptimizationPanel::clearCurve() {
+    showStartsCheck(QString());
     rows_.clear();
     best_->clear();
     mean_->clear();
@@ -608,7 +632,14 @@ void OptimizationPanel::continueRun() {
     updateButtons();
 }
 
-void OptimizationPanel::finish(bool cancelled, const QString& reason, const QString& error) {
+void OptimizationPanel::showStartsCheck(const QString& text) {
+    starts_->setText(text);
+    starts_->setToolTip(text);
+    starts_->setVisible(!text.isEmpty());
+}
+
+void OptimizationPanel::finish(bool cancelled, const QString& reason, const QString& error,
+                               const QString& startsCheck) {
     if (thread_) {
         thread_->wait();
         delete thread_;
@@ -616,6 +647,7 @@ void OptimizationPanel::finish(bool cancelled, const QString& reason, const QStr
     }
     cancelled_ = cancelled;
     stopReason_ = reason;
+    showStartsCheck(startsCheck);
     pauseRequested_ = false;
     pausedNow_ = false;
     if (!error.isEmpty())

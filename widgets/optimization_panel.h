@@ -133,6 +133,9 @@ public:
     QTableWidget* bestTable() const { return bestTable_; }
     QLineEdit* checkpointEdit() const { return checkpoint_; }
     QLabel* progressLabel() const { return progress_; }
+    /// After a local run: the best gait from 8 starts turned 45 degrees apart (its mean
+    /// distance and range), and whether its distance depends on the start.
+    QLabel* startsLabel() const { return starts_; }
     QPushButton* startButton() const { return start_; }
     /// Pause (checked: Continue) takes the place of Start while a run goes on.
     QPushButton* pauseButton() const { return pause_; }
@@ -179,7 +182,9 @@ private:
     void showLocalProgress(const optim::LogRow& row);
     void showRemoteProgress(const optim::LogRow& row);
     void showPaused();
-    void finish(bool cancelled, const QString& reason, const QString& error);
+    void finish(bool cancelled, const QString& reason, const QString& error,
+                const QString& startsCheck);
+    void showStartsCheck(const QString& text);
     void onRemoteConnected();
     void onRemoteFinished(const net::RunSummary& summary);
     void onRemoteFailed(const QString& reason);
@@ -248,6 +253,7 @@ private:
     QTableWidget* bestTable_ = nullptr;
     QLineEdit* checkpoint_ = nullptr;
     QLabel* progress_ = nullptr;
+    QLabel* starts_ = nullptr;
     QPushButton* start_ = nullptr;
     QPushButton* pause_ = nullptr;
     QPushButton* stop_ = nullptr;

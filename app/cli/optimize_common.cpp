@@ -173,44 +173,24 @@ void printProgress(const LogRow& row, double seconds, qint64 evaluationsBefore,
     err().flush();
 }
 
-// The best gait from K starts turned 360/K degrees apart, at the file's settings: the
-// optimizer compared one run per gait (or the file's trials), and the best of many such runs
-// is often a lucky one of a gait whose distance depends on its start.
-struct StartsCheck {
-    sim::SettingResult runs;
-    double min = 0, max = 0;      // of the runs that did not fail [m]
-    bool dependsOnStart = false;  // a run 10% or more from the mean, or a failed one
-};
-
-std::optional<StartsCheck> checkStarts(const OptimizeOptions& o, const Problem& problem,
-                                       const RunResult& r) {
+// the best gait from o.checkStarts starts, when there is one to check
+std::optional<sim::StartsCheck> checkStarts(const OptimizeOptions& o, const Problem& problem,
+                                            const RunResult& r) {
     if (!problem.config || o.checkStarts <= 0 || r.bestParameters.size() != problem.space.size() ||
         !std::isfinite(r.bestValue))
         return std::nullopt;
-    const model::RobotConfig best = sim::withParameters(*problem.config, r.bestParameters);
     const int threads =
         o.threads > 0 ? o.threads : std::max(1, int(std::thread::hardware_concurrency()));
     err() << "checking the best gait from " << o.checkStarts << " starts\n";
     err().flush();
-    const std::vector<sim::SettingResult> rows =
-        sim::runConvergenceStudy(best, {sim::settingOf(best.simulation)}, o.checkStarts, threads);
-    StartsCheck c;
-    c.runs = rows.front();
-    c.min = std::numeric_limits<double>::infinity();
-    c.max = -c.min;
-    for (double d : c.runs.distances)
-        if (!std::isnan(d)) {
-            c.min = std::min(c.min, d);
-            c.max = std::max(c.max, d);
-        }
-    c.dependsOnStart =
-        c.runs.failures > 0 || c.min < 0.9 * c.runs.mean || c.max > 1.1 * c.runs.mean;
-    return c;
+    return sim::checkFromStarts(sim::withParameters(*problem.config, r.bestParameters),
+                                o.checkStarts, threads);
 }
 
 // the result on stdout: plain lines or one JSON object
 void printResult(const OptimizeOptions& o, const Problem& problem, const Optimizer& optimizer,
-                 const RunResult& r, const std::optional<StartsCheck>& starts, double wallTime) {
+                 const RunResult& r, const std::optional<sim::StartsCheck>& starts,
+                 double wallTime) {
     const auto finite = [](double v) { return std::isfinite(v) ? QJsonValue(v) : QJsonValue(); };
     if (o.json) {
         QJsonObject obj = problem.description;
@@ -267,18 +247,7 @@ void printResult(const OptimizeOptions& o, const Problem& problem, const Optimiz
     if (problem.config && r.bestValue > 0)
         out() << "best_distance: " << QString::number(1.0 / r.bestValue - 1.0, 'f', 4) << " m\n";
     if (starts) {
-        const sim::SettingResult& runs = starts->runs;
-        out() << "from " << int(runs.distances.size()) << " starts turned "
-              << QString::number(360.0 / double(runs.distances.size()), 'g', 4)
-              << " degrees apart: ";
-        if (runs.failures < int(runs.distances.size()))
-            out() << "mean " << QString::number(runs.mean, 'f', 4) << " m, runs "
-                  << QString::number(starts->min, 'f', 3) << " to "
-                  << QString::number(starts->max, 'f', 3) << " m";
-        if (runs.failures > 0)
-            out() << (runs.failures < int(runs.distances.size()) ? "; " : "") << runs.failures
-                  << " failed (" << runs.firstError << ")";
-        out() << "\n";
+        out() << starts->summary() << "\n";
         if (starts->dependsOnStart)
             out() << "  its distance depends on its start: the best may be a lucky run. Compare "
                      "gaits by their mean over starts (trials in <simulation>) and check this "
@@ -355,7 +324,7 @@ int runProblem(const QString& command, const OptimizeOptions& o, Problem& proble
                 throw Error(error);
         }
         const double wallTime = seconds();
-        const std::optional<StartsCheck> starts = checkStarts(o, problem, r);
+        const std::optional<sim::StartsCheck> starts = checkStarts(o, problem, r);
         printResult(o, problem, *optimizer, r, starts, wallTime);
         return 0;
     } catch (const Error& e) {

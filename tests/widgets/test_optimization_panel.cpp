@@ -4,6 +4,7 @@
 // checkpoint resumes where it stopped; "Apply best" is one undoable edit and "Watch best gait"
 // plays the best parameters in the simulation view.
 #include "core/model/config_xml.h"
+#include "sim/convergence.h"
 #include "sim/gait_evaluation.h"
 #include "widgets/design_document.h"
 #include "widgets/main_window.h"
@@ -112,6 +113,17 @@ private Q_SLOTS:
         QVERIFY(ticksAtFirstRow > 0);
         QCOMPARE(liveRows, 3);
         QVERIFY(opt->progressLabel()->text().contains(QStringLiteral("evaluations/s")));
+
+        // the best gait checked from 8 starts, as `roombots optimize` does: the same runs
+        const model::RobotConfig bestConfig =
+            sim::withParameters(w.document()->config(), opt->bestParameters());
+        const auto check = sim::checkFromStarts(bestConfig, 8, 1);
+        QVERIFY(check);
+        QVERIFY(opt->startsLabel()->isVisibleTo(opt));
+        QVERIFY2(opt->startsLabel()->text().contains(check->summary()),
+                 qPrintable(opt->startsLabel()->text()));
+        QCOMPARE(opt->startsLabel()->text().contains(QStringLiteral("depends on its start")),
+                 check->dependsOnStart);
 
         // the best parameters in the table
         const int n = sim::parameterSpace(w.document()->config()).size();
