@@ -84,10 +84,9 @@ SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& set
     check();
 }
 
-QDoubleSpinBox* SimulationSettingsDialog::addNumber(const QString& label,
-                                                    double SimulationSettings::*member,
-                                                    double scale, double min, double max,
-                                                    int decimals, const QString& tip) {
+void SimulationSettingsDialog::addNumber(const QString& label, double SimulationSettings::*member,
+                                         double scale, double min, double max, int decimals,
+                                         const QString& tip) {
     auto* box = new QDoubleSpinBox(this);
     box->setDecimals(decimals);
     box->setRange(min, max);
@@ -97,7 +96,6 @@ QDoubleSpinBox* SimulationSettingsDialog::addNumber(const QString& label,
     numbers_.push_back({box, scale, member, box->value()});
     connect(box, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
             &SimulationSettingsDialog::check);
-    return box;
 }
 
 SimulationSettings SimulationSettingsDialog::settings() const {

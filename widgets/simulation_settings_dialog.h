@@ -38,9 +38,8 @@ private:
         double model::SimulationSettings::*member;
         double shown;
     };
-    QDoubleSpinBox* addNumber(const QString& label, double model::SimulationSettings::*member,
-                              double scale, double min, double max, int decimals,
-                              const QString& tip);
+    void addNumber(const QString& label, double model::SimulationSettings::*member, double scale,
+                   double min, double max, int decimals, const QString& tip);
     void check();
 
     model::SimulationSettings original_;

@@ -133,7 +133,6 @@ double bareOdeLoop(const model::RobotConfig& config,
     return wall;
 }
 
-// evaluations per second of n evaluations on a pool of threads
 // The wall time of one evaluation of config at time step h and each of iterations, fitted as
 // fixed + perIteration * iterations by least squares; both printed per physics step [us], with
 // the real-time factor the fixed part alone would allow (no solver iterations at all).
@@ -171,6 +170,7 @@ void stepCost(const model::RobotConfig& config, double h, const std::vector<int>
         fixed / steps * 1e6, slope / steps * 1e6, config.simulation.duration / fixed);
 }
 
+// evaluations per second of n evaluations on a pool of threads
 double evaluationsPerSecond(const model::RobotConfig& config, int threads, int n) {
     sim::GaitCalculator calc(config);
     const optim::ParameterSpace space = sim::parameterSpace(config);
