@@ -12,6 +12,10 @@ target_sources(roombots_sim PRIVATE
   simulation.h simulation.cpp
   gait_evaluation.h gait_evaluation.cpp
   convergence.h convergence.cpp
+  convergence_job.h convergence_job.cpp
+  optimization_session.h optimization_session.cpp
+  remote_worker.h remote_worker.cpp
+  remote_run.h remote_run.cpp
 )
 # exporters: Webots world, URDF, MJCF (sim/export/)
 target_sources(roombots_sim PRIVATE

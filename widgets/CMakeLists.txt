@@ -17,7 +17,7 @@ target_sources(roombots_widgets PRIVATE
   simulation_worker.h simulation_worker.cpp
   simulation_panel.h simulation_panel.cpp
   optimization_panel.h optimization_panel.cpp
-  remote_worker.h remote_worker.cpp
+  chart_support.h chart_support.cpp
   cpg_editor.h cpg_editor.cpp
   simulation_settings_dialog.h simulation_settings_dialog.cpp
 )

@@ -1,15 +1,12 @@
 #include "widgets/optimization_panel.h"
 
-#include "core/model/config_xml.h"
 #include "core/net/observer_client.h"
-#include "core/optim/checkpoint.h"
 #include "core/optim/factory.h"
-#include "core/optim/run.h"
-#include "core/optim/thread_pool_evaluator.h"
 #include "core/util/error.h"
-#include "sim/convergence.h"
 #include "sim/gait_evaluation.h"
-#include "widgets/remote_worker.h"
+#include "sim/optimization_session.h"
+#include "sim/remote_run.h"
+#include "widgets/chart_support.h"
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -25,6 +22,7 @@
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QThread>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <QtCharts/QChart>
 #include <QtCharts/QChartView>
@@ -56,26 +54,8 @@ QString formatDuration(double seconds) {
     return QStringLiteral("%1 s").arg(s);
 }
 
-// rows arriving this soon after the one before come in a burst (the server's history sent to
-// an observer that joins), not as live progress [ms]
-constexpr qint64 kBurstMs = 20;
-
-// "host:port" (IPv6 in brackets) into its parts; false when it is not one
-bool parseServerAddress(const QString& text, QString* host, quint16* port) {
-    const int colon = text.lastIndexOf(QLatin1Char(':'));
-    bool ok = false;
-    const int p = colon > 0 ? text.mid(colon + 1).toInt(&ok) : 0;
-    if (!ok || p < 1 || p > 65535)
-        return false;
-    QString h = text.left(colon).trimmed();
-    if (h.startsWith(QLatin1Char('[')) && h.endsWith(QLatin1Char(']')))
-        h = h.mid(1, h.size() - 2);
-    if (h.isEmpty())
-        return false;
-    *host = h;
-    *port = static_cast<quint16>(p);
-    return true;
-}
+// the curve goes to the chart at most this often [ms]
+constexpr int kRefreshMs = 40;
 }  // namespace
 
 OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
@@ -207,8 +187,7 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     chart->legend()->setAlignment(Qt::AlignRight);
     x_ = new QValueAxis(chart);
     x_->setTitleText(tr("iteration"));
-    x_->setLabelFormat(QStringLiteral("%d"));
-    x_->setRange(0, 1);
+    niceAxisRange(x_, 0, 1, true);
     y_ = new QValueAxis(chart);
     y_->setTitleText(tr("objective"));
     y_->setRange(0, 1);
@@ -278,12 +257,10 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
             token_->setText(path);
     });
     connect(contribute_, &QCheckBox::toggled, this, [this](bool on) {
-        if (!isRemote())
-            return;
         if (on)
-            startContributing();
+            remote_->startContributing(contributeThreads_->value());
         else
-            stopContributing();
+            remote_->stopContributing();
         updateButtons();
     });
     connect(apply_, &QPushButton::clicked, this, [this] {
@@ -294,7 +271,48 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
         if (bestX_.size() > 0 && bestFitsDesign())
             Q_EMIT watchBestRequested(bestX_);
     });
+
+    // the server's run, shown as it comes
+    remote_ = new sim::RemoteRun(this);
+    connect(remote_, &sim::RemoteRun::connected, this, [this] {
+        names_ = remote_->parameterNames();
+        const QString parameters =
+            remote_->config()
+                ? (names_.size() == 1 ? tr(" (1 open parameter)")
+                                      : tr(" (%1 open parameters)").arg(names_.size()))
+                : QString();
+        showProgress(tr("Watching the run of %1%2\u2026").arg(remote_->address(), parameters));
+        updateButtons();
+        Q_EMIT remoteConnected();
+    });
+    connect(remote_, &sim::RemoteRun::progressed, this, [this](const sim::RemoteProgress& p) {
+        showRow(p.row);
+        showRemoteProgress(p);
+    });
+    connect(remote_, &sim::RemoteRun::finished, this, [this](const net::RunSummary& summary) {
+        flushCurve();
+        showProgress(tr("The run of %1 finished (%2): best %3 after %4 evaluations.")
+                         .arg(remote_->address(), summary.stopReason)
+                         .arg(summary.bestValue, 0, 'g', 8)
+                         .arg(summary.evaluations));
+        updateButtons();
+        Q_EMIT remoteFinished(summary);
+    });
+    connect(remote_, &sim::RemoteRun::failed, this, [this](const QString& message) {
+        flushCurve();
+        fail(message);
+        updateButtons();
+        Q_EMIT remoteFailed(message);
+    });
+    connect(remote_, &sim::RemoteRun::contributionChanged, this,
+            &OptimizationPanel::showContribution);
+    refresh_ = new QTimer(this);
+    refresh_->setSingleShot(true);
+    refresh_->setInterval(kRefreshMs);
+    connect(refresh_, &QTimer::timeout, this, &OptimizationPanel::flushCurve);
+
     fillSettings();
+    showContribution(remote_->contribution());
     updateButtons();
 }
 
@@ -352,10 +370,6 @@ bool OptimizationPanel::setSetting(const QString& name, const QString& value) {
     return false;
 }
 
-bool OptimizationPanel::isRunning() const {
-    return thread_ != nullptr;
-}
-
 void OptimizationPanel::fail(const QString& message) {
     lastError_ = message;
     showProgress(message);
@@ -369,6 +383,19 @@ void OptimizationPanel::showProgress(const QString& text) {
 
 // ------------------------------------------------------------------------------------------------
 // a local run
+
+bool OptimizationPanel::isRunning() const {
+    return session_ && session_->isActive();
+}
+
+bool OptimizationPanel::isPauseRequested() const {
+    return isRunning() && (session_->state() == sim::SessionState::Pausing ||
+                           session_->state() == sim::SessionState::Paused);
+}
+
+bool OptimizationPanel::isPaused() const {
+    return isRunning() && session_->state() == sim::SessionState::Paused;
+}
 
 bool OptimizationPanel::canRunLocally() {
     if (isRunning()) {
@@ -385,134 +412,72 @@ bool OptimizationPanel::canRunLocally() {
 bool OptimizationPanel::start() {
     if (!canRunLocally())
         return false;
-    // the settings of the table, the iterations and an unlimited budget
-    optim::SettingsMap settings;
+    // the fields as the session's settings
+    sim::SessionSettings s;
+    s.algorithm = algorithm_->currentText();
     for (int row = 0; row < settings_->rowCount(); ++row)
-        settings[settings_->item(row, 0)->text()] = settings_->item(row, 1)->text().trimmed();
-    settings[QStringLiteral("max_iterations")] = QString::number(iterations_->value());
-    settings[QStringLiteral("max_evaluations")] = QString::number(std::numeric_limits<int>::max());
-    std::unique_ptr<optim::Optimizer> optimizer;
+        s.settings[settings_->item(row, 0)->text()] = settings_->item(row, 1)->text().trimmed();
+    s.iterations = iterations_->value();
+    s.seed = static_cast<quint64>(seed_->value());
+    s.threads = threads_->value();
+    s.checkpointPath = checkpoint_->text().trimmed();
     try {
-        const optim::ParameterSpace space = sim::parameterSpace(config_);
-        if (space.size() == 0) {
-            fail(tr("The design has no open parameters to optimize."));
-            return false;
-        }
-        optimizer = optim::makeOptimizer(algorithm_->currentText(), space, settings,
-                                         static_cast<quint64>(seed_->value()));
+        auto session = std::make_unique<sim::OptimizationSession>(sim::gaitProblem(config_), s);
+        clearCurve();
+        return launch(std::move(session));
     } catch (const Error& e) {
         fail(e.message());
         return false;
     }
-    clearCurve();
-    return launch(std::move(optimizer));
 }
 
 bool OptimizationPanel::resume() {
     if (!canRunLocally())
         return false;
-    const QString path = checkpoint_->text().trimmed();
-    if (path.isEmpty()) {
+    sim::SessionSettings s;
+    s.resumePath = checkpoint_->text().trimmed();
+    s.checkpointPath = s.resumePath;
+    s.threads = threads_->value();
+    if (s.resumePath.isEmpty()) {
         fail(tr("Name the checkpoint file to resume from."));
         return false;
     }
-    std::unique_ptr<optim::Optimizer> optimizer;
     try {
-        optimizer = optim::loadCheckpoint(path);
-        if (optimizer->space() != sim::parameterSpace(config_)) {
-            fail(tr("%1 was made for other open parameters (%2).")
-                     .arg(path, optimizer->space().names().join(QStringLiteral(", "))));
-            return false;
-        }
+        auto session = std::make_unique<sim::OptimizationSession>(sim::gaitProblem(config_), s);
+        // the curve so far comes from the checkpoint's log
+        clearCurve();
+        names_ = session->problem().space.names();
+        for (const optim::LogRow& row : session->optimizer().log())
+            showRow(row);
+        flushCurve();
+        return launch(std::move(session));
     } catch (const Error& e) {
-        fail(e.message());
+        fail(e.message().contains(s.resumePath) ? e.message()
+                                                : tr("%1: %2").arg(s.resumePath, e.message()));
         return false;
     }
-    // the curve so far comes from the checkpoint's log
-    clearCurve();
-    names_ = optimizer->space().names();
-    for (const optim::LogRow& row : optimizer->log())
-        showRow(row);
-    return launch(std::move(optimizer));
 }
 
-bool OptimizationPanel::launch(std::unique_ptr<optim::Optimizer> optimizer) {
+bool OptimizationPanel::launch(std::unique_ptr<sim::OptimizationSession> session) {
     mode_->setCurrentIndex(0);
     remoteRows_ = false;
-    runConfig_ = config_;
-    names_ = optimizer->space().names();
-    bestX_ = Eigen::VectorXd();
-    if (!rows_.empty())
-        bestX_ = rows_.back().bestX;
-    startEvaluations_ = optimizer->evaluations();
-    startIterations_ = optimizer->iteration();
-    maxIterations_ = optimizer->settings().maxIterations;
-    cancel_ = false;
-    pauseRequested_ = false;
-    pausedNow_ = false;
-    pausedMs_ = 0;
+    session_ = std::move(session);
+    names_ = session_->problem().space.names();
+    bestX_ = rows_.empty() ? Eigen::VectorXd() : rows_.back().bestX;
     cancelled_ = false;
     stopReason_.clear();
     lastError_.clear();
-    clock_.start();
     showProgress(tr("Running\u2026"));
-
-    // the run in its thread; progress comes back by queued calls to this panel
-    const model::RobotConfig config = runConfig_;
-    const int threads = threads_->value();
-    const QString checkpoint = checkpoint_->text().trimmed();
-    std::shared_ptr<optim::Optimizer> shared(std::move(optimizer));
-    thread_ = QThread::create([this, shared, config, threads, checkpoint] {
-        sim::GaitCalculator calculator(config);
-        optim::ThreadPoolEvaluator evaluator(calculator, threads);
-        optim::RunCallbacks callbacks;
-        callbacks.onIteration = [this](const optim::LogRow& row) {
-            QMetaObject::invokeMethod(
-                this, [this, row] { showRow(row); }, Qt::QueuedConnection);
-        };
-        callbacks.cancelRequested = [this] { return cancel_.load(); };
-        callbacks.pauseRequested = [this] { return pauseRequested_.load(); };
-        callbacks.onPaused = [this] {
-            QMetaObject::invokeMethod(
-                this, [this] { showPaused(); }, Qt::QueuedConnection);
-        };
-        optim::RunOptions options;
-        options.checkpointPath = checkpoint;
-        bool cancelled = false;
-        QString reason, error, check;
-        try {
-            const optim::RunResult r =
-                optim::runOptimization(*shared, evaluator, callbacks, options);
-            cancelled = r.cancelled;
-            reason = r.stopReason;
-            // the best gait from 8 starts: the best of many single runs is often a lucky one
-            if (!cancelled && std::isfinite(r.bestValue) &&
-                r.bestParameters.size() == sim::parameterSpace(config).size()) {
-                QMetaObject::invokeMethod(
-                    this,
-                    [this] { showStartsCheck(tr("Checking the best gait from 8 starts\u2026")); },
-                    Qt::QueuedConnection);
-                const std::optional<sim::StartsCheck> c = sim::checkFromStarts(
-                    sim::withParameters(config, r.bestParameters), 8, threads, &cancel_);
-                if (c)
-                    check = tr("Best gait %1").arg(c->summary()) +
-                            (c->dependsOnStart
-                                 ? tr(" \u2014 its distance depends on its start: the best "
-                                      "may be a lucky run (Check convergence tells more)")
-                                 : QString());
-            }
-        } catch (const Error& e) {
-            error = e.message();
-        } catch (const std::exception& e) {
-            error = QString::fromLocal8Bit(e.what());
-        }
-        QMetaObject::invokeMethod(
-            this,
-            [this, cancelled, reason, error, check] { finish(cancelled, reason, error, check); },
-            Qt::QueuedConnection);
-    });
-    thread_->setObjectName(QStringLiteral("optimization"));
-    thread_->start();
+    connect(session_.get(), &sim::OptimizationSession::iterationCompleted, this,
+            [this](const sim::SessionProgress& p) {
+                showRow(p.row);
+                showLocalProgress(p);
+            });
+    connect(session_.get(), &sim::OptimizationSession::stateChanged, this,
+            &OptimizationPanel::showSessionState);
+    connect(session_.get(), &sim::OptimizationSession::finished, this,
+            &OptimizationPanel::showResult);
+    session_->start();
     updateButtons();
     return true;
 }
@@ -524,112 +489,115 @@ void OptimizationPanel::clearCurve() {
     mean_->clear();
     bestTable_->setRowCount(0);
     bestX_ = Eigen::VectorXd();
+    curveDirty_ = false;
 }
 
 void OptimizationPanel::showRow(const optim::LogRow& row) {
     rows_.push_back(row);
     bestX_ = row.bestX;
-    const double x = static_cast<double>(row.iteration);
-    if (std::isfinite(row.best))
-        best_->append(x, row.best);
-    if (std::isfinite(row.mean))
-        mean_->append(x, row.mean);
-    // the axes hold every point
-    double lo = 1, hi = 0;
-    for (QLineSeries* s : {best_, mean_})
-        for (const QPointF& p : s->points()) {
-            lo = std::min(lo, p.y());
-            hi = std::max(hi, p.y());
-        }
-    if (lo <= hi) {
-        const double pad = std::max(1e-3, (hi - lo) * 0.1);
-        y_->setRange(lo - pad, hi + pad);
-    }
-    x_->setRange(0, std::max<double>(1, x));
-
-    // the best parameters
-    bestTable_->setRowCount(static_cast<int>(row.bestX.size()));
-    for (int i = 0; i < row.bestX.size(); ++i) {
-        const QString name = i < names_.size() ? names_[i] : QStringLiteral("x%1").arg(i + 1);
-        bestTable_->setItem(i, 0, new QTableWidgetItem(name));
-        bestTable_->setItem(i, 1, new QTableWidgetItem(QString::number(row.bestX[i], 'g', 6)));
-    }
-
-    if (remoteRows_)
-        showRemoteProgress(row);
-    else if (isRunning() && clock_.isValid())
-        showLocalProgress(row);
+    curveDirty_ = true;
+    if (!refresh_->isActive())
+        refresh_->start();
     updateButtons();
     Q_EMIT iterationShown(row);
 }
 
-double OptimizationPanel::activeSeconds() const {
-    // the run's time, without its pauses
-    qint64 ms = clock_.elapsed() - pausedMs_;
-    if (pausedNow_)
-        ms -= pausedClock_.elapsed();
-    return static_cast<double>(std::max<qint64>(0, ms)) / 1000.0;
+void OptimizationPanel::flushCurve() {
+    // the rows since the last refresh, in one replace() per series
+    refresh_->stop();
+    if (!curveDirty_)
+        return;
+    curveDirty_ = false;
+    QVector<QPointF> best, mean;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const optim::LogRow& r : rows_) {
+        const double x = static_cast<double>(r.iteration);
+        for (auto [v, points] : {std::pair{r.best, &best}, std::pair{r.mean, &mean}})
+            if (std::isfinite(v)) {
+                points->append(QPointF(x, v));
+                lo = std::min(lo, v);
+                hi = std::max(hi, v);
+            }
+    }
+    best_->replace(best);
+    mean_->replace(mean);
+    if (lo <= hi)
+        niceAxisRange(y_, lo, hi);
+    niceAxisRange(x_, 0, rows_.empty() ? 1.0 : std::max<double>(1, rows_.back().iteration), true);
+
+    // the best parameters
+    const Eigen::VectorXd& x = bestX_;
+    bestTable_->setRowCount(static_cast<int>(x.size()));
+    for (int i = 0; i < x.size(); ++i) {
+        const QString name = i < names_.size() ? names_[i] : QStringLiteral("x%1").arg(i + 1);
+        bestTable_->setItem(i, 0, new QTableWidgetItem(name));
+        bestTable_->setItem(i, 1, new QTableWidgetItem(QString::number(x[i], 'g', 6)));
+    }
 }
 
-void OptimizationPanel::showLocalProgress(const optim::LogRow& row) {
-    // evaluations per second and the time left of this run
-    const double seconds = activeSeconds();
-    const double rate =
-        seconds > 0 ? static_cast<double>(row.evaluations - startEvaluations_) / seconds : 0;
-    const qint64 done = row.iteration - startIterations_;
-    QString eta = tr("unknown");
-    if (maxIterations_ > 0 && done > 0)
-        eta = formatDuration(
-            seconds / static_cast<double>(done) *
-            static_cast<double>(std::max<qint64>(0, maxIterations_ - row.iteration)));
+void OptimizationPanel::showLocalProgress(const sim::SessionProgress& p) {
+    const QString eta = p.secondsLeft >= 0 ? formatDuration(p.secondsLeft) : tr("unknown");
     QString text = tr("Iteration %1: best %2, mean %3 \u2014 %4 evaluations/s, ETA %5")
-                       .arg(row.iteration)
-                       .arg(row.best, 0, 'g', 5)
-                       .arg(row.mean, 0, 'g', 5)
-                       .arg(rate, 0, 'f', 1)
+                       .arg(p.row.iteration)
+                       .arg(p.row.best, 0, 'g', 5)
+                       .arg(p.row.mean, 0, 'g', 5)
+                       .arg(p.evaluationsPerSecond, 0, 'f', 1)
                        .arg(eta);
-    if (pauseRequested_)
+    if (isPauseRequested() && !isPaused())
         text += tr(" \u2014 pausing\u2026");
     showProgress(text);
 }
 
-void OptimizationPanel::pause() {
-    if (!isRunning() || pauseRequested_)
-        return;
-    // the driver lets the evaluations running now finish, then waits (showPaused())
-    pauseRequested_ = true;
-    showProgress(tr("Pausing after the evaluations running now\u2026"));
+void OptimizationPanel::showSessionState(sim::SessionState state) {
+    switch (state) {
+        case sim::SessionState::Pausing:
+            showProgress(tr("Pausing after the evaluations running now\u2026"));
+            break;
+        case sim::SessionState::Paused:
+            if (rows_.empty())
+                showProgress(
+                    tr("Paused before the first iteration ended \u2014 Continue goes on "
+                       "with the same run."));
+            else
+                showProgress(tr("Paused after iteration %1 (best %2) \u2014 Continue goes on "
+                                "with the same run.")
+                                 .arg(rows_.back().iteration)
+                                 .arg(rows_.back().best, 0, 'g', 5));
+            Q_EMIT runPaused();
+            break;
+        case sim::SessionState::Running:
+            if (progress_->text().startsWith(tr("Paus")))
+                showProgress(tr("Running\u2026"));
+            break;
+        case sim::SessionState::Checking:
+            showStartsCheck(tr("Checking the best gait from %1 starts\u2026")
+                                .arg(session_->settings().checkStarts));
+            break;
+        default:
+            break;
+    }
     updateButtons();
 }
 
-void OptimizationPanel::showPaused() {
-    // (a pause already continued is not shown)
-    if (!isRunning() || !pauseRequested_ || pausedNow_)
-        return;
-    pausedNow_ = true;
-    pausedClock_.start();
-    if (rows_.empty())
-        showProgress(
-            tr("Paused before the first iteration ended \u2014 Continue goes on "
-               "with the same run."));
+void OptimizationPanel::showResult(const sim::SessionResult& r) {
+    flushCurve();
+    cancelled_ = r.run.cancelled;
+    stopReason_ = r.run.stopReason;
+    QString check;
+    if (r.starts)
+        check = tr("Best gait %1").arg(r.starts->summary()) +
+                (r.starts->dependsOnStart ? tr(" \u2014 its distance depends on its start: the "
+                                               "best may be a lucky run (Check convergence "
+                                               "tells more)")
+                                          : QString());
+    showStartsCheck(check);
+    if (!r.error.isEmpty())
+        fail(r.error);
     else
-        showProgress(tr("Paused after iteration %1 (best %2) \u2014 Continue goes on "
-                        "with the same run.")
-                         .arg(rows_.back().iteration)
-                         .arg(rows_.back().best, 0, 'g', 5));
+        showProgress(progress_->text() + QStringLiteral(" \u2014 ") +
+                     (cancelled_ ? tr("stopped") : tr("finished (%1)").arg(stopReason_)));
     updateButtons();
-    Q_EMIT runPaused();
-}
-
-void OptimizationPanel::continueRun() {
-    if (!isRunning() || !pauseRequested_)
-        return;
-    if (pausedNow_)
-        pausedMs_ += pausedClock_.elapsed();
-    pausedNow_ = false;
-    pauseRequested_ = false;
-    showProgress(tr("Running\u2026"));
-    updateButtons();
+    Q_EMIT runFinished(cancelled_);
 }
 
 void OptimizationPanel::showStartsCheck(const QString& text) {
@@ -638,58 +606,55 @@ void OptimizationPanel::showStartsCheck(const QString& text) {
     starts_->setVisible(!text.isEmpty());
 }
 
-void OptimizationPanel::finish(bool cancelled, const QString& reason, const QString& error,
-                               const QString& startsCheck) {
-    if (thread_) {
-        thread_->wait();
-        delete thread_;
-        thread_ = nullptr;
-    }
-    cancelled_ = cancelled;
-    stopReason_ = reason;
-    showStartsCheck(startsCheck);
-    pauseRequested_ = false;
-    pausedNow_ = false;
-    if (!error.isEmpty())
-        fail(error);
-    else
-        showProgress(progress_->text() + QStringLiteral(" \u2014 ") +
-                     (cancelled ? tr("stopped") : tr("finished (%1)").arg(reason)));
-    updateButtons();
-    Q_EMIT runFinished(cancelled);
+void OptimizationPanel::pause() {
+    if (isRunning())
+        session_->pause();
+}
+
+void OptimizationPanel::continueRun() {
+    if (isRunning())
+        session_->continueRun();
 }
 
 void OptimizationPanel::stop() {
-    cancel_ = true;
+    if (session_)
+        session_->stop();
 }
 
 void OptimizationPanel::shutDown() {
     // the server connection and this studio's workers (waiting for their evaluations)
-    if (observer_) {
-        observer_->disconnect(this);
-        delete observer_;
-        observer_ = nullptr;
-    }
-    contributing_ = nullptr;
-    workers_.clear();
-    for (RemoteWorker* w : findChildren<RemoteWorker*>(QString(), Qt::FindDirectChildrenOnly)) {
-        w->disconnect(this);
-        delete w;
-    }
+    remote_->shutDown();
     // the local run
-    if (thread_) {
-        cancel_ = true;
-        thread_->wait();
-        delete thread_;
-        thread_ = nullptr;
+    if (session_) {
+        session_->disconnect(this);
+        session_->stop();
+        session_->wait();
     }
-    pauseRequested_ = false;
-    pausedNow_ = false;
     updateButtons();
 }
 
 // ------------------------------------------------------------------------------------------------
 // a server's run
+
+bool OptimizationPanel::isRemote() const {
+    return remote_->isOpen();
+}
+
+bool OptimizationPanel::isWatching() const {
+    return remote_->isWatching();
+}
+
+bool OptimizationPanel::isContributing() const {
+    return remote_->isContributing();
+}
+
+qint64 OptimizationPanel::jobsContributed() const {
+    return remote_->contribution().jobs;
+}
+
+const std::optional<net::RunSummary>& OptimizationPanel::remoteSummary() const {
+    return remote_->summary();
+}
 
 bool OptimizationPanel::connectToServer() {
     if (isRunning()) {
@@ -697,14 +662,14 @@ bool OptimizationPanel::connectToServer() {
         return false;
     }
     if (isRemote()) {
-        fail(tr("Already connected to %1.").arg(remoteAddress_));
+        fail(tr("Already connected to %1.").arg(remote_->address()));
         return false;
     }
     // where, and the shared secret
     const QString address = server_->text().trimmed();
     QString host;
     quint16 port = 0;
-    if (!parseServerAddress(address, &host, &port)) {
+    if (!sim::parseServerAddress(address, &host, &port)) {
         fail(tr("Expected the server as HOST:PORT, e.g. 127.0.0.1:7447, got '%1'.").arg(address));
         return false;
     }
@@ -725,226 +690,74 @@ bool OptimizationPanel::connectToServer() {
 
     // a new curve, filled by the observer
     mode_->setCurrentIndex(1);
-    remoteHost_ = host;
-    remotePort_ = port;
-    remoteAddress_ = address;
-    remoteSecret_ = secret;
     clearCurve();
     names_.clear();
-    remoteConfig_.reset();
-    remoteSummary_.reset();
     remoteRows_ = true;
-    connectedMs_ = -1;
-    rateReference_.reset();
-    lastRowMs_ = -kBurstMs;
     lastError_.clear();
-    workers_.clear();  // (workers of an earlier connection still stopping count no more)
-    jobsOfStoppedWorkers_ = 0;
-    contributionState_.clear();
-
-    net::ObserverSettings settings;
-    settings.host = host;
-    settings.port = port;
-    settings.secret = secret;
-    observer_ = new net::ObserverClient(settings, this);
-    connect(observer_, &net::ObserverClient::connected, this,
-            &OptimizationPanel::onRemoteConnected);
-    connect(observer_, &net::ObserverClient::rowReceived, this, &OptimizationPanel::showRow);
-    connect(observer_, &net::ObserverClient::runFinished, this,
-            &OptimizationPanel::onRemoteFinished);
-    connect(observer_, &net::ObserverClient::failed, this, &OptimizationPanel::onRemoteFailed);
-    remoteClock_.start();
     showProgress(tr("Connecting to %1\u2026").arg(address));
-    observer_->connectToServer();
-    if (contribute_->isChecked())
-        startContributing();
-    updateContribution();
+    remote_->connectToServer(host, port, secret,
+                             contribute_->isChecked() ? contributeThreads_->value() : 0);
     updateButtons();
     return true;
 }
 
-bool OptimizationPanel::isWatching() const {
-    return observer_ && observer_->isConnected();
-}
-
-void OptimizationPanel::onRemoteConnected() {
-    connectedMs_ = remoteClock_.elapsed();
-    // the run's open parameters, from the config the server sent
-    QString parameters;
-    const model::ConfigReadResult r =
-        model::parseConfig(observer_->config(), tr("config of %1").arg(remoteAddress_));
-    try {
-        if (r.config) {
-            names_ = sim::parameterSpace(*r.config).names();
-            remoteConfig_ = *r.config;
-            parameters = names_.size() == 1 ? tr(" (1 open parameter)")
-                                            : tr(" (%1 open parameters)").arg(names_.size());
-        }
-    } catch (const Error&) {
-        remoteConfig_.reset();
-    }
-    showProgress(tr("Watching the run of %1%2\u2026").arg(remoteAddress_, parameters));
-    updateButtons();
-    Q_EMIT remoteConnected();
-}
-
-void OptimizationPanel::showRemoteProgress(const optim::LogRow& row) {
+void OptimizationPanel::showRemoteProgress(const sim::RemoteProgress& p) {
     QString text = tr("Server iteration %1: best %2, mean %3")
-                       .arg(row.iteration)
-                       .arg(row.best, 0, 'g', 5)
-                       .arg(row.mean, 0, 'g', 5);
-    const qint64 now = remoteClock_.elapsed();
-    const bool burst = now - lastRowMs_ < kBurstMs;
-    lastRowMs_ = now;
-    // the run's history comes at once: rates start after it
-    if (!rateReference_ || burst) {
-        rateReference_ = row;
-        rateReferenceMs_ = now;
-    } else {
-        const double seconds = static_cast<double>(now - rateReferenceMs_) / 1000.0;
-        const qint64 done = row.iteration - rateReference_->iteration;
-        const double rate =
-            seconds > 0
-                ? static_cast<double>(row.evaluations - rateReference_->evaluations) / seconds
-                : 0;
-        text += tr(" \u2014 %1 evaluations/s").arg(rate, 0, 'f', 1);
-        // the server does not say how long it runs: the file's iterations, if it keeps them
-        const qint64 planned = remoteConfig_ ? remoteConfig_->optimizer.iterations : 0;
-        if (planned > row.iteration && done > 0 && seconds > 0)
-            text += tr(", ETA %1 if %2 iterations")
-                        .arg(formatDuration(seconds / static_cast<double>(done) *
-                                            static_cast<double>(planned - row.iteration)))
-                        .arg(planned);
-    }
+                       .arg(p.row.iteration)
+                       .arg(p.row.best, 0, 'g', 5)
+                       .arg(p.row.mean, 0, 'g', 5);
+    if (p.evaluationsPerSecond >= 0)
+        text += tr(" \u2014 %1 evaluations/s").arg(p.evaluationsPerSecond, 0, 'f', 1);
+    if (p.secondsLeft >= 0)
+        text += tr(", ETA %1 if %2 iterations")
+                    .arg(formatDuration(p.secondsLeft))
+                    .arg(p.plannedIterations);
     showProgress(text);
-}
-
-void OptimizationPanel::onRemoteFinished(const net::RunSummary& summary) {
-    remoteSummary_ = summary;
-    closeRemote();
-    showProgress(tr("The run of %1 finished (%2): best %3 after %4 evaluations.")
-                     .arg(remoteAddress_, summary.stopReason)
-                     .arg(summary.bestValue, 0, 'g', 8)
-                     .arg(summary.evaluations));
-    Q_EMIT remoteFinished(summary);
-}
-
-void OptimizationPanel::onRemoteFailed(const QString& reason) {
-    const QString message = connectedMs_ >= 0
-                                ? tr("Lost the server at %1: %2.").arg(remoteAddress_, reason)
-                                : tr("Cannot watch the run of %1: %2.").arg(remoteAddress_, reason);
-    closeRemote();
-    fail(message);
-    Q_EMIT remoteFailed(message);
 }
 
 void OptimizationPanel::disconnectFromServer() {
     if (!isRemote())
         return;
-    closeRemote();
-    showProgress(tr("Disconnected from %1.").arg(remoteAddress_));
-}
-
-void OptimizationPanel::closeRemote() {
-    // (called from the observer's signals: it goes later)
-    if (observer_) {
-        observer_->disconnect(this);
-        observer_->disconnectFromServer();
-        observer_->deleteLater();
-        observer_ = nullptr;
-    }
-    stopContributing();
+    remote_->disconnectFromServer();
+    flushCurve();
+    showProgress(tr("Disconnected from %1.").arg(remote_->address()));
     updateButtons();
 }
 
-void OptimizationPanel::startContributing() {
-    if (contributing_ || !isRemote())
-        return;
-    net::WorkerSettings settings;
-    settings.host = remoteHost_;
-    settings.port = remotePort_;
-    settings.secret = remoteSecret_;
-    settings.threads = contributeThreads_->value();
-    auto* w = new RemoteWorker(settings, this);
-    contributing_ = w;
-    workers_.push_back(w);
-    const QString threads = w->threads() == 1 ? tr("1 thread") : tr("%1 threads").arg(w->threads());
-    // what it does, while it belongs to this connection
-    auto current = [this, w] {
-        return std::find(workers_.begin(), workers_.end(), w) != workers_.end();
-    };
-    connect(w, &RemoteWorker::connected, this, [this, w, current, threads](const QString& at) {
-        if (current() && w == contributing_)
-            contributionState_ = tr("Contributing %1 to %2").arg(threads, at);
-        updateContribution();
-    });
-    connect(w, &RemoteWorker::disconnected, this,
-            [this, w, current, threads](const QString& reason, int retryMs) {
-                if (current() && w == contributing_)
-                    contributionState_ = tr("Contributing %1: %2; retrying in %3 s")
-                                             .arg(threads, reason)
-                                             .arg(retryMs / 1000.0, 0, 'f', 1);
-                updateContribution();
-            });
-    connect(w, &RemoteWorker::finished, this, [this, current, threads] {
-        if (current())
-            contributionState_ = tr("Contributed %1 until the end of the run").arg(threads);
-        updateContribution();
-    });
-    connect(w, &RemoteWorker::failed, this, [this, current](const QString& message) {
-        if (current())
-            contributionState_ = tr("Not contributing: %1").arg(message);
-        updateContribution();
-    });
-    connect(w, &RemoteWorker::resultsSentChanged, this, &OptimizationPanel::updateContribution);
-    connect(w, &RemoteWorker::stopped, this, [this, w] {
-        // its jobs stay counted for this connection
-        auto it = std::find(workers_.begin(), workers_.end(), w);
-        if (it != workers_.end()) {
-            jobsOfStoppedWorkers_ += w->resultsSent();
-            workers_.erase(it);
-        }
-        if (contributing_ == w)
-            contributing_ = nullptr;
-        w->deleteLater();
-        updateContribution();
-        updateButtons();
-    });
-    contributionState_ = tr("Contributing %1: connecting\u2026").arg(threads);
-    w->start();
-    updateContribution();
-}
-
-void OptimizationPanel::stopContributing() {
-    if (!contributing_)
-        return;
-    // it stops once its running evaluations are done (stopped())
-    RemoteWorker* w = contributing_;
-    contributing_ = nullptr;
-    if (!contributionState_.startsWith(tr("Contributed")) &&
-        !contributionState_.startsWith(tr("Not contributing")))
-        contributionState_ = tr("Not contributing");
-    w->stop();
-    updateContribution();
-}
-
-qint64 OptimizationPanel::jobsContributed() const {
-    qint64 n = jobsOfStoppedWorkers_;
-    for (const RemoteWorker* w : workers_)
-        n += w->resultsSent();
-    return n;
-}
-
-void OptimizationPanel::updateContribution() {
-    if (contributionState_.isEmpty()) {
-        contribution_->setText(
-            tr("Contribute: evaluate jobs of the server's run on this computer too."));
-        return;
+void OptimizationPanel::showContribution(const sim::Contribution& c) {
+    const QString threads = c.threads == 1 ? tr("1 thread") : tr("%1 threads").arg(c.threads);
+    QString state;
+    switch (c.state) {
+        case sim::ContributionState::Off:
+            if (c.threads == 0) {
+                contribution_->setText(
+                    tr("Contribute: evaluate jobs of the server's run on this computer too."));
+                return;
+            }
+            state = tr("Not contributing");
+            break;
+        case sim::ContributionState::Connecting:
+            state = tr("Contributing %1: connecting\u2026").arg(threads);
+            break;
+        case sim::ContributionState::Contributing:
+            state = tr("Contributing %1 to %2").arg(threads, c.address);
+            break;
+        case sim::ContributionState::Retrying:
+            state = tr("Contributing %1: %2; retrying in %3 s")
+                        .arg(threads, c.reason)
+                        .arg(c.retryMs / 1000.0, 0, 'f', 1);
+            break;
+        case sim::ContributionState::Ended:
+            state = tr("Contributed %1 until the end of the run").arg(threads);
+            break;
+        case sim::ContributionState::Refused:
+            state = tr("Not contributing: %1").arg(c.reason);
+            break;
     }
-    const qint64 jobs = jobsContributed();
-    const QString count = jobs == 1 ? tr("this studio evaluated 1 job")
-                                    : tr("this studio evaluated %1 jobs").arg(jobs);
-    contribution_->setText(QStringLiteral("%1 \u2014 %2.").arg(contributionState_, count));
+    const QString count = c.jobs == 1 ? tr("this studio evaluated 1 job")
+                                      : tr("this studio evaluated %1 jobs").arg(c.jobs);
+    contribution_->setText(QStringLiteral("%1 \u2014 %2.").arg(state, count));
+    updateButtons();
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -954,14 +767,14 @@ bool OptimizationPanel::bestFitsDesign() {
     // a server's run: only for a design with the same open parameters
     if (!remoteRows_)
         return true;
-    if (!remoteConfig_) {
+    if (!remote_->config()) {
         fail(
             tr("The server's config could not be read here: its best parameters cannot be "
                "used."));
         return false;
     }
     try {
-        const optim::ParameterSpace remote = sim::parameterSpace(*remoteConfig_);
+        const optim::ParameterSpace remote = sim::parameterSpace(*remote_->config());
         const optim::ParameterSpace local = sim::parameterSpace(config_);
         if (remote != local) {
             const QString none = tr("none");
@@ -981,20 +794,21 @@ bool OptimizationPanel::bestFitsDesign() {
 void OptimizationPanel::updateButtons() {
     const bool running = isRunning();
     const bool remote = isRemote();
+    const bool pausing = isPauseRequested();
     start_->setEnabled(!running && !remote);
     resume_->setEnabled(!running && !remote);
     stop_->setEnabled(running);
-    pause_->setEnabled(running);
+    pause_->setEnabled(running && session_->state() != sim::SessionState::Checking);
     startPause_->setCurrentWidget(running ? pause_ : start_);
-    pause_->setChecked(running && pauseRequested_);
-    pause_->setText(running && pauseRequested_ ? tr("Continue") : tr("Pause"));
+    pause_->setChecked(pausing);
+    pause_->setText(pausing ? tr("Continue") : tr("Pause"));
     algorithm_->setEnabled(!running);
     settings_->setEnabled(!running);
     connect_->setEnabled(!running && !remote);
     disconnect_->setEnabled(remote);
     for (QWidget* w : std::initializer_list<QWidget*>{server_, tokenKind_, token_, browseToken_})
         w->setEnabled(!remote);
-    contributeThreads_->setEnabled(!contributing_);
+    contributeThreads_->setEnabled(!isContributing());
     // one source for the curve at a time
     mode_->setTabEnabled(0, !remote);
     mode_->setTabEnabled(1, !running);

@@ -1,27 +1,26 @@
 #pragma once
-// OptimizationPanel: learning a gait from the studio, locally or with an optimizer server.
+// OptimizationPanel: the view of a gait optimization, local or on an optimizer server. It runs
+// nothing itself: a local run is a sim::OptimizationSession (the one `roombots optimize` uses),
+// a server's run a sim::RemoteRun; the panel turns its fields into their settings, starts,
+// pauses and stops them, and shows what their signals carry.
 //
-// Local: choose the algorithm and its settings (from optim::defaultSettings), start, pause,
-// continue, stop, or resume from a checkpoint; the run (optim::runOptimization with a thread
-// pool of sim::GaitCalculator evaluations) goes on in a worker thread, and every completed
-// iteration comes back by a queued call. A pause lets the batch in progress finish and hands
-// out nothing new until continued; the run then ends exactly as it would have unpaused.
+// Local: the algorithm and its settings (from optim::defaultSettings), iterations, threads,
+// seed and a checkpoint file; Start, Pause / Continue (the run ends exactly as it would have
+// unpaused), Stop, Resume from the checkpoint. After the run the session's check of the best
+// gait from 8 starts is shown.
 //
-// Server: connect to a `roombots serve` run (host:port, token file or token text) as an
-// observer (net::ObserverClient) to watch it, earlier iterations first, and optionally
-// contribute local threads to it (RemoteWorker, the gait objective of the server's config).
+// Server: a `roombots serve` run (host:port, token file or token text) watched as an observer,
+// its earlier iterations first, optionally with threads of this studio contributing to it.
 //
-// Either way: the best and mean objective per iteration in a Qt Charts curve, evaluations per
-// second, the ETA and the best parameters. "Apply best" and "Watch best gait" hand the best
+// Either way: the best and mean objective per iteration (Qt Charts), evaluations per second,
+// the time left and the best parameters. "Apply best" and "Watch best gait" hand the best
 // parameters out (a server's only when its config has the design's open parameters).
 
 #include "core/model/config.h"
 #include "core/net/protocol.h"
 #include "core/optim/optimizer.h"
 
-#include <QElapsedTimer>
 #include <QWidget>
-#include <atomic>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -35,7 +34,7 @@ class QSpinBox;
 class QStackedWidget;
 class QTabWidget;
 class QTableWidget;
-class QThread;
+class QTimer;
 
 namespace QtCharts {
 class QChartView;
@@ -43,9 +42,15 @@ class QLineSeries;
 class QValueAxis;
 }  // namespace QtCharts
 
-namespace roombots::net {
-class ObserverClient;
-}
+namespace roombots::sim {
+class OptimizationSession;
+class RemoteRun;
+struct Contribution;
+struct RemoteProgress;
+struct SessionProgress;
+struct SessionResult;
+enum class SessionState;
+}  // namespace roombots::sim
 
 namespace roombots::widgets {
 
@@ -84,8 +89,10 @@ public:
     /// Whether a local run's thread is going.
     bool isRunning() const;
     /// Whether a pause was asked for, and whether it holds (the run waits, nothing running).
-    bool isPauseRequested() const { return isRunning() && pauseRequested_.load(); }
-    bool isPaused() const { return isRunning() && pausedNow_; }
+    bool isPauseRequested() const;
+    bool isPaused() const;
+    /// The local run (also after it ended), or null.
+    const sim::OptimizationSession* session() const { return session_.get(); }
 
     // ---- a server's run
 
@@ -97,15 +104,17 @@ public:
     /// Closes the connection to the server and stops contributing; the curve stays.
     void disconnectFromServer();
     /// Whether a server connection is open or being opened.
-    bool isRemote() const { return observer_ != nullptr; }
+    bool isRemote() const;
     /// Whether the observer is authenticated and receives the server's rows.
     bool isWatching() const;
     /// Whether a worker of this studio is contributing threads (connected or reconnecting).
-    bool isContributing() const { return contributing_ != nullptr; }
+    bool isContributing() const;
     /// Jobs this studio evaluated for the server since the last connectToServer().
     qint64 jobsContributed() const;
     /// The end of the server's run as the server announced it (empty before).
-    const std::optional<net::RunSummary>& remoteSummary() const { return remoteSummary_; }
+    const std::optional<net::RunSummary>& remoteSummary() const;
+    /// The server's run as a model (its rows, config, contribution).
+    const sim::RemoteRun* remoteRun() const { return remote_; }
     /// Whether the rows shown come from a server (else from a local run).
     bool showsRemoteRun() const { return remoteRows_; }
 
@@ -176,71 +185,33 @@ Q_SIGNALS:
 
 private:
     void fillSettings();
-    bool launch(std::unique_ptr<optim::Optimizer> optimizer);
+    bool launch(std::unique_ptr<sim::OptimizationSession> session);
     void clearCurve();
     void showRow(const optim::LogRow& row);
-    void showLocalProgress(const optim::LogRow& row);
-    void showRemoteProgress(const optim::LogRow& row);
-    void showPaused();
-    void finish(bool cancelled, const QString& reason, const QString& error,
-                const QString& startsCheck);
+    void flushCurve();
+    void showLocalProgress(const sim::SessionProgress& progress);
+    void showRemoteProgress(const sim::RemoteProgress& progress);
+    void showSessionState(sim::SessionState state);
+    void showResult(const sim::SessionResult& result);
     void showStartsCheck(const QString& text);
-    void onRemoteConnected();
-    void onRemoteFinished(const net::RunSummary& summary);
-    void onRemoteFailed(const QString& reason);
-    void closeRemote();
-    void startContributing();
-    void stopContributing();
-    void updateContribution();
+    void showContribution(const sim::Contribution& contribution);
     bool bestFitsDesign();
     void updateButtons();
     void fail(const QString& message);
     /// No run going on and no server watched; otherwise says so and returns false.
     bool canRunLocally();
     void showProgress(const QString& text);
-    double activeSeconds() const;
 
     model::RobotConfig config_;
-    model::RobotConfig runConfig_;
     QStringList names_;
     Eigen::VectorXd bestX_;
     std::vector<optim::LogRow> rows_;
     QString lastError_;
-
-    // the local run
-    QThread* thread_ = nullptr;
-    std::atomic<bool> cancel_{false};
-    std::atomic<bool> pauseRequested_{false};
-    bool pausedNow_ = false;
-    qint64 startEvaluations_ = 0;
-    qint64 startIterations_ = 0;
-    qint64 maxIterations_ = 0;
-    QElapsedTimer clock_;
-    QElapsedTimer pausedClock_;
-    qint64 pausedMs_ = 0;
+    bool remoteRows_ = false;
     bool cancelled_ = false;
     QString stopReason_;
-
-    // the server's run
-    net::ObserverClient* observer_ = nullptr;
-    QString remoteHost_;
-    quint16 remotePort_ = 0;
-    QString remoteAddress_;
-    QByteArray remoteSecret_;
-    std::optional<model::RobotConfig> remoteConfig_;
-    std::optional<net::RunSummary> remoteSummary_;
-    bool remoteRows_ = false;
-    QElapsedTimer remoteClock_;
-    qint64 connectedMs_ = -1;
-    std::optional<optim::LogRow> rateReference_;
-    qint64 rateReferenceMs_ = 0;
-    qint64 lastRowMs_ = 0;
-    // this studio's workers of the current connection (the contributing one and any that are
-    // still stopping), and the jobs of those that stopped
-    RemoteWorker* contributing_ = nullptr;
-    std::vector<RemoteWorker*> workers_;
-    qint64 jobsOfStoppedWorkers_ = 0;
-    QString contributionState_;
+    std::unique_ptr<sim::OptimizationSession> session_;  // the local run (kept once over)
+    sim::RemoteRun* remote_ = nullptr;
 
     QTabWidget* mode_ = nullptr;
     QStackedWidget* runButtons_ = nullptr;
@@ -274,6 +245,8 @@ private:
     QtCharts::QLineSeries* mean_ = nullptr;
     QtCharts::QValueAxis* x_ = nullptr;
     QtCharts::QValueAxis* y_ = nullptr;
+    QTimer* refresh_ = nullptr;  // the curve's points go to the chart at display rate
+    bool curveDirty_ = false;
 };
 
 }  // namespace roombots::widgets

@@ -139,7 +139,8 @@ int runMpi(const QString& command, const QCommandLineParser& parser, const Optim
                                     : QStringLiteral("ranks 1-%1 evaluate").arg(session.size() - 1);
             err() << command << ": MPI job of " << session.size() << " ranks: rank 0 optimizes, "
                   << evaluators << " on " << total << (total == 1 ? " thread\n" : " threads\n");
-            backend.makeEvaluator = [&session](Problem&) -> std::unique_ptr<optim::Evaluator> {
+            backend.makeEvaluator =
+                [&session](sim::OptimizationProblem&) -> std::unique_ptr<optim::Evaluator> {
                 return std::make_unique<MpiEvaluator>(session);
             };
         } else {

@@ -140,7 +140,7 @@ int runServe(const QStringList& args) {
 
     // the server as the evaluator, with its messages on stderr
     Backend backend;
-    backend.makeEvaluator = [&](Problem& p) -> std::unique_ptr<optim::Evaluator> {
+    backend.makeEvaluator = [&](sim::OptimizationProblem& p) -> std::unique_ptr<optim::Evaluator> {
         auto server = std::make_unique<net::OptimizerServer>(config, settings);
         if (local > 0)
             server->setLocalEvaluator(

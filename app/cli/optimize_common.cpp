@@ -94,7 +94,6 @@ std::optional<Problem> configProblem(const QString& path, const QCommandLinePars
                        : spec.iterations;
     if (!ok)
         return std::nullopt;
-    o->settings[QStringLiteral("max_iterations")] = QString::number(p.iterations);
     p.description = {{QStringLiteral("config"), path}};
     p.objective = std::make_unique<sim::GaitCalculator>(*p.config);
     return p;
@@ -129,36 +128,30 @@ std::optional<Problem> functionProblem(const QCommandLineParser& parser, const Q
 // --------------------------------------------------------------------------------------------
 // running a problem, whatever its objective
 
-// the optimizer: a new one, or the one saved in --resume
-std::unique_ptr<Optimizer> makeOrResume(const OptimizeOptions& o, const Problem& problem) {
-    if (!o.resumePath.isEmpty()) {
-        std::unique_ptr<Optimizer> optimizer = loadCheckpoint(o.resumePath);
-        if (optimizer->space() != problem.space)
-            throw Error(QStringLiteral("%1: the checkpoint was made for another parameter space "
-                                       "(%2 dimensions: %3)")
-                            .arg(o.resumePath)
-                            .arg(optimizer->space().size())
-                            .arg(optimizer->space().names().join(QStringLiteral(", "))));
-        return optimizer;
-    }
-    SettingsMap settings = o.settings;
-    settings[QStringLiteral("max_evaluations")] = QString::number(o.budget);
-    return makeOptimizer(o.algorithm, problem.space, settings, o.seed);
+// the session's settings: the options, and the iterations of CONFIG.xml mode
+sim::SessionSettings sessionSettings(const OptimizeOptions& o, const Problem& problem,
+                                     const QString& outputPath) {
+    sim::SessionSettings s;
+    s.algorithm = o.algorithm;
+    s.settings = o.settings;
+    s.seed = o.seed;
+    s.iterations = problem.iterations;
+    s.budget = o.budget;
+    s.threads = o.threads;
+    s.resumePath = o.resumePath;
+    s.checkpointPath = o.checkpointPath;
+    s.logPath = o.logPath;
+    s.outputPath = outputPath;
+    s.checkStarts = o.checkStarts;
+    return s;
 }
 
 // one progress line on stderr: with the rate, and the time left when the number of
 // iterations is known
-void printProgress(const LogRow& row, double seconds, qint64 evaluationsBefore,
-                   int iterationsBefore, int iterations) {
-    const double rate =
-        seconds > 0 ? static_cast<double>(row.evaluations - evaluationsBefore) / seconds : 0.0;
-    QString eta;
-    const qint64 done = row.iteration - iterationsBefore;
-    if (iterations > 0 && done > 0 && seconds > 0) {
-        const double left =
-            seconds / done * static_cast<double>(std::max<qint64>(0, iterations - row.iteration));
-        eta = QStringLiteral("  ETA %1 s").arg(left, 0, 'f', 0);
-    }
+void printProgress(const sim::SessionProgress& p) {
+    const LogRow& row = p.row;
+    const QString eta =
+        p.secondsLeft >= 0 ? QStringLiteral("  ETA %1 s").arg(p.secondsLeft, 0, 'f', 0) : QString();
     err() << QStringLiteral(
                  "iteration %1  evaluations %2  best %3  mean %4  spread %5  %6 eval/s%7%8\n")
                  .arg(row.iteration)
@@ -166,31 +159,19 @@ void printProgress(const LogRow& row, double seconds, qint64 evaluationsBefore,
                  .arg(row.best, 0, 'g', 8)
                  .arg(row.mean, 0, 'g', 4)
                  .arg(row.spread, 0, 'g', 4)
-                 .arg(rate, 0, 'f', 1)
+                 .arg(p.evaluationsPerSecond, 0, 'f', 1)
                  .arg(eta)
                  .arg(row.failures > 0 ? QStringLiteral("  failures %1").arg(row.failures)
                                        : QString());
     err().flush();
 }
 
-// the best gait from o.checkStarts starts, when there is one to check
-std::optional<sim::StartsCheck> checkStarts(const OptimizeOptions& o, const Problem& problem,
-                                            const RunResult& r) {
-    if (!problem.config || o.checkStarts <= 0 || r.bestParameters.size() != problem.space.size() ||
-        !std::isfinite(r.bestValue))
-        return std::nullopt;
-    const int threads =
-        o.threads > 0 ? o.threads : std::max(1, int(std::thread::hardware_concurrency()));
-    err() << "checking the best gait from " << o.checkStarts << " starts\n";
-    err().flush();
-    return sim::checkFromStarts(sim::withParameters(*problem.config, r.bestParameters),
-                                o.checkStarts, threads);
-}
-
 // the result on stdout: plain lines or one JSON object
 void printResult(const OptimizeOptions& o, const Problem& problem, const Optimizer& optimizer,
-                 const RunResult& r, const std::optional<sim::StartsCheck>& starts,
-                 double wallTime) {
+                 const sim::SessionResult& result) {
+    const RunResult& r = result.run;
+    const std::optional<sim::StartsCheck>& starts = result.starts;
+    const double wallTime = result.wallTime;
     const auto finite = [](double v) { return std::isfinite(v) ? QJsonValue(v) : QJsonValue(); };
     if (o.json) {
         QJsonObject obj = problem.description;
@@ -268,70 +249,51 @@ void printResult(const OptimizeOptions& o, const Problem& problem, const Optimiz
 int runProblem(const QString& command, const OptimizeOptions& o, Problem& problem,
                const QString& outputPath, const Backend& backend) {
     // bad settings or a bad checkpoint are argument errors
-    std::unique_ptr<Optimizer> optimizer;
+    std::unique_ptr<sim::OptimizationSession> session;
     try {
-        optimizer = makeOrResume(o, problem);
+        session = std::make_unique<sim::OptimizationSession>(
+            problem, sessionSettings(o, problem, outputPath));
     } catch (const Error& e) {
         err() << command << ": " << e.message() << "\n";
         return 2;
     }
-    try {
-        std::unique_ptr<LogWriter> log;
-        if (!o.logPath.isEmpty())
-            log = std::make_unique<LogWriter>(o.logPath, LogWriter::formatForPath(o.logPath),
-                                              problem.space);
-        // evaluation in this thread or on a pool
-        std::unique_ptr<Evaluator> evaluator;
-        if (backend.makeEvaluator)
-            evaluator = backend.makeEvaluator(problem);
-        else if (o.threads == 1)
-            evaluator = std::make_unique<SerialEvaluator>(*problem.objective);
-        else
-            evaluator = std::make_unique<ThreadPoolEvaluator>(*problem.objective, o.threads);
-        // progress at most ten lines a second, the last one always
-        QElapsedTimer clock;
-        clock.start();
-        qint64 lastPrinted = -1000;
-        int lastPrintedIteration = -1;
-        const qint64 evaluationsBefore = optimizer->evaluations();
-        const int iterationsBefore = optimizer->iteration();
-        auto seconds = [&clock] { return static_cast<double>(clock.nsecsElapsed()) * 1e-9; };
-        RunCallbacks callbacks;
-        callbacks.onIteration = [&](const LogRow& row) {
-            if (log)
-                log->write(row);
-            if (clock.elapsed() - lastPrinted >= 100) {
-                printProgress(row, seconds(), evaluationsBefore, iterationsBefore,
-                              problem.iterations);
-                lastPrinted = clock.elapsed();
-                lastPrintedIteration = row.iteration;
-            }
-        };
-        RunOptions options;
-        options.checkpointPath = o.checkpointPath;
-        const RunResult r = backend.run
-                                ? backend.run(*optimizer, *evaluator, callbacks, options)
-                                : runOptimization(*optimizer, *evaluator, callbacks, options);
-        if (!optimizer->log().empty() && optimizer->log().back().iteration != lastPrintedIteration)
-            printProgress(optimizer->log().back(), seconds(), evaluationsBefore, iterationsBefore,
-                          problem.iterations);
-        // the best gait written back into a valid configuration
-        if (!outputPath.isEmpty() && problem.config &&
-            r.bestParameters.size() == problem.space.size()) {
-            model::RobotConfig best = sim::withParameters(*problem.config, r.bestParameters);
-            QString error;
-            if (!model::saveConfigFile(best, outputPath, &error))
-                throw Error(error);
-        }
-        const double wallTime = seconds();
-        const std::optional<sim::StartsCheck> starts = checkStarts(o, problem, r);
-        printResult(o, problem, *optimizer, r, starts, wallTime);
-        return 0;
-    } catch (const Error& e) {
-        // files that cannot be written
-        err() << command << ": " << e.message() << "\n";
+    session->setEvaluatorFactory(backend.makeEvaluator);
+    session->setDriver(backend.run);
+
+    // progress at most ten lines a second, the last one always
+    QElapsedTimer clock;
+    clock.start();
+    qint64 lastPrinted = -1000;
+    std::optional<sim::SessionProgress> last, lastShown;
+    QObject::connect(session.get(), &sim::OptimizationSession::iterationCompleted,
+                     [&](const sim::SessionProgress& p) {
+                         last = p;
+                         if (clock.elapsed() - lastPrinted >= 100) {
+                             printProgress(p);
+                             lastPrinted = clock.elapsed();
+                             lastShown = p;
+                         }
+                     });
+    QObject::connect(
+        session.get(), &sim::OptimizationSession::stateChanged, [&](sim::SessionState state) {
+            if (state != sim::SessionState::Checking)
+                return;
+            if (last && (!lastShown || lastShown->row.iteration != last->row.iteration))
+                printProgress(*last);
+            lastShown = last;
+            err() << "checking the best gait from " << o.checkStarts << " starts\n";
+            err().flush();
+        });
+    const sim::SessionResult result = session->run();
+    if (last && (!lastShown || lastShown->row.iteration != last->row.iteration))
+        printProgress(*last);
+    if (!result.error.isEmpty()) {
+        // files that cannot be written, a back-end that cannot start
+        err() << command << ": " << result.error << "\n";
         return 1;
     }
+    printResult(o, problem, session->optimizer(), result);
+    return 0;
 }
 
 }  // namespace roombots::cli

@@ -2,7 +2,8 @@
 // The parts of `roombots optimize` that other commands share (`roombots serve` runs the same
 // optimizer with the same options, progress and result, evaluating on remote workers): the
 // options and their parsing, building the Problem (a parameter space and an OFCalculator) for
-// a mode, and running it with progress on stderr, log, checkpoints and the result on stdout.
+// a mode, and running it as a sim::OptimizationSession (the studio's too) with progress on
+// stderr and the result on stdout.
 
 #include "app/cli/cli_util.h"
 #include "core/model/config.h"
@@ -11,6 +12,7 @@
 #include "core/optim/optimizer.h"
 #include "core/optim/run.h"
 #include "core/optim/settings.h"
+#include "sim/optimization_session.h"
 
 #include <QCommandLineParser>
 #include <QJsonObject>
@@ -139,13 +141,11 @@ struct OptimizeParser {
 /// The settings of every algorithm with their defaults, for --help.
 QString settingsHelp();
 
-/// What gets optimized: the space, the objective, and how to describe it in the output.
-struct Problem {
-    ParameterSpace space;
-    std::unique_ptr<OFCalculator> objective;
-    QJsonObject description;                   // merged into the JSON result
-    std::optional<model::RobotConfig> config;  // the robot, in CONFIG.xml mode
-    int iterations = 0;                        // the iteration budget, 0 for none
+/// What gets optimized (the space, the objective, the robot in CONFIG.xml mode), and how to
+/// describe it in the output.
+struct Problem : sim::OptimizationProblem {
+    QJsonObject description;  // merged into the JSON result
+    int iterations = 0;       // the iteration budget, 0 for none
 };
 
 /// CONFIG.xml mode: the gait of a robot; the file's <optimizer> gives the defaults of o (and
@@ -158,27 +158,21 @@ std::optional<Problem> configProblem(const QString& path, const QCommandLinePars
 std::optional<Problem> functionProblem(const QCommandLineParser& parser, const QString& name,
                                        const QString& dimensionOption);
 
-/// The optimizer: a new one, or the one saved in o.resumePath. Throws roombots::Error.
-std::unique_ptr<optim::Optimizer> makeOrResume(const OptimizeOptions& o, const Problem& problem);
+/// The settings of the session that runs o on problem (output: the --output file).
+sim::SessionSettings sessionSettings(const OptimizeOptions& o, const Problem& problem,
+                                     const QString& outputPath);
 
 /// One progress line on stderr, with the rate, and the time left when the number of
 /// iterations is known.
-void printProgress(const optim::LogRow& row, double seconds, qint64 evaluationsBefore,
-                   int iterationsBefore, int iterations);
-
-/// The result on stdout: plain lines or one JSON object (o.json).
-void printResult(const OptimizeOptions& o, const Problem& problem,
-                 const optim::Optimizer& optimizer, const optim::RunResult& r, double wallTime);
+void printProgress(const sim::SessionProgress& progress);
 
 /// Where runProblem() evaluates and how it drives the run; empty members take the defaults.
 struct Backend {
     /// The evaluator (default: this thread for --threads 1, else a thread pool). May throw
     /// roombots::Error (exit code 1).
-    std::function<std::unique_ptr<optim::Evaluator>(Problem&)> makeEvaluator;
+    sim::OptimizationSession::EvaluatorFactory makeEvaluator;
     /// The driver (default: optim::runOptimization).
-    std::function<optim::RunResult(optim::Optimizer&, optim::Evaluator&, const optim::RunCallbacks&,
-                                   const optim::RunOptions&)>
-        run;
+    sim::OptimizationSession::Driver run;
 };
 
 /// Runs the optimizer on the problem (progress, --log, --checkpoint, --output, result);

@@ -10,7 +10,7 @@
 #include <QObject>
 #include <atomic>
 
-namespace roombots::widgets {
+namespace roombots::sim {
 
 class RemoteWorker : public QObject {
     Q_OBJECT
@@ -59,4 +59,4 @@ private:
     std::atomic<qint64> resultsSent_{0};
 };
 
-}  // namespace roombots::widgets
+}  // namespace roombots::sim

@@ -1,11 +1,11 @@
-#include "widgets/remote_worker.h"
+#include "sim/remote_worker.h"
 
 #include "sim/gait_evaluation.h"
 
 #include <QThread>
 #include <QTimer>
 
-namespace roombots::widgets {
+namespace roombots::sim {
 
 // the worker's thread: the net::Worker lives and dies in it, with its event loop
 class RemoteWorker::Thread : public QThread {
@@ -93,4 +93,4 @@ void RemoteWorker::onThreadFinished() {
     Q_EMIT stopped();
 }
 
-}  // namespace roombots::widgets
+}  // namespace roombots::sim
