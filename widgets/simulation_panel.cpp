@@ -1,12 +1,15 @@
 #include "widgets/simulation_panel.h"
 
-#include "sim/convergence.h"
+#include "sim/convergence_job.h"
+#include "widgets/chart_support.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
 #include <QThread>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <QtCharts/QChart>
 #include <QtCharts/QChartView>
@@ -22,6 +25,10 @@ using namespace QtCharts;
 namespace {
 // the trace plot shows this many seconds of simulated time
 constexpr double kTraceWindow = 20.0;
+// the charts and the 3D view are refreshed at most this often [ms] (about 30 Hz)
+constexpr int kRefreshMs = 33;
+// points a trace keeps (older ones are thinned out)
+constexpr int kMaxPoints = 800;
 
 // a chart with time on x, the given series, and its two axes
 QChartView* makeChart(const QString& title, const std::vector<QLineSeries*>& series, QValueAxis** x,
@@ -34,9 +41,7 @@ QChartView* makeChart(const QString& title, const std::vector<QLineSeries*>& ser
     chart->legend()->setVisible(series.size() > 1);
     *x = new QValueAxis(chart);
     (*x)->setTitleText(QObject::tr("time [s]"));
-    (*x)->setRange(0, kTraceWindow);
-    (*x)->setLabelFormat(QStringLiteral("%.0f"));
-    (*x)->setTickCount(5);
+    niceAxisRange(*x, 0, kTraceWindow);
     *y = new QValueAxis(chart);
     (*y)->setTitleText(yTitle);
     chart->addAxis(*x, Qt::AlignBottom);
@@ -70,6 +75,8 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     speed_ = new QComboBox(this);
     speed_->addItems({tr("\u00d71 (real time)"), tr("\u00d74"), tr("As fast as possible")});
     joint_ = new QComboBox(this);
+    loop_ = new QCheckBox(tr("Loop"), this);
+    loop_->setToolTip(tr("Start again from the design when the run reaches its duration"));
     status_ = new QLabel(this);
     status_->setObjectName(QStringLiteral("simulationStatus"));
     // a convergence verdict is one long line: wrapped, it does not widen the dock
@@ -82,6 +89,7 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     controls->addWidget(speed_);
     controls->addWidget(new QLabel(tr("Joint:"), this));
     controls->addWidget(joint_, 1);
+    controls->addWidget(loop_);
     controls->addWidget(check_);
 
     // the plots
@@ -97,6 +105,14 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
                            &traceX_, &traceY_, tr("angle [\u00b0]"), this);
     distanceView_ = makeChart(tr("Distance covered by the centre of mass [m]"), {distance_},
                               &distanceX_, &distanceY_, tr("distance [m]"), this);
+    outputPoints_ = std::make_unique<SeriesBuffer>(output_, kMaxPoints);
+    targetPoints_ = std::make_unique<SeriesBuffer>(target_, kMaxPoints);
+    anglePoints_ = std::make_unique<SeriesBuffer>(angle_, kMaxPoints);
+    distancePoints_ = std::make_unique<SeriesBuffer>(distance_, kMaxPoints);
+    refresh_ = new QTimer(this);
+    refresh_->setSingleShot(true);
+    refresh_->setInterval(kRefreshMs);
+    connect(refresh_, &QTimer::timeout, this, &SimulationPanel::refresh);
     auto* charts = new QHBoxLayout;
     charts->addWidget(traceView_, 2);
     charts->addWidget(distanceView_, 1);
@@ -122,6 +138,18 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
         lastError_ = message;
         updateStatus();
     });
+    connect(worker_, &SimulationWorker::reachedEnd, this, [this](double time) {
+        // (the end of a simulation since replaced does not count)
+        if (awaitingLoad_)
+            return;
+        atEnd_ = true;
+        refresh();
+        Q_EMIT runEnded(time, last_ ? last_->distance : 0.0);
+        if (loop_->isChecked()) {
+            reset();
+            play();
+        }
+    });
     thread_->start();
 
     // the buttons
@@ -142,84 +170,63 @@ SimulationPanel::~SimulationPanel() {
 }
 
 void SimulationPanel::checkConvergence(int headings) {
-    if (checkThread_)
+    if (study_)
         return;
-    stopCheck_ = std::make_shared<std::atomic<bool>>(false);
+    dropStoppedStudies();
     convergenceReport_.clear();
     checkProgress_ = tr("checking convergence\u2026");
     check_->setText(tr("Stop check"));
-    const model::RobotConfig config = config_;
-    const int threads = std::max(1, QThread::idealThreadCount());
-    const int generation = ++checkGeneration_;
-    checkThread_ = QThread::create([this, config, headings, threads, generation,
-                                    stop = stopCheck_] {
-        const std::vector<sim::SettingResult> rows = sim::runConvergenceStudy(
-            config, sim::defaultStudySettings(config.simulation), headings, threads, 0,
-            [this, generation](int done, int total) {
-                const QString text = tr("checking convergence: %1 of %2 runs").arg(done).arg(total);
-                QMetaObject::invokeMethod(
-                    this,
-                    [this, text, generation] {
-                        if (generation == checkGeneration_ && checkThread_)
-                            checkProgress_ = text;
-                        updateStatus();
-                    },
-                    Qt::QueuedConnection);
-            },
-            stop.get());
-        const QString report = rows.empty()
-                                   ? QString()
-                                   : tr("mean distance over %1 turned starts:\n").arg(headings) +
-                                         sim::convergenceReport(rows, 5).trimmed();
-        QMetaObject::invokeMethod(
-            this,
-            [this, report, generation] {
-                // a study stopped before it finished has been reported already
-                if (generation == checkGeneration_)
-                    convergenceFinished(report);
-            },
-            Qt::QueuedConnection);
+    study_ = std::make_unique<sim::ConvergenceJob>(
+        config_, sim::defaultStudySettings(config_.simulation), headings,
+        std::max(1, QThread::idealThreadCount()));
+    connect(study_.get(), &sim::ConvergenceJob::progressed, this, [this](int done, int total) {
+        checkProgress_ = tr("checking convergence: %1 of %2 runs").arg(done).arg(total);
+        updateStatus();
     });
-    checkThread_->setObjectName(QStringLiteral("convergence"));
-    checkThread_->start();
+    connect(study_.get(), &sim::ConvergenceJob::finished, this,
+            &SimulationPanel::convergenceFinished);
+    study_->start();
     updateStatus();
 }
 
-void SimulationPanel::convergenceFinished(const QString& report) {
-    if (!checkThread_)
+void SimulationPanel::convergenceFinished(const std::vector<sim::SettingResult>& rows) {
+    if (!study_)
         return;
-    checkThread_->wait();
-    delete checkThread_;
-    checkThread_ = nullptr;
+    const int headings = study_->headings();
+    study_.reset();
     checkProgress_.clear();
-    convergenceReport_ = report;
+    convergenceReport_ = rows.empty() ? QString()
+                                      : tr("mean distance over %1 turned starts:\n").arg(headings) +
+                                            sim::convergenceReport(rows, 5).trimmed();
     check_->setText(tr("Check convergence"));
     updateStatus();
-    Q_EMIT convergenceChecked(report);
+    Q_EMIT convergenceChecked(convergenceReport_);
 }
 
 void SimulationPanel::stopConvergenceCheck() {
-    if (!checkThread_)
+    if (!study_)
         return;
-    *stopCheck_ = true;
-    ++checkGeneration_;  // its queued result is dropped
-    // the runs under way finish in the background; the thread goes when it ends
-    connect(checkThread_, &QThread::finished, checkThread_, &QObject::deleteLater);
-    stoppedChecks_.emplace_back(checkThread_);
-    checkThread_ = nullptr;
+    // the runs under way finish in the background; the job goes once they have
+    study_->disconnect(this);
+    study_->stop();
+    stoppedStudies_.push_back(std::move(study_));
+    dropStoppedStudies();
     checkProgress_.clear();
     check_->setText(tr("Check convergence"));
     updateStatus();
     Q_EMIT convergenceChecked(QString());
 }
 
+void SimulationPanel::dropStoppedStudies() {
+    stoppedStudies_.erase(std::remove_if(stoppedStudies_.begin(), stoppedStudies_.end(),
+                                         [](const auto& job) { return !job->isRunning(); }),
+                          stoppedStudies_.end());
+}
+
 void SimulationPanel::shutDown() {
     stopConvergenceCheck();
-    // the threads post to this panel: they must end before it does
-    for (const QPointer<QThread>& t : stoppedChecks_)
-        if (t)
-            t->wait();
-    stoppedChecks_.clear();
+    // (each waits for its runs)
+    stoppedStudies_.clear();
     if (!thread_->isRunning())
         return;
     // the timer stops with the event loop; the worker is deleted in its thread
@@ -227,6 +234,7 @@ void SimulationPanel::shutDown() {
     thread_->wait();
     worker_ = nullptr;
     playing_ = false;
+    refresh_->stop();
     play_->setEnabled(false);
     step_->setEnabled(false);
     reset_->setEnabled(false);
@@ -246,10 +254,9 @@ void SimulationPanel::setConfig(const model::RobotConfig& config) {
 }
 
 void SimulationPanel::fillJointBox() {
-    // the driven joints first, named by module and joint
+    // every joint, named by module and joint
     const QSignalBlocker blocker(joint_);
     joint_->clear();
-    int first = -1;
     const model::RobotDesign& d = config_.design;
     for (int m = 0; m < d.moduleCount(); ++m)
         for (int j = 0; j < model::kJointCount; ++j) {
@@ -257,15 +264,21 @@ void SimulationPanel::fillJointBox() {
             joint_->addItem(QStringLiteral("%1 J%2").arg(module.id).arg(j),
                             m * model::kJointCount + j);
         }
-    if (joint_->count() > 0)
-        first = 0;
-    joint_->setCurrentIndex(first);
+    joint_->setCurrentIndex(joint_->count() > 0 ? 0 : -1);
     traceJoint_ = joint_->count() > 0 ? joint_->itemData(0).toInt() : -1;
 }
 
+void SimulationPanel::setLoop(bool on) {
+    loop_->setChecked(on);
+}
+
 void SimulationPanel::play() {
-    if (worker_)
-        QMetaObject::invokeMethod(worker_, &SimulationWorker::play, Qt::QueuedConnection);
+    if (!worker_)
+        return;
+    // at the end: from the start again
+    if (atEnd_)
+        reset();
+    QMetaObject::invokeMethod(worker_, &SimulationWorker::play, Qt::QueuedConnection);
 }
 
 void SimulationPanel::pause() {
@@ -283,7 +296,9 @@ void SimulationPanel::reset() {
         return;
     // snapshots of the old simulation still on their way are dropped
     awaitingLoad_ = true;
+    atEnd_ = false;
     last_.reset();
+    pendingPoses_.reset();
     lastError_.clear();
     clearTraces();
     const model::RobotConfig config = config_;
@@ -310,22 +325,22 @@ void SimulationPanel::setTraceJoint(int joint) {
     const int index = joint_->findData(joint);
     if (index >= 0 && joint_->currentIndex() != index)
         joint_->setCurrentIndex(index);
-    output_->clear();
-    target_->clear();
-    angle_->clear();
-    yMin_ = yMax_ = 0;
+    for (SeriesBuffer* b : {outputPoints_.get(), targetPoints_.get(), anglePoints_.get()}) {
+        b->clear();
+        b->flush();
+    }
 }
 
 void SimulationPanel::clearTraces() {
-    output_->clear();
-    target_->clear();
-    angle_->clear();
-    distance_->clear();
-    yMin_ = yMax_ = dMax_ = 0;
-    traceX_->setRange(0, kTraceWindow);
-    distanceX_->setRange(0, kTraceWindow);
-    traceY_->setRange(-1, 1);
-    distanceY_->setRange(0, 0.1);
+    for (SeriesBuffer* b :
+         {outputPoints_.get(), targetPoints_.get(), anglePoints_.get(), distancePoints_.get()}) {
+        b->clear();
+        b->flush();
+    }
+    niceAxisRange(traceX_, 0, kTraceWindow);
+    niceAxisRange(distanceX_, 0, kTraceWindow);
+    niceAxisRange(traceY_, -1, 1);
+    niceAxisRange(distanceY_, 0, 0.1);
 }
 
 void SimulationPanel::receive(const SimulationSnapshot& snapshot) {
@@ -337,63 +352,72 @@ void SimulationPanel::receive(const SimulationSnapshot& snapshot) {
             return;
         awaitingLoad_ = false;
     }
-    last_ = snapshot;
-
-    // the traces of the chosen joint, in degrees
-    QList<QPointF> output, target, angle, distance;
+    // the points go to the buffers; the charts take them at the next refresh
     const size_t j = static_cast<size_t>(traceJoint_);
     for (const TraceSample& s : snapshot.samples) {
-        distance.append(QPointF(s.time, s.distance));
-        dMax_ = std::max(dMax_, s.distance);
+        distancePoints_->append(QPointF(s.time, s.distance));
         if (traceJoint_ < 0 || j >= s.angles.size())
             continue;
-        const double t = degrees(s.targets[j]), a = degrees(s.angles[j]);
-        target.append(QPointF(s.time, t));
-        angle.append(QPointF(s.time, a));
-        yMin_ = std::min({yMin_, t, a});
-        yMax_ = std::max({yMax_, t, a});
-        if (!std::isnan(s.outputs[j])) {
-            const double o = degrees(s.outputs[j]);
-            output.append(QPointF(s.time, o));
-            yMin_ = std::min(yMin_, o);
-            yMax_ = std::max(yMax_, o);
-        }
+        targetPoints_->append(QPointF(s.time, degrees(s.targets[j])));
+        anglePoints_->append(QPointF(s.time, degrees(s.angles[j])));
+        if (!std::isnan(s.outputs[j]))
+            outputPoints_->append(QPointF(s.time, degrees(s.outputs[j])));
     }
-    output_->append(output);
-    target_->append(target);
-    angle_->append(angle);
-    distance_->append(distance);
-
-    // only the last window of the traces is kept
-    const double from = snapshot.time - kTraceWindow;
-    for (QLineSeries* s : {output_, target_, angle_}) {
-        int old = 0;
-        while (old < s->count() && s->at(old).x() < from)
-            ++old;
-        if (old > 0)
-            s->removePoints(0, old);
-    }
-    traceX_->setRange(std::max(0.0, from), std::max(kTraceWindow, snapshot.time));
-    traceY_->setRange(yMin_ - 5, yMax_ + 5);
-    distanceX_->setRange(0, std::max(kTraceWindow, snapshot.time));
-    distanceY_->setRange(0, std::max(0.1, dMax_ * 1.1));
-
-    // the 3D view follows once the robot has moved
-    if (snapshot.steps > 0) {
-        showing_ = true;
-        Q_EMIT posesChanged(snapshot.partPoses);
-    }
+    // the view draws the latest poses only, once the robot has moved
+    if (snapshot.steps > 0)
+        pendingPoses_ = snapshot.partPoses;
     if (!snapshot.instability.isEmpty())
         lastError_ = snapshot.instability;
+    last_ = snapshot;
+    last_->samples.clear();
+    if (!refresh_->isActive())
+        refresh_->start();
+}
+
+void SimulationPanel::refresh() {
+    refresh_->stop();
+    if (!last_)
+        return;
+    // only the last window of the traces is kept
+    const double now = last_->time;
+    const double from = now - kTraceWindow;
+    for (SeriesBuffer* b : {outputPoints_.get(), targetPoints_.get(), anglePoints_.get()})
+        b->trimBefore(from);
+    for (SeriesBuffer* b :
+         {outputPoints_.get(), targetPoints_.get(), anglePoints_.get(), distancePoints_.get()})
+        b->flush();
+    double lo = 0, hi = 0;
+    bool any = false;
+    for (const SeriesBuffer* b : {outputPoints_.get(), targetPoints_.get(), anglePoints_.get()}) {
+        double a, c;
+        if (b->yRange(&a, &c)) {
+            lo = any ? std::min(lo, a) : a;
+            hi = any ? std::max(hi, c) : c;
+            any = true;
+        }
+    }
+    niceAxisRange(traceX_, std::max(0.0, from), std::max(kTraceWindow, now));
+    niceAxisRange(traceY_, any ? lo - 2 : -1, any ? hi + 2 : 1);
+    double dLo = 0, dHi = 0;
+    distancePoints_->yRange(&dLo, &dHi);
+    niceAxisRange(distanceX_, 0, std::max(kTraceWindow, now));
+    niceAxisRange(distanceY_, 0, std::max(0.1, dHi * 1.1));
+    if (pendingPoses_) {
+        showing_ = true;
+        Q_EMIT posesChanged(*pendingPoses_);
+        pendingPoses_.reset();
+    }
     updateStatus();
-    Q_EMIT snapshotReceived(snapshot);
 }
 
 void SimulationPanel::updateStatus() {
-    QString text = last_ ? tr("t = %1 s, distance %2 m")
+    QString text = last_ ? tr("t = %1 s of %2 s, distance %3 m")
                                .arg(last_->time, 0, 'f', 2)
+                               .arg(config_.simulation.duration, 0, 'g', 4)
                                .arg(last_->distance, 0, 'f', 3)
                          : tr("t = 0 s");
+    if (atEnd_)
+        text += tr(" \u2014 finished: the run reached its duration (Play starts again)");
     if (!lastError_.isEmpty())
         text += QStringLiteral(" \u2014 ") + lastError_;
     if (!checkProgress_.isEmpty())

@@ -1,11 +1,14 @@
 #pragma once
 // SimulationPanel: the live simulation view. Play, pause, step and reset a SimulationWorker
-// running in its own thread at real time, x4 or as fast as possible; plot the chosen joint's
-// neuron output, servo target and servo angle against time (the seed's Fig. 3.4/3.5) and
-// the distance covered by the centre of mass (Qt Charts). The part poses of every snapshot
-// go out by posesChanged() for the 3D view; reset goes back to the design. "Check
-// convergence" runs the study of sim/convergence.h on the configuration in the background
-// (progress and result in the status line; the button stops it).
+// running in its own thread at real time, x4 or as fast as possible, up to the file's
+// duration (then it says so, or starts again with Loop); plot the chosen joint's neuron
+// output, servo target and servo angle against time (the seed's Fig. 3.4/3.5) and the
+// distance covered by the centre of mass (Qt Charts). Snapshots are taken as they come but
+// shown at display rate: the charts get their points in one batch per refresh (bounded,
+// decimated series) and the 3D view the latest poses only (posesChanged()), so a simulation
+// as fast as possible never holds up the GUI thread. Reset goes back to the design. "Check
+// convergence" runs the study of sim/convergence.h in the background (sim::ConvergenceJob;
+// progress and result in the status line; the button stops it).
 
 #include "core/model/config.h"
 #include "core/model/kinematics.h"
@@ -17,10 +20,12 @@
 #include <memory>
 #include <optional>
 
+class QCheckBox;
 class QComboBox;
 class QLabel;
 class QPushButton;
 class QThread;
+class QTimer;
 
 namespace QtCharts {
 class QChartView;
@@ -28,7 +33,14 @@ class QLineSeries;
 class QValueAxis;
 }  // namespace QtCharts
 
+namespace roombots::sim {
+class ConvergenceJob;
+struct SettingResult;
+}  // namespace roombots::sim
+
 namespace roombots::widgets {
+
+class SeriesBuffer;
 
 class SimulationPanel : public QWidget {
     Q_OBJECT
@@ -47,7 +59,8 @@ public:
     /// The configuration simulated.
     const model::RobotConfig& config() const { return config_; }
 
-    /// Plays, pauses, does one control step, or rebuilds the simulation at time 0.
+    /// Plays (from the start again once the run has ended), pauses, does one control step, or
+    /// rebuilds the simulation at time 0.
     void play();
     void pause();
     void step();
@@ -63,7 +76,7 @@ public:
     /// Stops a running study: no result, no more runs start; the ones running finish in the
     /// background (the panel waits for them only when it shuts down).
     void stopConvergenceCheck();
-    bool isCheckingConvergence() const { return checkThread_ != nullptr; }
+    bool isCheckingConvergence() const { return study_ != nullptr; }
     /// The report of the last finished study (sim::convergenceReport), or empty.
     const QString& lastConvergenceReport() const { return convergenceReport_; }
 
@@ -74,6 +87,10 @@ public:
     bool isWorkerRunning() const;
     /// Whether the simulation plays (as last reported by the worker).
     bool isPlaying() const { return playing_; }
+    /// Whether the run reached the file's duration (and stopped there).
+    bool isAtEnd() const { return atEnd_; }
+    /// With loop on, a run that reaches its duration starts again.
+    void setLoop(bool on);
     /// Whether the view should show the simulation (false: the design).
     bool isShowingSimulation() const { return showing_; }
     /// The last snapshot received from the current simulation.
@@ -95,23 +112,26 @@ public:
     QPushButton* convergenceButton() const { return check_; }
     QComboBox* speedBox() const { return speed_; }
     QComboBox* jointBox() const { return joint_; }
+    QCheckBox* loopBox() const { return loop_; }
 
 Q_SIGNALS:
     /// New part poses of the simulated robot (by module index) to draw.
     void posesChanged(const std::vector<roombots::model::PartPoses>& poses);
     /// The view should show the design again (after a reset or a new configuration).
     void designShown();
-    /// A snapshot was received and plotted.
-    void snapshotReceived(const roombots::widgets::SimulationSnapshot& snapshot);
+    /// The run reached the file's duration (time [s], distance covered [m]).
+    void runEnded(double time, double distance);
     /// A convergence study finished (report: sim::convergenceReport) or was stopped (empty).
     void convergenceChecked(const QString& report);
 
 private:
     void receive(const SimulationSnapshot& snapshot);
+    void refresh();
     void clearTraces();
     void fillJointBox();
     void updateStatus();
-    void convergenceFinished(const QString& report);
+    void convergenceFinished(const std::vector<sim::SettingResult>& rows);
+    void dropStoppedStudies();
 
     model::RobotConfig config_;
     QThread* thread_ = nullptr;
@@ -119,16 +139,15 @@ private:
     bool playing_ = false;
     bool showing_ = false;
     bool awaitingLoad_ = false;
+    bool atEnd_ = false;
     int traceJoint_ = -1;
     std::optional<SimulationSnapshot> last_;
+    std::optional<std::vector<model::PartPoses>> pendingPoses_;  // not drawn yet
     QString lastError_;
-    QThread* checkThread_ = nullptr;
-    std::shared_ptr<std::atomic<bool>> stopCheck_;  // the running study's
-    std::vector<QPointer<QThread>> stoppedChecks_;  // still finishing their runs
-    int checkGeneration_ = 0;                       // the study whose results count
+    std::unique_ptr<sim::ConvergenceJob> study_;                        // the running study
+    std::vector<std::unique_ptr<sim::ConvergenceJob>> stoppedStudies_;  // finishing their runs
     QString checkProgress_;
     QString convergenceReport_;
-    double yMin_ = 0, yMax_ = 0, dMax_ = 0;
 
     QPushButton* play_ = nullptr;
     QPushButton* step_ = nullptr;
@@ -136,13 +155,16 @@ private:
     QPushButton* check_ = nullptr;
     QComboBox* speed_ = nullptr;
     QComboBox* joint_ = nullptr;
+    QCheckBox* loop_ = nullptr;
     QLabel* status_ = nullptr;
+    QTimer* refresh_ = nullptr;
     QtCharts::QChartView* traceView_ = nullptr;
     QtCharts::QChartView* distanceView_ = nullptr;
     QtCharts::QLineSeries* output_ = nullptr;
     QtCharts::QLineSeries* target_ = nullptr;
     QtCharts::QLineSeries* angle_ = nullptr;
     QtCharts::QLineSeries* distance_ = nullptr;
+    std::unique_ptr<SeriesBuffer> outputPoints_, targetPoints_, anglePoints_, distancePoints_;
     QtCharts::QValueAxis* traceX_ = nullptr;
     QtCharts::QValueAxis* traceY_ = nullptr;
     QtCharts::QValueAxis* distanceX_ = nullptr;

@@ -47,11 +47,17 @@ void SimulationWorker::load(const model::RobotConfig& config) {
         return;
     }
     startCom_ = simulation_->centerOfMass();
+    duration_ = config.simulation.duration;
     send(true);
 }
 
+bool SimulationWorker::atEnd() const {
+    // (within half a control step: the last step may end a rounding error short)
+    return simulation_ && simulation_->time() >= duration_ - 0.5 * simulation_->controlStep();
+}
+
 void SimulationWorker::play() {
-    if (!simulation_ || timer_->isActive())
+    if (!simulation_ || timer_->isActive() || atEnd())
         return;
     if (simulation_->instability()) {
         Q_EMIT failed(*simulation_->instability());
@@ -72,10 +78,12 @@ void SimulationWorker::pause() {
 
 void SimulationWorker::stepOnce() {
     pause();
-    if (!simulation_ || simulation_->instability())
+    if (!simulation_ || simulation_->instability() || atEnd())
         return;
     advance();
     send(true);
+    if (atEnd())
+        Q_EMIT reachedEnd(simulation_->time());
 }
 
 void SimulationWorker::setSpeed(double factor) {
@@ -95,7 +103,7 @@ void SimulationWorker::tick() {
     slice.start();
     const double dt = simulation_->controlStep();
     const double goal = wallStartSim_ + speed_ * static_cast<double>(wall_.elapsed()) / 1000.0;
-    while (slice.elapsed() < kMaxTickWorkMs && !simulation_->instability()) {
+    while (slice.elapsed() < kMaxTickWorkMs && !simulation_->instability() && !atEnd()) {
         if (speed_ > 0 && simulation_->time() + dt > goal + 1e-12)
             break;
         advance();
@@ -105,10 +113,17 @@ void SimulationWorker::tick() {
         wall_.start();
         wallStartSim_ = simulation_->time();
     }
-    send(false);
     if (simulation_->instability()) {
+        send(false);
         pause();
         Q_EMIT failed(*simulation_->instability());
+    } else if (atEnd()) {
+        // the last steps go out whatever the receiver still holds
+        send(true);
+        pause();
+        Q_EMIT reachedEnd(simulation_->time());
+    } else {
+        send(false);
     }
 }
 

@@ -1,8 +1,10 @@
 #pragma once
 // SimulationWorker: a sim::Simulation living in its own thread. It steps the simulation on a
-// timer at real time, at a multiple of it, or as fast as possible, and sends what a view
-// needs (part poses, time, servo targets and angles, neuron outputs, centre of mass) as
-// snapshots by queued signals. The GUI never touches the simulation itself.
+// timer at real time, at a multiple of it, or as fast as possible, up to the configuration's
+// duration, and sends what a view needs (part poses, time, servo targets and angles, neuron
+// outputs, centre of mass) as snapshots by queued signals, one at a time: while the receiver
+// has not taken the last one, the samples of the steps since pile up in the next. The GUI
+// never touches the simulation itself.
 
 #include "core/model/config.h"
 #include "core/model/kinematics.h"
@@ -61,7 +63,7 @@ public Q_SLOTS:
     void play();
     /// Stops stepping; the state stays.
     void pause();
-    /// One control step (pauses first).
+    /// One control step (pauses first); nothing at the end of the run.
     void stepOnce();
     /// Simulated seconds per wall second; <= 0 means as fast as possible.
     void setSpeed(double factor);
@@ -73,17 +75,22 @@ Q_SIGNALS:
     void playingChanged(bool playing);
     /// The configuration could not be simulated (invalid CPG, instability).
     void failed(const QString& message);
+    /// The simulation reached the configuration's duration and paused (its last snapshot
+    /// was sent before).
+    void reachedEnd(double time);
 
 private:
     void tick();
     void advance();
     void send(bool force);
+    bool atEnd() const;
 
     std::unique_ptr<sim::Simulation> simulation_;
     QTimer* timer_ = nullptr;
     QElapsedTimer wall_;
     double wallStartSim_ = 0;  // simulated time when the wall clock was started [s]
     double speed_ = 1.0;
+    double duration_ = 0;  // the run ends at this simulated time [s]
     qint64 steps_ = 0;
     Eigen::Vector3d startCom_ = Eigen::Vector3d::Zero();
     std::vector<TraceSample> pending_;

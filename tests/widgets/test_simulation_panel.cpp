@@ -8,6 +8,7 @@
 #include "widgets/main_window.h"
 #include "widgets/simulation_panel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QLabel>
 #include <QPushButton>
@@ -106,6 +107,88 @@ private Q_SLOTS:
         QCOMPARE(sim->lastSnapshot()->time, 0.0);
     }
 
+    // as fast as possible the run stops at the file's duration and says so; Play starts it
+    // again from the design; with Loop it starts again by itself
+    void runStopsAtItsDuration() {
+        auto r = model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml"));
+        QVERIFY(r.config);
+        r.config->simulation.duration = 1.5;
+        SimulationPanel sim;
+        sim.setConfig(*r.config);
+        QSignalSpy ended(&sim, &SimulationPanel::runEnded);
+        sim.setSpeed(SimulationPanel::Speed::Fastest);
+        sim.play();
+        QTRY_COMPARE_WITH_TIMEOUT(ended.count(), 1, 60000);
+        QTRY_VERIFY(!sim.isPlaying());
+        QVERIFY(sim.isAtEnd());
+        // exactly the file's duration: 150 control steps of 10 ms
+        QCOMPARE(sim.lastSnapshot()->steps, qint64(150));
+        QVERIFY(qAbs(ended.first().at(0).toDouble() - 1.5) < 1e-9);
+        QCOMPARE(ended.first().at(1).toDouble(), sim.lastSnapshot()->distance);
+        const auto* status = sim.findChild<QLabel*>(QStringLiteral("simulationStatus"));
+        QVERIFY2(status->text().contains(QStringLiteral("finished")), qPrintable(status->text()));
+        QVERIFY(status->text().contains(QStringLiteral("of 1.5 s")));
+        QTest::qWait(100);
+        QCOMPARE(sim.lastSnapshot()->steps, qint64(150));
+        // the traces end at the end of the run
+        QTRY_VERIFY(sim.distanceSeries()->count() > 0);
+        QVERIFY(qAbs(sim.distanceSeries()->points().back().x() - 1.5) < 1e-9);
+        // a step at the end does nothing
+        sim.step();
+        QTest::qWait(100);
+        QCOMPARE(sim.lastSnapshot()->steps, qint64(150));
+
+        // play: from the start again, to the end again
+        sim.play();
+        QTRY_COMPARE_WITH_TIMEOUT(ended.count(), 2, 60000);
+        QCOMPARE(sim.lastSnapshot()->steps, qint64(150));
+
+        // loop: it starts again by itself
+        sim.setLoop(true);
+        sim.play();
+        QTRY_VERIFY_WITH_TIMEOUT(ended.count() >= 4, 60000);
+        QVERIFY(sim.isPlaying() || !sim.isAtEnd());
+        sim.setLoop(false);
+        sim.pause();
+    }
+
+    // the charts take their points in batches at display rate, and a long run keeps them
+    // bounded: the GUI thread's work does not grow with the speed or the length of the run
+    void chartsAreBatchedAndBounded() {
+        auto r = model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml"));
+        QVERIFY(r.config);
+        r.config->simulation.duration = 30;
+        SimulationPanel sim;
+        sim.setConfig(*r.config);
+        int replaced = 0;
+        connect(sim.distanceSeries(), &QtCharts::QLineSeries::pointsReplaced,
+                [&replaced] { ++replaced; });
+        int added = 0;
+        connect(sim.distanceSeries(), &QtCharts::QLineSeries::pointAdded, [&added] { ++added; });
+        QSignalSpy ended(&sim, &SimulationPanel::runEnded);
+        QElapsedTimer wall;
+        wall.start();
+        sim.setSpeed(SimulationPanel::Speed::Fastest);
+        sim.play();
+        QTRY_COMPARE_WITH_TIMEOUT(ended.count(), 1, 120000);
+        const qint64 ms = wall.elapsed();
+        QCOMPARE(sim.lastSnapshot()->steps, qint64(3000));
+        // never a point at a time; at most one batch per 33-ms refresh (and one at the end)
+        QCOMPARE(added, 0);
+        QVERIFY2(replaced >= 1 && replaced <= ms / 33 + 3,
+                 qPrintable(QStringLiteral("%1 batches in %2 ms").arg(replaced).arg(ms)));
+        // 3000 control steps drawn with a bounded number of points, from 0 to 30 s
+        const auto points = sim.distanceSeries()->points();
+        QVERIFY2(points.size() <= 801, qPrintable(QString::number(points.size())));
+        QVERIFY(points.size() >= 400);
+        QCOMPARE(points.front().x(), 0.01);
+        QVERIFY(qAbs(points.back().x() - 30.0) < 1e-9);
+        // the joint traces keep their last 20 s
+        const auto angles = sim.angleSeries()->points();
+        QVERIFY(angles.front().x() >= 10.0 - 1e-9);
+        QVERIFY(qAbs(angles.back().x() - 30.0) < 1e-9);
+    }
+
     // at real time the simulation does not run ahead of the wall clock
     void realTimeFollowsTheClock() {
         MainWindow w;
@@ -133,7 +216,7 @@ private Q_SLOTS:
         sim->setSpeed(SimulationPanel::Speed::Fastest);
         sim->play();
         QTRY_VERIFY_WITH_TIMEOUT(sim->lastSnapshot() && sim->lastSnapshot()->steps > 20, 60000);
-        QVERIFY(w.assemblyView()->showsLivePoses());
+        QTRY_VERIFY(w.assemblyView()->showsLivePoses());
         const auto r = w.document()->edit(QStringLiteral("rename"),
                                           [](auto& d) { return d.renameModule("leg_a", "Front"); });
         QVERIFY(r.ok());
