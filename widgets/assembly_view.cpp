@@ -128,6 +128,8 @@ bool AssemblyView::renderingAvailable() {
 void AssemblyView::setUp3d() {
     window3d_ = new Qt3DExtras::Qt3DWindow();
     window3d_->defaultFrameGraph()->setClearColor(kBackground);
+    // frames only when something changed: an idle view costs the GUI thread nothing
+    window3d_->renderSettings()->setRenderPolicy(Qt3DRender::QRenderSettings::OnDemand);
     window3d_->installEventFilter(this);
     container_ = QWidget::createWindowContainer(window3d_, this);
     container_->setMinimumSize(320, 240);

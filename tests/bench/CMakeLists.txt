@@ -47,3 +47,10 @@ if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
 else()
   message(STATUS "MuJoCo not found: bench_export_mujoco not built")
 endif()
+
+# the studio's GUI-thread stalls while a simulation or an optimization runs
+if(ROOMBOTS_BUILD_GUI)
+  add_executable(bench_gui_stall bench_gui_stall.cpp)
+  target_link_libraries(bench_gui_stall PRIVATE roombots_widgets)
+  target_compile_definitions(bench_gui_stall PRIVATE ROOMBOTS_CONFIGS_DIR="${ROOMBOTS_CONFIGS_DIR}")
+endif()
