@@ -2,7 +2,9 @@
 
 #include "widgets/part_mesh.h"
 
+#include <QCheckBox>
 #include <QGuiApplication>
+#include <QHBoxLayout>
 #include <QLabel>
 #include <QMatrix4x4>
 #include <QMouseEvent>
@@ -13,18 +15,28 @@
 #include <QWheelEvent>
 #include <Qt3DCore/QEntity>
 #include <Qt3DCore/QTransform>
+#include <Qt3DExtras/QCylinderMesh>
 #include <Qt3DExtras/QForwardRenderer>
 #include <Qt3DExtras/QPhongAlphaMaterial>
 #include <Qt3DExtras/QPhongMaterial>
+#include <Qt3DExtras/QPlaneMesh>
 #include <Qt3DExtras/Qt3DWindow>
 #include <Qt3DRender/QAttribute>
 #include <Qt3DRender/QBuffer>
 #include <Qt3DRender/QCamera>
+#include <Qt3DRender/QCullFace>
 #include <Qt3DRender/QDirectionalLight>
+#include <Qt3DRender/QEffect>
+#include <Qt3DRender/QFilterKey>
 #include <Qt3DRender/QGeometry>
 #include <Qt3DRender/QGeometryRenderer>
+#include <Qt3DRender/QGraphicsApiFilter>
+#include <Qt3DRender/QParameter>
 #include <Qt3DRender/QRenderCapture>
+#include <Qt3DRender/QRenderPass>
 #include <Qt3DRender/QRenderSettings>
+#include <Qt3DRender/QShaderProgram>
+#include <Qt3DRender/QTechnique>
 
 #include <cmath>
 #include <memory>
@@ -32,11 +44,26 @@
 namespace roombots::widgets {
 
 namespace {
-// part colours: two shades per half-module (A blue, B orange), and their selected variants
+// part colours by half-module when roles are unknown (A blue, B orange, two shades each for
+// the two parts of a cube), and by role: body blue, effector orange (darker and lighter parts)
 const QColor kPartColours[4] = {QColor(52, 101, 164), QColor(114, 159, 207), QColor(206, 92, 0),
                                 QColor(245, 149, 60)};
-const QColor kSelectedColours[4] = {QColor(78, 154, 6), QColor(138, 226, 52), QColor(78, 154, 6),
-                                    QColor(138, 226, 52)};
+const QColor kBodyColours[2] = {QColor(52, 101, 164), QColor(114, 159, 207)};
+const QColor kEffectorColours[2] = {QColor(206, 92, 0), QColor(245, 149, 60)};
+const QColor kSelectedOutline(78, 200, 6);
+const QColor kHighlightOutline(200, 0, 200);
+const QColor kMarker(252, 233, 79);
+const QColor kSelectedMarker(204, 0, 0);
+const QColor kGhost(160, 120, 170);
+const QColor kGround(226, 229, 233);
+const QColor kGridMinor(200, 204, 210);
+const QColor kGridMajor(150, 156, 165);
+const QColor kAxisColours[3] = {QColor(204, 0, 0), QColor(0, 160, 0), QColor(0, 70, 220)};
+// the grid: minor lines over +-kGridHalf m, major lines every metre over +-kMajorHalf m
+constexpr double kGridHalf = 2.0;
+constexpr double kMajorHalf = 6.0;
+// the selection outline: the part's mesh, front faces culled, scaled about the cube centre
+constexpr float kOutlineScale = 1.07f;
 const QColor kBackground(236, 239, 243);
 
 QMatrix4x4 toMatrix(const Eigen::Isometry3d& pose) {
@@ -87,28 +114,152 @@ Qt3DRender::QMaterial* makePhong(const QColor& colour, Qt3DCore::QNode* parent) 
     auto* m = new Qt3DExtras::QPhongMaterial(parent);
     m->setDiffuse(colour);
     m->setAmbient(colour.darker(250));
-    m->setSpecular(QColor(40, 40, 40));
-    m->setShininess(20);
+    m->setSpecular(QColor(30, 30, 30));
+    m->setShininess(30);
     return m;
+}
+
+// a colour that no light changes (Qt3D's Phong multiplies every term by the diffuse colour):
+// a shader of its own, for OpenGL 3.2 core and 2.0; cullFront draws only the back faces
+Qt3DRender::QMaterial* makeFlat(const QColor& colour, Qt3DCore::QNode* parent,
+                                bool cullFront = false) {
+    static const char* const kVertex32 =
+        "#version 150 core\n"
+        "in vec3 vertexPosition;\n"
+        "uniform mat4 modelViewProjection;\n"
+        "void main() { gl_Position = modelViewProjection * vec4(vertexPosition, 1.0); }\n";
+    static const char* const kFragment32 =
+        "#version 150 core\n"
+        "uniform vec4 colour;\n"
+        "out vec4 fragColor;\n"
+        "void main() { fragColor = colour; }\n";
+    static const char* const kVertex20 =
+        "attribute highp vec3 vertexPosition;\n"
+        "uniform highp mat4 modelViewProjection;\n"
+        "void main() { gl_Position = modelViewProjection * vec4(vertexPosition, 1.0); }\n";
+    static const char* const kFragment20 =
+        "uniform highp vec4 colour;\n"
+        "void main() { gl_FragColor = colour; }\n";
+    auto* material = new Qt3DRender::QMaterial(parent);
+    auto* effect = new Qt3DRender::QEffect(material);
+    effect->addParameter(new Qt3DRender::QParameter(QStringLiteral("colour"), colour, effect));
+    const struct {
+        int major, minor;
+        Qt3DRender::QGraphicsApiFilter::OpenGLProfile profile;
+        const char* vertex;
+        const char* fragment;
+    } apis[] = {{3, 2, Qt3DRender::QGraphicsApiFilter::CoreProfile, kVertex32, kFragment32},
+                {2, 0, Qt3DRender::QGraphicsApiFilter::NoProfile, kVertex20, kFragment20}};
+    for (const auto& api : apis) {
+        auto* technique = new Qt3DRender::QTechnique(effect);
+        technique->graphicsApiFilter()->setApi(Qt3DRender::QGraphicsApiFilter::OpenGL);
+        technique->graphicsApiFilter()->setMajorVersion(api.major);
+        technique->graphicsApiFilter()->setMinorVersion(api.minor);
+        technique->graphicsApiFilter()->setProfile(api.profile);
+        // (the forward renderer draws the passes of techniques filtered "renderingStyle")
+        auto* key = new Qt3DRender::QFilterKey(technique);
+        key->setName(QStringLiteral("renderingStyle"));
+        key->setValue(QStringLiteral("forward"));
+        technique->addFilterKey(key);
+        auto* pass = new Qt3DRender::QRenderPass(technique);
+        auto* program = new Qt3DRender::QShaderProgram(pass);
+        program->setVertexShaderCode(api.vertex);
+        program->setFragmentShaderCode(api.fragment);
+        pass->setShaderProgram(program);
+        if (cullFront) {
+            auto* cull = new Qt3DRender::QCullFace(pass);
+            cull->setMode(Qt3DRender::QCullFace::Front);
+            pass->addRenderState(cull);
+        }
+        technique->addRenderPass(pass);
+        effect->addTechnique(technique);
+    }
+    material->setEffect(effect);
+    return material;
+}
+
+// a flat colour drawn only where a mesh shows its back faces: around a slightly larger copy
+// of a part, the outline of its silhouette
+Qt3DRender::QMaterial* makeOutline(const QColor& colour, Qt3DCore::QNode* parent) {
+    return makeFlat(colour, parent, true);
+}
+
+// line segments (pairs of points) as a Qt3D geometry, with upward normals
+Qt3DRender::QGeometryRenderer* makeLines(const std::vector<Eigen::Vector3f>& points,
+                                         Qt3DCore::QNode* parent) {
+    TriangleMesh lines;
+    lines.positions = points;
+    lines.normals.assign(points.size(), Eigen::Vector3f::UnitZ());
+    Qt3DRender::QGeometryRenderer* r = makeRenderer(lines, parent);
+    r->setPrimitiveType(Qt3DRender::QGeometryRenderer::Lines);
+    return r;
+}
+
+// the grid lines every step over [-half, half]^2 at height z, skipping those every skip steps
+std::vector<Eigen::Vector3f> gridLines(double step, double half, int skip, float z) {
+    std::vector<Eigen::Vector3f> p;
+    const int n = static_cast<int>(std::lround(half / step));
+    const float h = static_cast<float>(half);
+    for (int i = -n; i <= n; ++i) {
+        if (skip > 0 && i % skip == 0)
+            continue;
+        const float c = static_cast<float>(i * step);
+        p.push_back({c, -h, z});
+        p.push_back({c, h, z});
+        p.push_back({-h, c, z});
+        p.push_back({h, c, z});
+    }
+    return p;
+}
+
+// the pose of part k's outline: the part's, scaled about its cube centre
+QMatrix4x4 outlineMatrix(const Eigen::Isometry3d& pose, int k) {
+    const Eigen::Vector3d c = model::partShape(k).centre;
+    QMatrix4x4 scale;
+    scale.translate(float(c.x()), float(c.y()), float(c.z()));
+    scale.scale(kOutlineScale);
+    scale.translate(-float(c.x()), -float(c.y()), -float(c.z()));
+    return toMatrix(pose) * scale;
+}
+
+QString swatch(const QColor& c, const QString& label) {
+    return QStringLiteral("<span style=\"color:%1\">&#9632;</span>&nbsp;%2")
+        .arg(c.name(), label.toHtmlEscaped());
 }
 }  // namespace
 
 AssemblyView::AssemblyView(QWidget* parent) : QWidget(parent), picker_(design_), preview_(design_) {
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
+    layout->setSpacing(0);
     if (renderingAvailable()) {
         setUp3d();
-        layout->addWidget(container_);
+        layout->addWidget(container_, 1);
     } else {
         // without OpenGL: a note in place of the drawing; picking still works on it
         note_ = new QLabel(tr("The 3D view needs OpenGL, which is not available here.\n"
                               "Use the module tree and the property panel to edit."),
                            this);
         note_->setAlignment(Qt::AlignCenter);
-        note_->setMinimumSize(320, 240);
+        note_->setMinimumSize(320, 200);
         note_->installEventFilter(this);
-        layout->addWidget(note_);
+        layout->addWidget(note_, 1);
     }
+    // the legend: what the colours mean, the grid's scale, and the follow toggle
+    legend_ = new QWidget(this);
+    legend_->setObjectName(QStringLiteral("viewLegend"));
+    auto* row = new QHBoxLayout(legend_);
+    row->setContentsMargins(6, 2, 6, 2);
+    legendText_ = new QLabel(legend_);
+    legendText_->setTextFormat(Qt::RichText);
+    legendText_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+    followBox_ = new QCheckBox(tr("Follow the robot"), legend_);
+    followBox_->setChecked(follow_);
+    followBox_->setToolTip(tr("While a simulation is shown, the camera moves with the robot"));
+    connect(followBox_, &QCheckBox::toggled, this, &AssemblyView::setFollow);
+    row->addWidget(legendText_, 1);
+    row->addWidget(followBox_);
+    layout->addWidget(legend_);
     setDesign(design_);
     frameAll();
 }
@@ -132,7 +283,7 @@ void AssemblyView::setUp3d() {
     window3d_->renderSettings()->setRenderPolicy(Qt3DRender::QRenderSettings::OnDemand);
     window3d_->installEventFilter(this);
     container_ = QWidget::createWindowContainer(window3d_, this);
-    container_->setMinimumSize(320, 240);
+    container_->setMinimumSize(240, 160);
     container_->setFocusPolicy(Qt::StrongFocus);
 
     // a render capture above the default frame graph, for screenshots
@@ -158,27 +309,92 @@ void AssemblyView::setUp3d() {
     for (int k = 0; k < model::kPartCount; ++k) {
         partMeshes_[k] = makeRenderer(buildPartMesh(k), root_);
         partMaterials_[k] = makePhong(kPartColours[k], root_);
-        selectedMaterials_[k] = makePhong(kSelectedColours[k], root_);
     }
-    bodyMaterial_ = makePhong(QColor(136, 138, 133), root_);
-    effectorMaterial_ = makePhong(QColor(173, 127, 168), root_);
+    for (int shade = 0; shade < 2; ++shade) {
+        bodyMaterials_[shade] = makePhong(kBodyColours[shade], root_);
+        effectorMaterials_[shade] = makePhong(kEffectorColours[shade], root_);
+    }
+    selectedOutline_ = makeOutline(kSelectedOutline, root_);
+    highlightOutline_ = makeOutline(kHighlightOutline, root_);
     faceMarker_ = makeRenderer(buildDiskMesh(model::flatDiskRadius() * 0.75), root_);
-    markerMaterial_ = makePhong(QColor(252, 233, 79), root_);
-    selectedMarkerMaterial_ = makePhong(QColor(204, 0, 0), root_);
+    markerMaterial_ = makePhong(kMarker, root_);
+    selectedMarkerMaterial_ = makePhong(kSelectedMarker, root_);
     auto* ghost = new Qt3DExtras::QPhongAlphaMaterial(root_);
-    ghost->setDiffuse(QColor(117, 80, 123));
-    ghost->setAmbient(QColor(117, 80, 123));
-    ghost->setAlpha(0.45f);
+    ghost->setDiffuse(kGhost);
+    ghost->setAmbient(kGhost.darker(200));
+    ghost->setAlpha(0.3f);
     ghostMaterial_ = ghost;
+    // contact shadows: a dark translucent disk on the ground under every cube
+    shadowDisk_ = makeRenderer(buildDiskMesh(model::kSphereRadius, 24), root_);
+    auto* shadow = new Qt3DExtras::QPhongAlphaMaterial(root_);
+    shadow->setDiffuse(Qt::black);
+    shadow->setAmbient(Qt::black);
+    shadow->setSpecular(Qt::black);
+    shadow->setAlpha(0.22f);
+    shadowMaterial_ = shadow;
+    buildGround();
 
     window3d_->camera()->setUpVector(QVector3D(0, 0, 1));
     window3d_->setRootEntity(root_);
+}
+
+void AssemblyView::buildGround() {
+    // the ground (z = 0) with a grid every 10 cm (darker every metre) and the world axes; the
+    // grid moves in whole metres with the robot, so it never ends under it
+    auto* ground = new Qt3DCore::QEntity(root_);
+    groundTransform_ = new Qt3DCore::QTransform(ground);
+    ground->addComponent(groundTransform_);
+    auto* plane = new Qt3DExtras::QPlaneMesh(ground);
+    plane->setWidth(static_cast<float>(2 * kMajorHalf));
+    plane->setHeight(static_cast<float>(2 * kMajorHalf));
+    auto* planeEntity = new Qt3DCore::QEntity(ground);
+    auto* planePose = new Qt3DCore::QTransform(planeEntity);
+    // (the plane mesh lies in xz facing +y: turned to face +z, just below the grid)
+    planePose->setRotation(QQuaternion::fromAxisAndAngle(1, 0, 0, 90));
+    planePose->setTranslation(QVector3D(0, 0, -0.0008f));
+    planeEntity->addComponent(plane);
+    planeEntity->addComponent(makePhong(kGround, root_));
+    planeEntity->addComponent(planePose);
+    const int perMetre = static_cast<int>(std::lround(1.0 / kGridSpacing));
+    auto* minor = new Qt3DCore::QEntity(ground);
+    minor->addComponent(makeLines(gridLines(kGridSpacing, kGridHalf, perMetre, 0.0f), minor));
+    minor->addComponent(makeFlat(kGridMinor, minor));
+    auto* major = new Qt3DCore::QEntity(ground);
+    major->addComponent(makeLines(gridLines(1.0, kMajorHalf, 0, 0.0002f), major));
+    major->addComponent(makeFlat(kGridMajor, major));
+
+    // the axes at the world origin: x red, y green, z blue, 35 cm (out from under a robot
+    // standing there)
+    for (int axis = 0; axis < 3; ++axis) {
+        auto* entity = new Qt3DCore::QEntity(root_);
+        auto* mesh = new Qt3DExtras::QCylinderMesh(entity);
+        mesh->setRadius(0.0035f);
+        mesh->setLength(0.35f);
+        auto* pose = new Qt3DCore::QTransform(entity);
+        // (a cylinder lies along y)
+        const QVector3D along = axis == 0   ? QVector3D(1, 0, 0)
+                                : axis == 1 ? QVector3D(0, 1, 0)
+                                            : QVector3D(0, 0, 1);
+        pose->setRotation(QQuaternion::rotationTo(QVector3D(0, 1, 0), along));
+        pose->setTranslation(along * 0.175f + QVector3D(0, 0, 0.002f));
+        entity->addComponent(mesh);
+        entity->addComponent(makeFlat(kAxisColours[axis], entity));
+        entity->addComponent(pose);
+    }
+}
+
+void AssemblyView::recentreGround(const Eigen::Vector3d& at) {
+    if (!groundTransform_)
+        return;
+    groundTransform_->setTranslation(QVector3D(static_cast<float>(std::round(at.x())),
+                                               static_cast<float>(std::round(at.y())), 0));
 }
 
 void AssemblyView::setDesign(const model::RobotDesign& design) {
     design_ = design;
     picker_ = FacePicker(design_);
     livePoses_.clear();
+    followFrom_.reset();
     if (effector_.size() != static_cast<size_t>(design_.moduleCount()))
         effector_.clear();
     if (!design_.module(selectedModule_)) {
@@ -195,23 +411,60 @@ void AssemblyView::setLivePoses(const std::vector<model::PartPoses>& poses) {
     livePoses_ = poses;
     if (!same) {
         rebuildScene();
-        return;
+    } else {
+        for (size_t i = 0; i < poses.size(); ++i)
+            for (int k = 0; k < model::kPartCount; ++k)
+                partTransforms_[i * model::kPartCount + static_cast<size_t>(k)]->setMatrix(
+                    toMatrix(poses[i][static_cast<size_t>(k)]));
+        for (size_t o = 0; o < outlineParts_.size(); ++o) {
+            const auto [m, k] = outlineParts_[o];
+            outlineTransforms_[o]->setMatrix(
+                outlineMatrix(poses[static_cast<size_t>(m)][static_cast<size_t>(k)], k));
+        }
+        placeShadows(poses);
     }
-    for (size_t i = 0; i < poses.size(); ++i)
-        for (int k = 0; k < model::kPartCount; ++k)
-            partTransforms_[i * model::kPartCount + static_cast<size_t>(k)]->setMatrix(
-                toMatrix(poses[i][static_cast<size_t>(k)]));
+    // the camera moves with the robot's centre (horizontally), the grid with it
+    if (follow_ && !poses.empty()) {
+        const Eigen::Vector3d centre = shownCentre();
+        if (followFrom_) {
+            const Eigen::Vector3d shift(centre.x() - followFrom_->x(),
+                                        centre.y() - followFrom_->y(), 0);
+            camera_.target += shift;
+            cameraChanged();
+        }
+        followFrom_ = centre;
+        recentreGround(camera_.target);
+    }
 }
 
 void AssemblyView::clearLivePoses() {
+    followFrom_.reset();
     if (livePoses_.empty())
         return;
     livePoses_.clear();
     rebuildScene();
 }
 
+void AssemblyView::setFollow(bool on) {
+    follow_ = on;
+    followFrom_.reset();
+    if (followBox_->isChecked() != on)
+        followBox_->setChecked(on);
+}
+
 const std::vector<model::PartPoses>& AssemblyView::shownPoses() const {
     return livePoses_.empty() ? picker_.poses() : livePoses_;
+}
+
+Eigen::Vector3d AssemblyView::shownCentre() const {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (const model::PartPoses& p : shownPoses())
+        for (const Eigen::Vector3d& c : model::cubeCentres(p)) {
+            sum += c;
+            ++n;
+        }
+    return n > 0 ? Eigen::Vector3d(sum / n) : Eigen::Vector3d::Zero();
 }
 
 void AssemblyView::setSelection(const QString& moduleId, std::optional<model::Face> face) {
@@ -223,6 +476,10 @@ void AssemblyView::setSelection(const QString& moduleId, std::optional<model::Fa
 void AssemblyView::setRoles(const std::vector<bool>& effector) {
     effector_ = effector;
     rebuildScene();
+}
+
+bool AssemblyView::showsRoles() const {
+    return !effector_.empty() && effector_.size() == static_cast<size_t>(design_.moduleCount());
 }
 
 void AssemblyView::setHighlight(const QStringList& ids) {
@@ -249,32 +506,60 @@ Qt3DCore::QEntity* AssemblyView::addMesh(Qt3DCore::QEntity* parent,
     return entity;
 }
 
+void AssemblyView::placeShadows(const std::vector<model::PartPoses>& poses) {
+    // under each cube, larger and lighter the higher it is (a blob, not a cast shadow)
+    size_t t = 0;
+    for (const model::PartPoses& p : poses)
+        for (const Eigen::Vector3d& c : model::cubeCentres(p)) {
+            if (t >= shadowTransforms_.size())
+                return;
+            const float height = static_cast<float>(std::max(0.0, c.z()));
+            Qt3DCore::QTransform* s = shadowTransforms_[t++];
+            s->setTranslation(QVector3D(float(c.x()), float(c.y()), 0.0006f));
+            s->setScale(std::clamp(0.8f + height, 0.8f, 1.6f));
+        }
+}
+
 void AssemblyView::rebuildScene() {
+    updateLegend();
     if (!root_)
         return;
-    // the scene is small: rebuild it whole
+    // the robot is small: rebuild it whole
     delete scene_;
     scene_ = new Qt3DCore::QEntity(root_);
     partTransforms_.clear();
+    outlineTransforms_.clear();
+    outlineParts_.clear();
+    shadowTransforms_.clear();
     // live poses that no longer fit the design are not drawn
     const bool live = livePoses_.size() == static_cast<size_t>(design_.moduleCount());
     const auto& poses = live ? livePoses_ : picker_.poses();
+    const bool byRole = showsRoles();
     for (int i = 0; i < design_.moduleCount(); ++i) {
         const model::Module& m = design_.modules()[static_cast<size_t>(i)];
         const bool selected = m.id == selectedModule_;
-        const bool highlighted = selected || highlighted_.contains(m.id);
+        const bool highlighted = !selected && highlighted_.contains(m.id);
         const model::PartPoses& p = poses[static_cast<size_t>(i)];
-        // selection first, then roles when known, else two colours per half-module
-        const bool byRole = effector_.size() == static_cast<size_t>(design_.moduleCount());
         for (int k = 0; k < model::kPartCount; ++k) {
+            // the role's colour (two shades along the chain of parts), else the half's
             Qt3DRender::QMaterial* material = partMaterials_[k];
-            if (highlighted)
-                material = selectedMaterials_[k];
-            else if (byRole)
-                material = effector_[static_cast<size_t>(i)] ? effectorMaterial_ : bodyMaterial_;
-            Qt3DCore::QEntity* part =
-                addMesh(scene_, partMeshes_[k], material, p[static_cast<size_t>(k)]);
+            if (byRole)
+                material = effector_[static_cast<size_t>(i)] ? effectorMaterials_[k % 2]
+                                                             : bodyMaterials_[k % 2];
+            const Eigen::Isometry3d& pose = p[static_cast<size_t>(k)];
+            Qt3DCore::QEntity* part = addMesh(scene_, partMeshes_[k], material, pose);
             partTransforms_.push_back(part->componentsOfType<Qt3DCore::QTransform>().front());
+            // the selection and highlights as outlines: the colour stays the role's
+            if (selected || highlighted) {
+                Qt3DCore::QEntity* outline =
+                    addMesh(scene_, partMeshes_[k], selected ? selectedOutline_ : highlightOutline_,
+                            Eigen::Isometry3d::Identity());
+                outline->componentsOfType<Qt3DCore::QTransform>().front()->setMatrix(
+                    outlineMatrix(pose, k));
+                outlineTransforms_.push_back(
+                    outline->componentsOfType<Qt3DCore::QTransform>().front());
+                outlineParts_.emplace_back(i, k);
+            }
         }
         // free faces as markers just above the surface (not while simulating)
         for (model::Face f : model::allFaces()) {
@@ -286,7 +571,14 @@ void AssemblyView::rebuildScene() {
             addMesh(scene_, faceMarker_, faceSelected ? selectedMarkerMaterial_ : markerMaterial_,
                     pose);
         }
+        // a contact shadow under each cube
+        for (int cube = 0; cube < 2; ++cube) {
+            Qt3DCore::QEntity* shadow =
+                addMesh(scene_, shadowDisk_, shadowMaterial_, Eigen::Isometry3d::Identity());
+            shadowTransforms_.push_back(shadow->componentsOfType<Qt3DCore::QTransform>().front());
+        }
     }
+    placeShadows(poses);
     // the preview module, translucent
     const int ghost = ghostId_.isEmpty() || live ? -1 : preview_.indexOf(ghostId_);
     if (ghost >= 0) {
@@ -295,6 +587,29 @@ void AssemblyView::rebuildScene() {
             addMesh(scene_, partMeshes_[k], ghostMaterial_,
                     ghostPoses[static_cast<size_t>(ghost)][static_cast<size_t>(k)]);
     }
+}
+
+void AssemblyView::updateLegend() {
+    // what each colour means, as drawn now
+    QStringList items;
+    if (showsRoles())
+        items << swatch(kBodyColours[0], tr("body")) << swatch(kEffectorColours[0], tr("effector"));
+    else
+        items << swatch(kPartColours[0], tr("half A")) << swatch(kPartColours[2], tr("half B"));
+    if (livePoses_.empty())
+        items << swatch(kMarker, tr("free face"));
+    if (!selectedModule_.isEmpty())
+        items << swatch(kSelectedOutline, tr("selected (outline)"));
+    if (!highlighted_.isEmpty())
+        items << swatch(kHighlightOutline, tr("symmetric pair"));
+    if (!ghostId_.isEmpty() && livePoses_.empty())
+        items << swatch(kGhost, tr("module to attach"));
+    items << tr("grid %1 cm").arg(kGridSpacing * 100, 0, 'g', 3)
+          << QStringLiteral("%1 %2 %3")
+                 .arg(swatch(kAxisColours[0], QStringLiteral("x")),
+                      swatch(kAxisColours[1], QStringLiteral("y")),
+                      swatch(kAxisColours[2], QStringLiteral("z")));
+    legendText_->setText(items.join(QStringLiteral("&nbsp;&nbsp; ")));
 }
 
 void AssemblyView::cameraChanged() {
@@ -328,9 +643,9 @@ QRect AssemblyView::viewportRect() const {
 }
 
 void AssemblyView::frameAll() {
-    // a sphere around all cube centres, padded by a cube
+    // a sphere around all cube centres as shown, padded by a cube
     std::vector<Eigen::Vector3d> centres;
-    for (const model::PartPoses& p : picker_.poses())
+    for (const model::PartPoses& p : shownPoses())
         for (const Eigen::Vector3d& c : model::cubeCentres(p))
             centres.push_back(c);
     Eigen::Vector3d lo = centres.front(), hi = centres.front();
@@ -344,6 +659,8 @@ void AssemblyView::frameAll() {
         radius = std::max(radius, (c - centre).norm());
     camera_.frame(centre, radius + model::kSphereRadius, viewportSize());
     cameraChanged();
+    followFrom_.reset();
+    recentreGround(centre);
 }
 
 void AssemblyView::clickAt(const QPointF& pixel) {

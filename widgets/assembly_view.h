@@ -1,9 +1,13 @@
 #pragma once
-// AssemblyView: the 3D view of the robot being assembled. Qt3D only draws (parts with their
-// real shape, free connector faces as markers, the selection, a translucent preview of a
-// module about to be attached); clicks are resolved by FacePicker on the core kinematics,
-// so the view works, and can be tested, without a GPU. When OpenGL is missing the view
-// shows a note instead of the drawing and keeps picking and its camera.
+// AssemblyView: the 3D view of the robot being assembled. Qt3D only draws: the parts with
+// their real, smoothly shaded shape in their role's colour (body or effector), free connector
+// faces as markers, the selection as an outline that keeps the colour, a translucent preview
+// of a module about to be attached, on a ground with a 10-cm grid, the world axes and a
+// contact shadow under every cube; a legend below names the colours. Clicks are resolved by
+// FacePicker on the core kinematics, so the view works, and can be tested, without a GPU.
+// While a simulation is shown the camera follows the robot (a toggle), and F frames whatever
+// is shown. When OpenGL is missing the view shows a note instead of the drawing and keeps
+// picking and its camera.
 
 #include "core/model/robot_design.h"
 #include "widgets/face_picker.h"
@@ -28,6 +32,7 @@ class QGeometryRenderer;
 class QMaterial;
 class QRenderCapture;
 }  // namespace Qt3DRender
+class QCheckBox;
 class QLabel;
 
 namespace roombots::widgets {
@@ -61,9 +66,10 @@ public:
     /// Shows module ghostId of preview translucently (the module an attach would add);
     /// an empty id hides the preview.
     void setPreview(const model::RobotDesign& preview, const QString& ghostId);
-    /// Colours modules by role (by module index, true: effector); empty restores the part
-    /// colours.
+    /// Colours modules by role (by module index, true: effector); empty: by half-module.
     void setRoles(const std::vector<bool>& effector);
+    /// Whether modules are coloured by role (roles known for every module).
+    bool showsRoles() const;
     /// Highlights these modules besides the selection (e.g. a symmetric pair).
     void setHighlight(const QStringList& ids);
     /// The modules highlighted besides the selection.
@@ -86,8 +92,19 @@ public:
     QWidget* viewportWidget() const;
     /// The drawing area (3D window container or note) in this widget's coordinates.
     QRect viewportRect() const;
-    /// Moves the camera so that the whole robot is in view.
+    /// Moves the camera so that the whole robot, as shown (design or simulation), is in view.
     void frameAll();
+    /// While live poses are shown, keep the robot in view by moving the camera with it.
+    void setFollow(bool on);
+    bool follows() const { return follow_; }
+    /// The centre of the robot as shown: the mean of its cube centres [m].
+    Eigen::Vector3d shownCentre() const;
+    /// The legend below the drawing (its text names every colour shown).
+    QWidget* legend() const { return legend_; }
+    /// The follow toggle of the legend bar.
+    QCheckBox* followBox() const { return followBox_; }
+    /// The ground grid's spacing [m].
+    static constexpr double kGridSpacing = 0.1;
 
     /// Handles a click at a pixel of the drawing area, as the mouse does: emits
     /// faceClicked for a free face, moduleClicked for a part, emptyClicked otherwise.
@@ -113,7 +130,11 @@ protected:
 
 private:
     void setUp3d();
+    void buildGround();
     void rebuildScene();
+    void updateLegend();
+    void placeShadows(const std::vector<model::PartPoses>& poses);
+    void recentreGround(const Eigen::Vector3d& at);
     Qt3DCore::QEntity* addMesh(Qt3DCore::QEntity* parent, Qt3DRender::QGeometryRenderer* mesh,
                                Qt3DRender::QMaterial* material, const Eigen::Isometry3d& pose);
 
@@ -127,7 +148,12 @@ private:
     std::vector<bool> effector_;
     QStringList highlighted_;
     std::vector<model::PartPoses> livePoses_;
-    std::vector<Qt3DCore::QTransform*> partTransforms_;  // by 4 * module + part
+    std::vector<Qt3DCore::QTransform*> partTransforms_;     // by 4 * module + part
+    std::vector<Qt3DCore::QTransform*> outlineTransforms_;  // (module, part) of outlines
+    std::vector<std::pair<int, int>> outlineParts_;
+    std::vector<Qt3DCore::QTransform*> shadowTransforms_;  // by 2 * module + cube
+    bool follow_ = true;
+    std::optional<Eigen::Vector3d> followFrom_;  // the robot's centre the camera last followed
 
     // drawing (null without OpenGL)
     Qt3DExtras::Qt3DWindow* window3d_ = nullptr;
@@ -135,16 +161,23 @@ private:
     QLabel* note_ = nullptr;
     Qt3DCore::QEntity* root_ = nullptr;
     Qt3DCore::QEntity* scene_ = nullptr;
+    Qt3DCore::QTransform* groundTransform_ = nullptr;
     Qt3DRender::QRenderCapture* capture_ = nullptr;
     Qt3DRender::QGeometryRenderer* partMeshes_[4] = {};
     Qt3DRender::QGeometryRenderer* faceMarker_ = nullptr;
+    Qt3DRender::QGeometryRenderer* shadowDisk_ = nullptr;
     Qt3DRender::QMaterial* partMaterials_[4] = {};
-    Qt3DRender::QMaterial* selectedMaterials_[4] = {};
+    Qt3DRender::QMaterial* bodyMaterials_[2] = {};
+    Qt3DRender::QMaterial* effectorMaterials_[2] = {};
+    Qt3DRender::QMaterial* selectedOutline_ = nullptr;
+    Qt3DRender::QMaterial* highlightOutline_ = nullptr;
     Qt3DRender::QMaterial* ghostMaterial_ = nullptr;
-    Qt3DRender::QMaterial* bodyMaterial_ = nullptr;
-    Qt3DRender::QMaterial* effectorMaterial_ = nullptr;
     Qt3DRender::QMaterial* markerMaterial_ = nullptr;
     Qt3DRender::QMaterial* selectedMarkerMaterial_ = nullptr;
+    Qt3DRender::QMaterial* shadowMaterial_ = nullptr;
+    QWidget* legend_ = nullptr;
+    QLabel* legendText_ = nullptr;
+    QCheckBox* followBox_ = nullptr;
 
     // mouse gesture state
     QPointF pressPos_;

@@ -75,7 +75,7 @@ void SeriesBuffer::flush() {
     dirty_ = false;
 }
 
-void niceAxisRange(QtCharts::QValueAxis* axis, double lo, double hi, bool integers) {
+void niceAxisRange(QtCharts::QValueAxis* axis, double lo, double hi, bool integers, int intervals) {
     if (!std::isfinite(lo) || !std::isfinite(hi))
         return;
     if (hi < lo)
@@ -86,8 +86,8 @@ void niceAxisRange(QtCharts::QValueAxis* axis, double lo, double hi, bool intege
         lo -= pad;
         hi += pad;
     }
-    // a step of 1, 2 or 5 times a power of ten giving at most six intervals
-    const double raw = (hi - lo) / 5.0;
+    // a step of 1, 2 or 5 times a power of ten giving about that many intervals
+    const double raw = (hi - lo) / std::max(1, intervals);
     const double power = std::pow(10.0, std::floor(std::log10(raw)));
     double step = power;
     for (double m : {1.0, 2.0, 5.0, 10.0}) {
@@ -99,11 +99,11 @@ void niceAxisRange(QtCharts::QValueAxis* axis, double lo, double hi, bool intege
         step = std::max(1.0, std::round(step));
     const double from = std::floor(lo / step + 1e-9) * step;
     const double to = std::ceil(hi / step - 1e-9) * step;
-    const int intervals = std::max(1, static_cast<int>(std::lround((to - from) / step)));
+    const int ticks = std::max(1, static_cast<int>(std::lround((to - from) / step))) + 1;
     const int decimals =
         integers ? 0 : std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9)));
     axis->setRange(from, to);
-    axis->setTickCount(intervals + 1);
+    axis->setTickCount(ticks);
     axis->setLabelFormat(QStringLiteral("%.%1f").arg(decimals));
 }
 

@@ -54,8 +54,9 @@ private:
 };
 
 /// Sets axis to a range covering [lo, hi] with round ticks (steps of 1, 2 or 5 times a power
-/// of ten, at most about six of them) and a label format with the decimals the step needs;
-/// integers: steps of at least 1 and no decimals (e.g. iterations).
-void niceAxisRange(QtCharts::QValueAxis* axis, double lo, double hi, bool integers = false);
+/// of ten, at most about `intervals` of them) and a label format with the decimals the step
+/// needs; integers: steps of at least 1 and no decimals (e.g. iterations).
+void niceAxisRange(QtCharts::QValueAxis* axis, double lo, double hi, bool integers = false,
+                   int intervals = 5);
 
 }  // namespace roombots::widgets

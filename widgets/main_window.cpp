@@ -3,6 +3,7 @@
 #include "core/model/config_xml.h"
 #include "core/model/cpg_edit.h"
 #include "core/symmetry/cpg_design.h"
+#include "core/symmetry/structural_graph.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 #include "sim/export/exporters.h"
@@ -105,7 +106,6 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(attach_, &AttachPanel::cancelled, this, [this] { selectModule(selectedModule_); });
 
     // the symmetry view colours, highlights and applies its posture
-    connect(symmetry_, &SymmetryPanel::rolesChanged, view_, &AssemblyView::setRoles);
     connect(symmetry_, &SymmetryPanel::pairSelected, this,
             [this](const QString& a, const QString& b) {
                 view_->setHighlight(a.isEmpty() ? QStringList() : QStringList{a, b});
@@ -391,6 +391,11 @@ void MainWindow::designChanged() {
     treeModel_->setDesign(d);
     tree_->expandAll();
     view_->setDesign(d);
+    // the roles colour the modules (seed Algorithm 1 on the elected root: cheap)
+    std::vector<bool> effector;
+    for (symmetry::Role role : symmetry::moduleRoles(d))
+        effector.push_back(role == symmetry::Role::Effector);
+    view_->setRoles(effector);
     symmetry_->setDesign(d);
     simulation_->setConfig(document_->config());
     optimization_->setConfig(document_->config());

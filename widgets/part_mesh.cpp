@@ -2,6 +2,7 @@
 
 #include "core/model/module.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace roombots::widgets {
@@ -76,6 +77,20 @@ TriangleMesh buildPartMesh(int part, int segments) {
             addTriangle(mesh, at(i, j), at(i + 1, j), at(i + 1, j + 1), inside);
             addTriangle(mesh, at(i, j), at(i + 1, j + 1), at(i, j + 1), inside);
         }
+    // smooth shading: a triangle lying in one of the part's planes keeps that plane's normal,
+    // every other vertex gets the sphere's (radial) normal
+    std::vector<Eigen::Vector3d> planes = {-s.cut};
+    for (const Eigen::Vector3d& n : s.faceNormals)
+        planes.push_back(n);
+    for (size_t t = 0; t + 2 < mesh.positions.size(); t += 3) {
+        const Eigen::Vector3d flat = mesh.normals[t].cast<double>();
+        const auto plane =
+            std::find_if(planes.begin(), planes.end(),
+                         [&](const Eigen::Vector3d& n) { return flat.dot(n) > 0.9999; });
+        for (size_t v = t; v < t + 3; ++v)
+            mesh.normals[v] =
+                plane != planes.end() ? plane->cast<float>() : mesh.positions[v].normalized();
+    }
     // the mesh is relative to the cube centre: move it into the rest frame
     const Eigen::Vector3f centre = s.centre.cast<float>();
     for (Eigen::Vector3f& p : mesh.positions)

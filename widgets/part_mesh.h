@@ -8,7 +8,7 @@
 
 namespace roombots::widgets {
 
-/// Flat-shaded triangles: three vertices per triangle, one normal per vertex.
+/// Triangles: three vertices per triangle, one normal per vertex.
 struct TriangleMesh {
     std::vector<Eigen::Vector3f> positions;  ///< [m], rest frame
     std::vector<Eigen::Vector3f> normals;    ///< outward unit normals
@@ -16,10 +16,11 @@ struct TriangleMesh {
 
 /// The mesh of part 0..3: a sphere of kSphereRadius sampled at `segments` steps around and
 /// half as many from pole to pole, each point pushed onto the part's cut and face planes
-/// when it lies beyond them.
+/// when it lies beyond them. Smooth-shaded: the flat faces carry their plane's normal, the
+/// spherical surface the normal of the sphere.
 TriangleMesh buildPartMesh(int part, int segments = 48);
 
-/// A flat disk of radius [m] in the xy plane facing +z, centred at the origin.
+/// A flat disk of radius [m] in the xy plane facing +z, centred at the origin (flat-shaded).
 TriangleMesh buildDiskMesh(double radius, int segments = 32);
 
 }  // namespace roombots::widgets

@@ -44,6 +44,10 @@ QChartView* makeChart(const QString& title, const std::vector<QLineSeries*>& ser
     niceAxisRange(*x, 0, kTraceWindow);
     *y = new QValueAxis(chart);
     (*y)->setTitleText(yTitle);
+    // (a small title fits the short charts of a docked panel)
+    QFont small = (*y)->titleFont();
+    small.setPointSizeF(small.pointSizeF() * 0.8);
+    (*y)->setTitleFont(small);
     chart->addAxis(*x, Qt::AlignBottom);
     chart->addAxis(*y, Qt::AlignLeft);
     for (QLineSeries* s : series) {
@@ -101,7 +105,7 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     angle_->setName(tr("servo angle"));
     distance_ = new QLineSeries(this);
     distance_->setName(tr("distance"));
-    traceView_ = makeChart(tr("Neuron output and servo angle"), {output_, target_, angle_},
+    traceView_ = makeChart(tr("Neuron output and servo angle [\u00b0]"), {output_, target_, angle_},
                            &traceX_, &traceY_, tr("angle [\u00b0]"), this);
     distanceView_ = makeChart(tr("Distance covered by the centre of mass [m]"), {distance_},
                               &distanceX_, &distanceY_, tr("distance [m]"), this);
@@ -339,8 +343,8 @@ void SimulationPanel::clearTraces() {
     }
     niceAxisRange(traceX_, 0, kTraceWindow);
     niceAxisRange(distanceX_, 0, kTraceWindow);
-    niceAxisRange(traceY_, -1, 1);
-    niceAxisRange(distanceY_, 0, 0.1);
+    niceAxisRange(traceY_, -1, 1, false, 3);
+    niceAxisRange(distanceY_, 0, 0.1, false, 3);
 }
 
 void SimulationPanel::receive(const SimulationSnapshot& snapshot) {
@@ -397,11 +401,11 @@ void SimulationPanel::refresh() {
         }
     }
     niceAxisRange(traceX_, std::max(0.0, from), std::max(kTraceWindow, now));
-    niceAxisRange(traceY_, any ? lo - 2 : -1, any ? hi + 2 : 1);
+    niceAxisRange(traceY_, any ? lo - 2 : -1, any ? hi + 2 : 1, false, 3);
     double dLo = 0, dHi = 0;
     distancePoints_->yRange(&dLo, &dHi);
     niceAxisRange(distanceX_, 0, std::max(kTraceWindow, now));
-    niceAxisRange(distanceY_, 0, std::max(0.1, dHi * 1.1));
+    niceAxisRange(distanceY_, 0, std::max(0.1, dHi * 1.1), false, 3);
     if (pendingPoses_) {
         showing_ = true;
         Q_EMIT posesChanged(*pendingPoses_);

@@ -196,4 +196,9 @@ std::vector<int> treePath(const RootedTree& tree, int a, int b) {
     return fromA;
 }
 
+std::vector<Role> moduleRoles(const model::RobotDesign& design) {
+    const StructuralGraph graph = structuralGraph(design);
+    return rootTree(graph, electRoot(graph)).role;
+}
+
 }  // namespace roombots::symmetry

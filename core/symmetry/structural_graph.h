@@ -78,6 +78,9 @@ int electRoot(const StructuralGraph& graph);
 /// every other module is body.
 RootedTree rootTree(const StructuralGraph& graph, int root);
 
+/// The roles of design's modules by index, on the elected root (electRoot, rootTree).
+std::vector<Role> moduleRoles(const model::RobotDesign& design);
+
 /// The modules on the tree path from module a to module b, both included, in order.
 std::vector<int> treePath(const RootedTree& tree, int a, int b);
 

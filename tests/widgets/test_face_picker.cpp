@@ -142,6 +142,23 @@ private Q_SLOTS:
             }
             // the dome reaches out towards the corner
             QVERIFY(extentAlongCut > 0.05);
+            // smooth: unit normals, radial on the sphere, the plane's on a flat face
+            int radial = 0, flat = 0;
+            for (size_t i = 0; i < mesh.positions.size(); ++i) {
+                const Eigen::Vector3d p = mesh.positions[i].cast<double>() - s.centre;
+                const Eigen::Vector3d n = mesh.normals[i].cast<double>();
+                QVERIFY(qAbs(n.norm() - 1.0) < 1e-5);
+                if (n.dot(p.normalized()) > 1 - 1e-5)
+                    ++radial;
+                else if (n.dot(-s.cut) > 1 - 1e-5 ||
+                         std::any_of(
+                             s.faceNormals.begin(), s.faceNormals.end(),
+                             [&n](const Eigen::Vector3d& f) { return n.dot(f) > 1 - 1e-5; }))
+                    ++flat;
+            }
+            QCOMPARE(radial + flat, int(mesh.positions.size()));
+            QVERIFY(radial > int(mesh.positions.size()) / 4);
+            QVERIFY(flat > int(mesh.positions.size()) / 10);
         }
     }
 };

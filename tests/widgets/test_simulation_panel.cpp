@@ -66,13 +66,14 @@ private Q_SLOTS:
         QTRY_VERIFY(sim->isPlaying());
         QCOMPARE(sim->playButton()->text(), QStringLiteral("Pause"));
 
-        // the parts moved, the traces hold a point per control step
-        QVERIFY(w.assemblyView()->showsLivePoses());
+        // the parts moved, the traces hold a point per control step (shown at the next
+        // refresh of the view)
+        QTRY_VERIFY(w.assemblyView()->showsLivePoses());
         QVERIFY(largestMove(design, w.assemblyView()->shownPoses()) > 1e-3);
-        QVERIFY(sim->angleSeries()->count() >= 200);
-        QVERIFY(sim->targetSeries()->count() >= 200);
-        QVERIFY(sim->outputSeries()->count() >= 200);
-        QVERIFY(sim->distanceSeries()->count() >= 200);
+        QTRY_VERIFY(sim->angleSeries()->count() >= 200);
+        QTRY_VERIFY(sim->targetSeries()->count() >= 200);
+        QTRY_VERIFY(sim->outputSeries()->count() >= 200);
+        QTRY_VERIFY(sim->distanceSeries()->count() >= 200);
         // the neuron output oscillates: its trace is not flat
         double lo = 1e9, hi = -1e9;
         for (const QPointF& p : sim->outputSeries()->points()) {

@@ -1,4 +1,5 @@
-// roombots-studio --screenshot under xvfb-run: the 3D view must have drawn the robot.
+// roombots-studio --screenshot under xvfb-run: the 3D view must have drawn the robot, the
+// ground grid, and the legend naming the role colours.
 #include <QImage>
 #include <QProcess>
 #include <QStandardPaths>
@@ -56,6 +57,24 @@ private Q_SLOTS:
         QVERIFY2(coloured > total / 50, qPrintable(QString::number(coloured)));
         // the drawing sits in the middle of the window, framed
         QVERIFY(colouredInCentre > coloured * 8 / 10);
+
+        // the grid: its lines are drawn unlit in their own colours (minor every 10 cm, major
+        // every metre); the legend: a swatch of the body and of the effector colour
+        auto count = [&image](const QColor& c) {
+            qint64 n = 0;
+            for (int y = 0; y < image.height(); ++y)
+                for (int x = 0; x < image.width(); ++x)
+                    n += image.pixelColor(x, y).rgb() == c.rgb();
+            return n;
+        };
+        const qint64 minorGrid = count(QColor(200, 204, 210));
+        const qint64 majorGrid = count(QColor(150, 156, 165));
+        QVERIFY2(minorGrid > 1000 && majorGrid > 50,
+                 qPrintable(QStringLiteral("grid pixels %1, %2").arg(minorGrid).arg(majorGrid)));
+        const qint64 body = count(QColor(52, 101, 164));
+        const qint64 effector = count(QColor(206, 92, 0));
+        QVERIFY2(body >= 30 && effector >= 30,
+                 qPrintable(QStringLiteral("legend swatches %1, %2").arg(body).arg(effector)));
     }
 };
 

@@ -1,0 +1,123 @@
+// The 3D view on its own (offscreen: picking and the camera without a GPU): the legend names
+// the colours drawn, the camera follows a simulated robot (or not, when toggled off), and F
+// frames what is shown, the simulation as much as the design.
+#include "core/model/config_xml.h"
+#include "core/symmetry/structural_graph.h"
+#include "widgets/assembly_view.h"
+
+#include <QCheckBox>
+#include <QLabel>
+#include <QtTest>
+
+using namespace roombots;
+using widgets::AssemblyView;
+
+namespace {
+
+model::RobotDesign quadruped() {
+    const auto r = model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml"));
+    if (!r.config)
+        qFatal("%s", qPrintable(r.errorText()));
+    return r.config->design;
+}
+
+// every part moved by shift
+std::vector<model::PartPoses> shifted(std::vector<model::PartPoses> poses,
+                                      const Eigen::Vector3d& shift) {
+    for (model::PartPoses& p : poses)
+        for (Eigen::Isometry3d& part : p)
+            part.pretranslate(shift);
+    return poses;
+}
+
+QString legendText(const AssemblyView& view) {
+    const auto* label = view.legend()->findChild<QLabel*>();
+    return label ? label->text() : QString();
+}
+
+}  // namespace
+
+class TestAssemblyView : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    // the legend names what the colours mean as drawn now
+    void legendNamesTheColours() {
+        AssemblyView view;
+        view.setDesign(quadruped());
+        QVERIFY(!view.showsRoles());
+        QVERIFY(legendText(view).contains(QStringLiteral("half A")));
+        QVERIFY(legendText(view).contains(QStringLiteral("free face")));
+        QVERIFY(legendText(view).contains(QStringLiteral("grid 10 cm")));
+        // roles: body and effector colours
+        std::vector<bool> effector;
+        for (symmetry::Role r : symmetry::moduleRoles(quadruped()))
+            effector.push_back(r == symmetry::Role::Effector);
+        QCOMPARE(effector, (std::vector<bool>{false, true, true, true, true}));
+        view.setRoles(effector);
+        QVERIFY(view.showsRoles());
+        QVERIFY(legendText(view).contains(QStringLiteral("body")));
+        QVERIFY(legendText(view).contains(QStringLiteral("effector")));
+        QVERIFY(!legendText(view).contains(QStringLiteral("half A")));
+        QVERIFY(!legendText(view).contains(QStringLiteral("selected")));
+        // the selection is an outline: named, and the role colours stay
+        view.setSelection(QStringLiteral("leg_a"), std::nullopt);
+        QVERIFY(legendText(view).contains(QStringLiteral("selected (outline)")));
+        QVERIFY(legendText(view).contains(QStringLiteral("effector")));
+        view.setHighlight({QStringLiteral("leg_a"), QStringLiteral("leg_c")});
+        QVERIFY(legendText(view).contains(QStringLiteral("symmetric pair")));
+        // simulating: no free faces are drawn, none named
+        view.setLivePoses(view.shownPoses());
+        QVERIFY(!legendText(view).contains(QStringLiteral("free face")));
+        // roles of another number of modules are not drawn
+        view.setRoles({true});
+        QVERIFY(!view.showsRoles());
+    }
+
+    // while a simulation is shown the camera moves with the robot, horizontally
+    void cameraFollowsTheRobot() {
+        AssemblyView view;
+        view.setDesign(quadruped());
+        view.frameAll();
+        const auto design = view.shownPoses();
+        QVERIFY(view.follows());
+        QVERIFY(view.followBox()->isChecked());
+        const Eigen::Vector3d start = view.camera().target;
+        view.setLivePoses(design);
+        QVERIFY((view.camera().target - start).norm() < 1e-12);
+        view.setLivePoses(shifted(design, Eigen::Vector3d(0.5, -0.2, 0.1)));
+        QVERIFY((view.camera().target - (start + Eigen::Vector3d(0.5, -0.2, 0))).norm() < 1e-9);
+        QVERIFY((view.shownCentre() - view.camera().target).head<2>().norm() < 0.2);
+
+        // toggled off: the camera stays
+        view.followBox()->setChecked(false);
+        QVERIFY(!view.follows());
+        const Eigen::Vector3d held = view.camera().target;
+        view.setLivePoses(shifted(design, Eigen::Vector3d(2.0, 0, 0)));
+        QVERIFY((view.camera().target - held).norm() < 1e-12);
+    }
+
+    // F frames what is shown: a robot that walked away is brought back into view
+    void frameAllFramesTheSimulation() {
+        AssemblyView view;
+        view.setDesign(quadruped());
+        view.setFollow(false);
+        view.frameAll();
+        const Eigen::Vector3d designCentre = view.camera().target;
+        view.setLivePoses(shifted(view.shownPoses(), Eigen::Vector3d(3, 4, 0)));
+        view.frameAll();
+        QVERIFY((view.camera().target - (designCentre + Eigen::Vector3d(3, 4, 0))).norm() < 1e-9);
+        // the robot's centre projects into the middle of the view
+        QPointF pixel;
+        QVERIFY(view.camera().project(view.shownCentre(), view.viewportSize(), &pixel));
+        const QSize size = view.viewportSize();
+        QVERIFY(qAbs(pixel.x() - size.width() / 2.0) < size.width() / 4.0);
+        QVERIFY(qAbs(pixel.y() - size.height() / 2.0) < size.height() / 4.0);
+        // back to the design
+        view.clearLivePoses();
+        view.frameAll();
+        QVERIFY((view.camera().target - designCentre).norm() < 1e-9);
+    }
+};
+
+QTEST_MAIN(TestAssemblyView)
+#include "test_assembly_view.moc"
