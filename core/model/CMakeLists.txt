@@ -5,4 +5,5 @@ target_sources(roombots_core PRIVATE
   config.h config.cpp
   config_xml.h config_xml.cpp
   cpg_edit.h cpg_edit.cpp
+  subtree.h subtree.cpp
 )

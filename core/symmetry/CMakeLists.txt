@@ -4,4 +4,5 @@ target_sources(roombots_core PRIVATE
   morphology.h morphology.cpp
   analysis.h analysis.cpp
   cpg_design.h cpg_design.cpp
+  mirror.h mirror.cpp
 )

@@ -4,3 +4,4 @@ roombots_add_test(test_robot_design SOURCES test_robot_design.cpp LIBS roombots_
 roombots_add_test(test_config_xml SOURCES test_config_xml.cpp LIBS roombots_core LABELS core)
 roombots_add_test(test_config_robustness SOURCES test_config_robustness.cpp LIBS roombots_core LABELS core)
 roombots_add_test(test_cpg_edit SOURCES test_cpg_edit.cpp LIBS roombots_core LABELS core)
+roombots_add_test(test_subtree SOURCES test_subtree.cpp LIBS roombots_core LABELS core)
