@@ -7,6 +7,7 @@ target_sources(roombots_widgets PRIVATE
   main_window.h main_window.cpp
   module_tree_model.h module_tree_model.cpp
   design_document.h design_document.cpp
+  design_editor.h design_editor.cpp
   orbit_camera.h orbit_camera.cpp
   face_picker.h face_picker.cpp
   part_mesh.h part_mesh.cpp

@@ -31,7 +31,9 @@ bool DesignSnapshotCommand::mergeWith(const QUndoCommand* other) {
     const auto* o = static_cast<const DesignSnapshotCommand*>(other);
     if (o->mergeKey_ != mergeKey_)
         return false;
+    // one step, named after its latest value ("Set J0 to 160" after dragging to 160)
     after_ = o->after_;
+    setText(o->text());
     return true;
 }
 

@@ -12,6 +12,7 @@
 #include "widgets/attach_panel.h"
 #include "widgets/cpg_editor.h"
 #include "widgets/design_document.h"
+#include "widgets/design_editor.h"
 #include "widgets/module_tree_model.h"
 #include "widgets/optimization_panel.h"
 #include "widgets/property_panel.h"
@@ -19,13 +20,18 @@
 #include "widgets/simulation_settings_dialog.h"
 #include "widgets/symmetry_panel.h"
 
+#include <QAbstractSpinBox>
 #include <QAction>
+#include <QApplication>
+#include <QCheckBox>
 #include <QCloseEvent>
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHeaderView>
+#include <QKeyEvent>
 #include <QLabel>
+#include <QLineEdit>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPainter>
@@ -45,10 +51,12 @@ constexpr int kMaxRecentFiles = 8;
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     resize(1280, 800);
     document_ = new DesignDocument(this);
+    editor_ = new DesignEditor(document_, this);
     view_ = new AssemblyView(this);
     setCentralWidget(view_);
     createDocks();
     createActions();
+    defaultLayout_ = saveState();
     statusBar()->showMessage(tr("Click a free face (yellow) to attach a module."));
 
     // the document drives every view
@@ -65,67 +73,27 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(view_, &AssemblyView::moduleClicked, this, &MainWindow::selectModule);
     connect(view_, &AssemblyView::emptyClicked, this, [this] { selectModule(QString()); });
 
+    // every edit goes through the editor, which names it and says why when it refuses
+    connect(editor_, &DesignEditor::reported, this, &MainWindow::report);
+
     // the property panel asks for edits
-    connect(properties_, &PropertyPanel::renameRequested, this,
-            [this](const QString& id, const QString& name) {
-                const auto r = document_->edit(tr("Rename %1").arg(id),
-                                               [&](auto& d) { return d.renameModule(id, name); });
-                reportRefusal(tr("Cannot rename %1").arg(id), r.reason());
-            });
-    connect(properties_, &PropertyPanel::jointRequested, this,
-            [this](const QString& id, int joint, double degrees) {
-                const auto r = document_->edit(
-                    tr("Set %1 J%2 to %3\u00b0").arg(id).arg(joint).arg(degrees),
-                    [&](auto& d) { return d.setJoint(id, joint, degrees); },
-                    QStringLiteral("joint:%1:%2").arg(id).arg(joint));
-                reportRefusal(tr("Cannot move J%1 of %2").arg(joint).arg(id), r.reason());
-            });
-    connect(properties_, &PropertyPanel::rotationRequested, this,
-            [this](const QString& id, int rotation) {
-                const auto r =
-                    document_->edit(tr("Rotate %1 to %2\u00b0").arg(id).arg(rotation * 90),
-                                    [&](auto& d) { return d.setRotation(id, rotation); });
-                reportRefusal(tr("Cannot rotate %1").arg(id), r.reason());
-            });
-    connect(properties_, &PropertyPanel::rootPoseRequested, this,
-            [this](const model::RootPose& pose) {
-                const auto r = document_->edit(
-                    tr("Move the root module"), [&](auto& d) { return d.setRootPose(pose); },
-                    QStringLiteral("rootPose"));
-                reportRefusal(tr("Cannot move the root module"), r.reason());
-            });
-    connect(properties_, &PropertyPanel::removeRequested, this, [this](const QString& id) {
-        const auto r =
-            document_->edit(tr("Delete %1").arg(id), [&](auto& d) { return d.removeModule(id); });
-        reportRefusal(tr("Cannot delete %1").arg(id), r.reason());
-    });
+    connect(properties_, &PropertyPanel::renameRequested, editor_, &DesignEditor::rename);
+    connect(properties_, &PropertyPanel::jointRequested, editor_, &DesignEditor::setJoint);
+    connect(properties_, &PropertyPanel::rotationRequested, editor_, &DesignEditor::setRotation);
+    connect(properties_, &PropertyPanel::rootPoseRequested, editor_, &DesignEditor::setRootPose);
+    connect(properties_, &PropertyPanel::removeRequested, this, &MainWindow::deleteModule);
 
     // the attach panel previews and confirms
     connect(attach_, &AttachPanel::previewChanged, this, &MainWindow::updatePreview);
     connect(attach_, &AttachPanel::attachRequested, this, &MainWindow::attachSelected);
     connect(attach_, &AttachPanel::cancelled, this, [this] { selectModule(selectedModule_); });
 
-    // the symmetry view colours, highlights and applies its posture
+    // the symmetry view highlights pairs and applies its posture
     connect(symmetry_, &SymmetryPanel::pairSelected, this,
             [this](const QString& a, const QString& b) {
                 view_->setHighlight(a.isEmpty() ? QStringList() : QStringList{a, b});
             });
-    connect(symmetry_, &SymmetryPanel::applyPostureRequested, this,
-            [this](const std::vector<std::array<double, 3>>& joints) {
-                const auto r =
-                    document_->edit(tr("Apply the most symmetric posture"), [&](auto& d) {
-                        if (joints.size() != static_cast<size_t>(d.moduleCount()))
-                            return model::EditResult::refused(tr("the design changed"));
-                        for (int i = 0; i < d.moduleCount(); ++i) {
-                            const QString id = d.modules()[static_cast<size_t>(i)].id;
-                            const auto ok = d.setJoints(id, joints[static_cast<size_t>(i)]);
-                            if (!ok.ok())
-                                return ok;
-                        }
-                        return model::EditResult::done();
-                    });
-                reportRefusal(tr("Cannot apply the posture"), r.reason());
-            });
+    connect(symmetry_, &SymmetryPanel::applyPostureRequested, editor_, &DesignEditor::applyPosture);
 
     // the simulation view draws its snapshots in the 3D view
     connect(simulation_, &SimulationPanel::posesChanged, view_, &AssemblyView::setLivePoses);
@@ -139,6 +107,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
             &MainWindow::applyParameters);
     connect(optimization_, &OptimizationPanel::watchBestRequested, this,
             &MainWindow::watchParameters);
+
+    // undo from any focus
+    qApp->installEventFilter(this);
 
     designChanged();
     view_->frameAll();
@@ -213,101 +184,25 @@ void MainWindow::createDocks() {
 }
 
 void MainWindow::connectCpgEditor() {
-    // a CPG edit as one undo step; a refused one says why and the editor shows the design as is
-    const auto edit = [this](const QString& text, const QString& refusal,
-                             const DesignDocument::Edit& apply) {
-        const auto r = document_->edit(text, apply);
-        if (!r.ok()) {
-            reportRefusal(refusal, r.reason());
-            cpg_->setDesign(document_->design());
-        }
-        return r.ok();
-    };
-    connect(cpg_, &CpgEditor::linkParamRequested, this,
-            [this, edit](const QString& child, const QString& from, const QString& name,
-                         const cpg::ParamSpec& spec) {
-                edit(tr("Set %1 of the link %2 \u2192 %3").arg(name, from, child),
-                     tr("Cannot edit the link %1 \u2192 %2").arg(from, child),
-                     [&](auto& d) { return model::setLinkParam(d, child, from, name, spec); });
-            });
-    connect(cpg_, &CpgEditor::neuronParamRequested, this,
-            [this, edit](const QString& id, const QString& name, const cpg::ParamSpec& spec) {
-                edit(tr("Set %1 of neuron %2").arg(name, id), tr("Cannot edit neuron %1").arg(id),
-                     [&](auto& d) { return model::setNeuronParam(d, id, name, spec); });
-            });
-    connect(cpg_, &CpgEditor::neuronServoRequested, this,
-            [this, edit](const QString& id, double sign, double servoOffset) {
-                edit(tr("Set the servo of neuron %1").arg(id), tr("Cannot edit neuron %1").arg(id),
-                     [&](auto& d) { return model::setNeuronServo(d, id, sign, servoOffset); });
-            });
-    connect(cpg_, &CpgEditor::addNeuronRequested, this,
-            [this, edit](const QString& module, int joint) {
-                const QString id = model::newNeuronId(document_->design(), module, joint);
-                if (edit(tr("Add neuron %1").arg(id),
-                         tr("Cannot add a neuron on J%1 of %2").arg(joint).arg(module),
-                         [&](auto& d) { return model::addNeuron(d, id, module, joint); })) {
-                    cpg_->selectNeuron(id);
-                    statusBar()->showMessage(
-                        tr("Added neuron %1 on J%2 of %3.").arg(id).arg(joint).arg(module));
-                }
-            });
-    connect(cpg_, &CpgEditor::removeNeuronRequested, this, [this, edit](const QString& id) {
-        edit(tr("Remove neuron %1").arg(id), tr("Cannot remove neuron %1").arg(id),
-             [&](auto& d) { return model::removeNeuron(d, id); });
+    // a refused CPG edit: the editor shows the design as it is (report() refreshes it)
+    connect(cpg_, &CpgEditor::linkParamRequested, editor_, &DesignEditor::setLinkParam);
+    connect(cpg_, &CpgEditor::neuronParamRequested, editor_, &DesignEditor::setNeuronParam);
+    connect(cpg_, &CpgEditor::neuronServoRequested, editor_, &DesignEditor::setNeuronServo);
+    connect(cpg_, &CpgEditor::addNeuronRequested, this, [this](const QString& module, int joint) {
+        QString id;
+        if (editor_->addNeuron(module, joint, &id).ok())
+            cpg_->selectNeuron(id);
     });
+    connect(cpg_, &CpgEditor::removeNeuronRequested, editor_, &DesignEditor::removeNeuron);
     connect(cpg_, &CpgEditor::addLinkRequested, this,
-            [this, edit](const QString& child, const QString& from) {
-                if (edit(tr("Add the link %1 \u2192 %2").arg(from, child),
-                         tr("Cannot add the link %1 \u2192 %2").arg(from, child),
-                         [&](auto& d) { return model::addLink(d, child, from); }))
+            [this](const QString& child, const QString& from) {
+                if (editor_->addLink(child, from).ok())
                     cpg_->selectLink(child, from);
             });
-    connect(cpg_, &CpgEditor::removeLinkRequested, this,
-            [this, edit](const QString& child, const QString& from) {
-                edit(tr("Remove the link %1 \u2192 %2").arg(from, child),
-                     tr("Cannot remove the link %1 \u2192 %2").arg(from, child),
-                     [&](auto& d) { return model::removeLink(d, child, from); });
-            });
-    connect(cpg_, &CpgEditor::modelRequested, this, [this, edit](const QString& name) {
-        edit(tr("Switch the CPG to the %1 model").arg(name),
-             tr("Cannot switch to the %1 model").arg(name),
-             [&](auto& d) { return model::setCpgModel(d, name); });
-    });
-    connect(cpg_, &CpgEditor::gaitRequested, this, [this, edit](const QString& gait) {
-        edit(gait.isEmpty() ? tr("Remove the gait template") : tr("Apply the %1 gait").arg(gait),
-             gait.isEmpty() ? tr("Cannot remove the gait template")
-                            : tr("Cannot apply the %1 gait").arg(gait),
-             [&](auto& d) { return model::setCpgGait(d, gait); });
-    });
-
-    // the automatic design of core/symmetry, as roombots design-cpg makes it
-    connect(cpg_, &CpgEditor::generateRequested, this, [this, edit](const QString& gait) {
-        symmetry::CpgDesign generated;
-        const bool done =
-            edit(tr("Generate the CPG from the structure (%1)").arg(gait),
-                 tr("Cannot generate a CPG (%1)").arg(gait), [&](model::RobotDesign& d) {
-                     symmetry::CpgDesignSettings settings;
-                     settings.gait = gait;
-                     try {
-                         generated = symmetry::designCpg(d, settings);
-                     } catch (const Error& e) {
-                         return model::EditResult::refused(e.message());
-                     }
-                     model::RobotDesign next = generated.design;
-                     const auto r = model::setCpgNetwork(next, next.network());
-                     if (r.ok())
-                         d = next;
-                     return r;
-                 });
-        if (done)
-            statusBar()->showMessage(
-                tr("Generated a CPG: %1 neurons, %2 %3, gait %4, %5 open parameters.")
-                    .arg(generated.design.network().neurons.size())
-                    .arg(generated.legs.size())
-                    .arg(generated.chain ? tr("chain") : tr("legs"))
-                    .arg(generated.gait)
-                    .arg(generated.openParameterCount));
-    });
+    connect(cpg_, &CpgEditor::removeLinkRequested, editor_, &DesignEditor::removeLink);
+    connect(cpg_, &CpgEditor::modelRequested, editor_, &DesignEditor::setCpgModel);
+    connect(cpg_, &CpgEditor::gaitRequested, editor_, &DesignEditor::setCpgGait);
+    connect(cpg_, &CpgEditor::generateRequested, editor_, &DesignEditor::generateCpg);
 }
 
 void MainWindow::createActions() {
@@ -325,7 +220,8 @@ void MainWindow::createActions() {
     QAction* saveAction = file->addAction(tr("&Save"), this, [this] { save(); });
     saveAction->setShortcut(QKeySequence::Save);
     QAction* saveAsAction = file->addAction(tr("Save &As\u2026"), this, [this] { saveAs(); });
-    saveAsAction->setShortcut(QKeySequence::SaveAs);
+    // (QKeySequence::SaveAs is empty on some desktops)
+    saveAsAction->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
     // export for other simulators (the seed's worldMaker, URDF, MuJoCo)
     QMenu* exportMenu = file->addMenu(tr("&Export"));
     const std::pair<const char*, QString> formats[] = {{"wbt", tr("&Webots World\u2026")},
@@ -344,21 +240,30 @@ void MainWindow::createActions() {
     quitAction->setShortcut(QKeySequence::Quit);
     updateRecentMenu();
 
-    // edit menu: undo and redo name what they will do
+    // edit menu: undo and redo name what they will do, from any focus (eventFilter)
     QMenu* edit = menuBar()->addMenu(tr("&Edit"));
-    QAction* undo = document_->undoStack()->createUndoAction(this, tr("&Undo"));
-    undo->setShortcut(QKeySequence::Undo);
-    QAction* redo = document_->undoStack()->createRedoAction(this, tr("&Redo"));
-    redo->setShortcuts(
+    undoAction_ = document_->undoStack()->createUndoAction(this, tr("&Undo"));
+    undoAction_->setShortcut(QKeySequence::Undo);
+    redoAction_ = document_->undoStack()->createRedoAction(this, tr("&Redo"));
+    redoAction_->setShortcuts(
         {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)});
-    edit->addAction(undo);
-    edit->addAction(redo);
+    edit->addAction(undoAction_);
+    edit->addAction(redoAction_);
     edit->addSeparator();
-    deleteAction_ = edit->addAction(tr("&Delete Module"), this, [this] {
-        if (!selectedModule_.isEmpty())
-            Q_EMIT properties_->removeRequested(selectedModule_);
-    });
+    copyAction_ = edit->addAction(tr("&Copy Subtree"), this, &MainWindow::copySelected);
+    copyAction_->setShortcut(QKeySequence::Copy);
+    copyAction_->setStatusTip(tr("Copy the selected module and everything below it"));
+    pasteAction_ = edit->addAction(tr("&Paste Subtree"), this, &MainWindow::pasteOnSelectedFace);
+    pasteAction_->setShortcut(QKeySequence::Paste);
+    pasteAction_->setStatusTip(tr("Attach a copy of the copied subtree at the selected free face"));
+    mirrorAction_ = edit->addAction(tr("&Mirror Subtree"), this, &MainWindow::mirrorSelected);
+    mirrorAction_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_M));
+    mirrorAction_->setStatusTip(
+        tr("Attach a copy of the selected subtree where the robot's symmetry maps it"));
+    deleteAction_ =
+        edit->addAction(tr("&Delete Module"), this, [this] { deleteModule(selectedModule_); });
     deleteAction_->setShortcut(QKeySequence::Delete);
+    deleteAction_->setStatusTip(tr("Delete the selected module and everything below it"));
     edit->addSeparator();
     QAction* settings = edit->addAction(tr("Simulation &Settings\u2026"), this,
                                         &MainWindow::editSimulationSettings);
@@ -368,9 +273,119 @@ void MainWindow::createActions() {
     QMenu* viewMenu = menuBar()->addMenu(tr("&View"));
     QAction* frame = viewMenu->addAction(tr("&Frame All"), view_, &AssemblyView::frameAll);
     frame->setShortcut(Qt::Key_F);
+    QAction* follow = viewMenu->addAction(tr("F&ollow the Robot"));
+    follow->setCheckable(true);
+    follow->setChecked(view_->follows());
+    follow->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
+    connect(follow, &QAction::toggled, view_, &AssemblyView::setFollow);
+    connect(view_->followBox(), &QCheckBox::toggled, follow, &QAction::setChecked);
     viewMenu->addSeparator();
     for (QDockWidget* dock : findChildren<QDockWidget*>())
         viewMenu->addAction(dock->toggleViewAction());
+    viewMenu->addSeparator();
+    viewMenu->addAction(tr("&Reset Layout"), this, &MainWindow::resetLayout);
+
+    // help menu
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    QAction* keys = help->addAction(tr("&Keyboard Shortcuts"), this, [this] {
+        QMessageBox box(QMessageBox::NoIcon, tr("Keyboard Shortcuts"), shortcutsText(),
+                        QMessageBox::Close, this);
+        box.setTextFormat(Qt::RichText);
+        box.exec();
+    });
+    keys->setShortcut(QKeySequence::HelpContents);
+    help->addAction(tr("&About Roombots Studio"), this,
+                    [this] { QMessageBox::about(this, tr("About Roombots Studio"), aboutText()); });
+    updateActions();
+}
+
+QList<QPair<QString, QString>> MainWindow::keyboardShortcuts() const {
+    // every menu action with a shortcut, in menu order, then the 3D view's mouse
+    QList<QPair<QString, QString>> list;
+    for (QAction* menu : menuBar()->actions()) {
+        if (!menu->menu())
+            continue;
+        for (QAction* a : menu->menu()->actions()) {
+            if (a->shortcuts().isEmpty())
+                continue;
+            QStringList keys;
+            for (const QKeySequence& k : a->shortcuts())
+                keys << k.toString(QKeySequence::NativeText);
+            QString name = a->text();
+            name.remove(QLatin1Char('&'));
+            // (undo and redo name their next step: their plain names)
+            if (a == undoAction_)
+                name = tr("Undo");
+            else if (a == redoAction_)
+                name = tr("Redo");
+            list.append({name, keys.join(tr(" or "))});
+        }
+    }
+    list.append({tr("Orbit the 3D view"), tr("left drag")});
+    list.append({tr("Pan the 3D view"), tr("right or middle drag")});
+    list.append({tr("Zoom the 3D view"), tr("mouse wheel")});
+    list.append({tr("Frame the robot"), tr("double click")});
+    list.append({tr("Select a module or a free face"), tr("click")});
+    return list;
+}
+
+QString MainWindow::shortcutsText() const {
+    QString rows;
+    for (const auto& [what, keys] : keyboardShortcuts())
+        rows += QStringLiteral("<tr><td>%1</td><td><b>%2</b></td></tr>")
+                    .arg(what.toHtmlEscaped(), keys.toHtmlEscaped());
+    return QStringLiteral("<table cellspacing=\"6\">%1</table>").arg(rows);
+}
+
+QString MainWindow::aboutText() const {
+    return tr("<h3>Roombots Studio %1</h3>"
+              "<p>Assemble Roombots modular robots, give them a Central Pattern Generator, "
+              "simulate them (ODE) and learn their gaits by optimization, on this computer, an "
+              "optimizer server or an MPI cluster.</p>"
+              "<p>After: Roombots &mdash; Central Pattern Generators, symmetries and online "
+              "learning (semester project report, Biologically Inspired Robotics Group, EPFL).</p>"
+              "<p>Qt %2, Open Dynamics Engine, Eigen, bliss.</p>")
+        .arg(QCoreApplication::applicationVersion(), QString::fromLatin1(qVersion()));
+}
+
+void MainWindow::updateActions() {
+    const model::RobotDesign& d = document_->design();
+    const model::Module* m = d.module(selectedModule_);
+    const bool child = m && m->connection;
+    copyAction_->setEnabled(child);
+    mirrorAction_->setEnabled(child);
+    deleteAction_->setEnabled(child);
+    pasteAction_->setEnabled(editor_->canPaste());
+    pasteAction_->setText(editor_->canPaste() ? tr("&Paste %1").arg(editor_->copiedModule())
+                                              : tr("&Paste Subtree"));
+}
+
+bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
+    // Undo and Redo are the design's, even while a text field of this window has the focus
+    // (a line edit or spin box would otherwise take the keys for its own text)
+    if (event->type() == QEvent::ShortcutOverride) {
+        auto* key = static_cast<QKeyEvent*>(event);
+        auto* widget = qobject_cast<QWidget*>(watched);
+        const Qt::KeyboardModifiers mods =
+            key->modifiers() & (Qt::ControlModifier | Qt::ShiftModifier | Qt::AltModifier);
+        const bool undoKey =
+            key->matches(QKeySequence::Undo) || key->matches(QKeySequence::Redo) ||
+            (mods == (Qt::ControlModifier | Qt::ShiftModifier) && key->key() == Qt::Key_Z) ||
+            (mods == Qt::ControlModifier && key->key() == Qt::Key_Y);
+        if (undoKey && widget && widget->window() == this &&
+            (qobject_cast<QLineEdit*>(widget) || qobject_cast<QAbstractSpinBox*>(widget))) {
+            event->ignore();
+            return true;
+        }
+    }
+    return QMainWindow::eventFilter(watched, event);
+}
+
+void MainWindow::play(SimulationPanel::Speed speed) {
+    simulationDock_->show();
+    simulationDock_->raise();
+    simulation_->setSpeed(speed);
+    simulation_->play();
 }
 
 void MainWindow::editSimulationSettings() {
@@ -419,7 +434,7 @@ void MainWindow::selectModule(const QString& id) {
     properties_->showModule(document_->design(), selectedModule_);
     attach_->setTarget(document_->design(), QString(), model::Face::AmX);
     view_->setPreview(document_->design(), QString());
-    deleteAction_->setEnabled(properties_->deleteButton()->isEnabled());
+    updateActions();
 
     // the tree follows without feeding back
     syncingTree_ = true;
@@ -460,40 +475,63 @@ void MainWindow::updatePreview() {
 void MainWindow::attachSelected() {
     if (!attach_->hasTarget())
         return;
-    const QString parent = attach_->parentModule();
-    const model::Face parentFace = attach_->parentFace();
     const QString id = attach_->newId();
-    const auto r = document_->edit(
-        tr("Attach %1 to %2 %3").arg(id, parent, model::faceName(parentFace)), [&](auto& d) {
-            return d.addModule(parent, parentFace, id, attach_->childFace(), attach_->rotation(),
-                               attach_->newName());
-        });
-    if (!r.ok()) {
-        reportRefusal(tr("Cannot attach %1").arg(id), r.reason());
+    if (editor_
+            ->attach(attach_->parentModule(), attach_->parentFace(), id, attach_->childFace(),
+                     attach_->rotation(), attach_->newName())
+            .ok())
+        selectModule(id);
+}
+
+void MainWindow::deleteModule(const QString& id) {
+    if (id.isEmpty()) {
+        report(tr("Select a module to delete."), true);
         return;
     }
-    selectModule(id);
-    statusBar()->showMessage(
-        tr("Attached %1 to face %2 of %3.").arg(id, model::faceName(parentFace), parent));
+    // a whole subtree goes only when the user says so (the root is refused, with the reason)
+    const model::Module* m = document_->design().module(id);
+    const QStringList below = editor_->modulesBelow(id);
+    if (m && m->connection && !below.isEmpty() && !batchMode_ &&
+        !askConfirmation(tr("Delete %1").arg(id),
+                         tr("Delete %1 and the %2 module(s) below it (%3)? Undo brings them back.")
+                             .arg(id)
+                             .arg(below.size())
+                             .arg(below.join(QStringLiteral(", ")))))
+        return;
+    editor_->removeSubtree(id);
+}
+
+void MainWindow::copySelected() {
+    editor_->copy(selectedModule_);
+    updateActions();
+}
+
+void MainWindow::pasteOnSelectedFace() {
+    if (!selectedFace_) {
+        report(editor_->canPaste()
+                   ? tr("Select a free face (yellow) in the 3D view to paste %1 on.")
+                         .arg(editor_->copiedModule())
+                   : tr("Nothing to paste: copy a module first."),
+               true);
+        return;
+    }
+    QStringList ids;
+    if (editor_->paste(selectedModule_, *selectedFace_, &ids).ok() && !ids.isEmpty())
+        selectModule(ids.first());
+}
+
+void MainWindow::mirrorSelected() {
+    if (selectedModule_.isEmpty()) {
+        report(tr("Select the module whose subtree to mirror (e.g. a leg)."), true);
+        return;
+    }
+    QStringList ids;
+    if (editor_->mirror(selectedModule_, &ids).ok() && !ids.isEmpty())
+        selectModule(ids.first());
 }
 
 void MainWindow::applyParameters(const Eigen::VectorXd& parameters) {
-    // the parameters set into the design's open parameters, as one undoable edit
-    const auto r = document_->edit(tr("Apply the best gait"), [&](model::RobotDesign& d) {
-        model::RobotConfig config = document_->config();
-        config.design = d;
-        try {
-            if (sim::parameterSpace(config).size() != parameters.size())
-                return model::EditResult::refused(tr("the open parameters changed"));
-            d = sim::withParameters(config, parameters).design;
-        } catch (const Error& e) {
-            return model::EditResult::refused(e.message());
-        }
-        return model::EditResult::done();
-    });
-    reportRefusal(tr("Cannot apply the best gait"), r.reason());
-    if (r.ok())
-        statusBar()->showMessage(tr("Applied the best gait to the design."));
+    editor_->applyParameters(parameters);
 }
 
 void MainWindow::watchParameters(const Eigen::VectorXd& parameters) {
@@ -515,11 +553,21 @@ void MainWindow::watchParameters(const Eigen::VectorXd& parameters) {
 }
 
 void MainWindow::reportRefusal(const QString& what, const QString& reason) {
-    if (reason.isEmpty())
-        return;
-    statusBar()->showMessage(QStringLiteral("%1: %2").arg(what, reason));
-    // the panels show the design as it is, not the refused value
-    properties_->showModule(document_->design(), selectedModule_);
+    if (!reason.isEmpty())
+        report(QStringLiteral("%1: %2.").arg(what, reason), true);
+}
+
+void MainWindow::report(const QString& message, bool refused) {
+    // the whole message as tool tip, for a status bar narrower than it
+    lastMessage_ = message;
+    statusBar()->showMessage(message);
+    statusBar()->setToolTip(message);
+    if (refused) {
+        // the panels show the design as it is, not the refused value
+        properties_->showModule(document_->design(), selectedModule_);
+        cpg_->setDesign(document_->design());
+    }
+    updateActions();
 }
 
 void MainWindow::updateTitle() {
@@ -668,6 +716,16 @@ QString MainWindow::askExportFileName(const QString& format) {
                      QFileInfo(suggestion).completeBaseName() + QLatin1Char('.') + suffix;
     return QFileDialog::getSaveFileName(this, tr("Export"), suggestion,
                                         tr("%1 files (*.%2)").arg(format.toUpper(), suffix));
+}
+
+bool MainWindow::askConfirmation(const QString& title, const QString& text) {
+    return QMessageBox::question(this, title, text, QMessageBox::Yes | QMessageBox::Cancel,
+                                 QMessageBox::Cancel) == QMessageBox::Yes;
+}
+
+void MainWindow::resetLayout() {
+    restoreState(defaultLayout_);
+    report(tr("The docks are back in their default places."), false);
 }
 
 void MainWindow::showError(const QString& title, const QString& text) {

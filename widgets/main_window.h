@@ -5,6 +5,7 @@
 // virtual functions so that tests can answer them.
 
 #include "core/model/module.h"
+#include "widgets/simulation_panel.h"
 
 #include <QMainWindow>
 #include <QStringList>
@@ -22,6 +23,7 @@ namespace roombots::widgets {
 class AssemblyView;
 class AttachPanel;
 class DesignDocument;
+class DesignEditor;
 class ModuleTreeModel;
 class CpgEditor;
 class OptimizationPanel;
@@ -76,6 +78,9 @@ public:
     bool exportFile(const QString& format, const QString& path);
     /// Starts a new design with one module after asking about unsaved changes.
     bool newDocument();
+    /// Shows the simulation dock and plays the design's simulation at speed (the studio's
+    /// --play).
+    void play(SimulationPanel::Speed speed);
     /// Edit > Simulation Settings: the <simulation> settings in a dialog; OK changes them as
     /// one undo step.
     void editSimulationSettings();
@@ -94,6 +99,22 @@ public:
     /// Renders the window with the 3D drawing into a PNG at path, then calls done(ok).
     void saveScreenshot(const QString& path, const std::function<void(bool)>& done);
 
+    /// The design's edits (each one undoable step, reported in the status bar).
+    DesignEditor* editor() const { return editor_; }
+    /// Deletes module id and its subtree; asks first when modules below it go too.
+    void deleteModule(const QString& id);
+    /// Edit > Copy Subtree, Paste Subtree (on the selected free face), Mirror Subtree.
+    void copySelected();
+    void pasteOnSelectedFace();
+    void mirrorSelected();
+    /// The last message of the status bar (done or refused edits, file operations).
+    const QString& lastMessage() const { return lastMessage_; }
+    /// Help > Keyboard Shortcuts: every menu action with a shortcut, then the mouse gestures,
+    /// as (what, keys).
+    QList<QPair<QString, QString>> keyboardShortcuts() const;
+    /// The docks' default arrangement (View > Reset Layout).
+    void resetLayout();
+
 protected:
     /// Asks whether to save unsaved changes (a message box; tests override it).
     virtual UnsavedChoice askUnsavedChanges();
@@ -105,8 +126,11 @@ protected:
     virtual QString askExportFileName(const QString& format);
     /// Shows an error to the user (a message box; tests override it).
     virtual void showError(const QString& title, const QString& text);
+    /// Asks a yes/no question, e.g. before deleting a subtree (tests override it).
+    virtual bool askConfirmation(const QString& title, const QString& text);
 
     void closeEvent(QCloseEvent* event) override;
+    bool eventFilter(QObject* watched, QEvent* event) override;
 
 private:
     void createActions();
@@ -119,6 +143,10 @@ private:
     void applyParameters(const Eigen::VectorXd& parameters);
     void watchParameters(const Eigen::VectorXd& parameters);
     void reportRefusal(const QString& what, const QString& reason);
+    void report(const QString& message, bool refused);
+    void updateActions();
+    QString shortcutsText() const;
+    QString aboutText() const;
     void addRecentFile(const QString& path);
     void updateRecentMenu();
     bool save();
@@ -140,6 +168,14 @@ private:
     QDockWidget* cpgDock_ = nullptr;
     QMenu* recentMenu_ = nullptr;
     QAction* deleteAction_ = nullptr;
+    QAction* undoAction_ = nullptr;
+    QAction* redoAction_ = nullptr;
+    QAction* copyAction_ = nullptr;
+    QAction* pasteAction_ = nullptr;
+    QAction* mirrorAction_ = nullptr;
+    DesignEditor* editor_ = nullptr;
+    QString lastMessage_;
+    QByteArray defaultLayout_;
     QString selectedModule_;
     std::optional<model::Face> selectedFace_;
     QString lastError_;

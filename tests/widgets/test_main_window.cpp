@@ -11,6 +11,7 @@
 #include "widgets/property_panel.h"
 #include "widgets/symmetry_panel.h"
 
+#include <QAction>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
@@ -19,6 +20,7 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QPushButton>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QStatusBar>
 #include <QTemporaryDir>
@@ -60,7 +62,31 @@ protected:
     void showError(const QString& title, const QString& text) override {
         errors << title + QLatin1Char('\n') + text;
     }
+
+public:
+    std::deque<bool> confirmAnswers;
+    QStringList confirmQuestions;
+
+protected:
+    bool askConfirmation(const QString& title, const QString& text) override {
+        confirmQuestions << title + QLatin1Char('\n') + text;
+        if (confirmAnswers.empty())
+            return false;
+        const bool yes = confirmAnswers.front();
+        confirmAnswers.pop_front();
+        return yes;
+    }
 };
+
+// the action of a menu called text (without '&'), or null
+QAction* menuAction(MainWindow& w, const QString& text) {
+    for (QAction* menu : w.menuBar()->actions())
+        if (menu->menu())
+            for (QAction* a : menu->menu()->actions())
+                if (a->text().remove(QLatin1Char('&')).startsWith(text))
+                    return a;
+    return nullptr;
+}
 
 // points the camera at a face from outside along its normal, then clicks the middle of the
 // view with the mouse
@@ -399,6 +425,133 @@ private Q_SLOTS:
         w.unsavedAnswers = {MainWindow::UnsavedChoice::Discard};
         QVERIFY(w.close());
         QCOMPARE(w.unsavedQuestions, 3);
+    }
+
+    // Ctrl+Z undoes the design's last step even while a Properties spin box has the focus
+    // (just after a value was typed and entered in it), and Ctrl+Shift+Z redoes it
+    void undoWorksFromAFocusedSpinBox() {
+        ScriptedWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        w.show();
+        QApplication::setActiveWindow(&w);
+        QVERIFY(QTest::qWaitForWindowActive(&w));
+        w.selectModule(QStringLiteral("leg_a"));
+        QDoubleSpinBox* spin = w.propertyPanel()->jointSpinBox(0);
+        spin->setFocus();
+        QVERIFY(spin->hasFocus());
+        spin->selectAll();
+        QTest::keyClicks(spin, QStringLiteral("45"));
+        QTest::keyClick(spin, Qt::Key_Return);
+        QCOMPARE(w.document()->design().module(QStringLiteral("leg_a"))->joints[0], 45.0);
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+        QVERIFY(spin->hasFocus());
+        QTest::keyClick(spin, Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(w.document()->design().module(QStringLiteral("leg_a"))->joints[0], 0.0);
+        QCOMPARE(w.document()->undoStack()->index(), 0);
+        QCOMPARE(spin->value(), 0.0);
+        QTest::keyClick(spin, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+        QCOMPARE(w.document()->design().module(QStringLiteral("leg_a"))->joints[0], 45.0);
+        // the name field too
+        w.propertyPanel()->nameEdit()->setFocus();
+        QTest::keyClick(w.propertyPanel()->nameEdit(), Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(w.document()->undoStack()->index(), 0);
+        QVERIFY(w.close());
+    }
+
+    // Del on a module with modules below it asks; the status bar says what went; the root
+    // is refused with the reason
+    void deleteAsksAndSaysWhatWent() {
+        ScriptedWindow w;
+        model::RobotConfig config =
+            *model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")).config;
+        QVERIFY(config.design
+                    .addModule(QStringLiteral("leg_a"), model::Face::BpX, QStringLiteral("toe"),
+                               model::Face::AmX, 0)
+                    .ok());
+        w.document()->reset(config, QString());
+        QAction* del = menuAction(w, QStringLiteral("Delete Module"));
+        QVERIFY(del);
+        w.selectModule(QStringLiteral("leg_a"));
+        QVERIFY(del->isEnabled());
+        // cancelled: asked, nothing deleted
+        w.confirmAnswers = {false};
+        del->trigger();
+        QCOMPARE(w.confirmQuestions.size(), 1);
+        QVERIFY(w.confirmQuestions.first().contains(QStringLiteral("toe")));
+        QVERIFY(w.document()->design().module(QStringLiteral("toe")));
+        // confirmed: one step, said in the status bar
+        w.confirmAnswers = {true};
+        del->trigger();
+        QVERIFY(!w.document()->design().module(QStringLiteral("leg_a")));
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+        QVERIFY2(w.statusBar()->currentMessage().contains(QStringLiteral("Deleted leg_a")),
+                 qPrintable(w.statusBar()->currentMessage()));
+        QVERIFY(w.statusBar()->currentMessage().contains(QStringLiteral("toe")));
+        // a leaf goes without a question
+        w.selectModule(QStringLiteral("leg_b"));
+        del->trigger();
+        QCOMPARE(w.confirmQuestions.size(), 2);
+        QVERIFY(!w.document()->design().module(QStringLiteral("leg_b")));
+        // the root: Delete is disabled, and asked anyway it says why
+        w.selectModule(QStringLiteral("body"));
+        QVERIFY(!del->isEnabled());
+        w.deleteModule(QStringLiteral("body"));
+        QVERIFY(w.document()->design().module(QStringLiteral("body")));
+        QVERIFY2(w.lastMessage().contains(QStringLiteral("root module")),
+                 qPrintable(w.lastMessage()));
+    }
+
+    // Edit > Copy, Paste (on the selected free face) and Mirror from the menu
+    void copyPasteAndMirrorFromTheMenu() {
+        ScriptedWindow w;
+        model::RobotConfig config =
+            *model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")).config;
+        QVERIFY(config.design.removeModule(QStringLiteral("leg_d")).ok());
+        w.document()->reset(config, QString());
+        QAction* copy = menuAction(w, QStringLiteral("Copy Subtree"));
+        QAction* paste = menuAction(w, QStringLiteral("Paste"));
+        QAction* mirror = menuAction(w, QStringLiteral("Mirror Subtree"));
+        QVERIFY(copy && paste && mirror);
+        QVERIFY(!paste->isEnabled());
+        w.selectModule(QStringLiteral("leg_a"));
+        copy->trigger();
+        QVERIFY(paste->isEnabled());
+        QCOMPARE(paste->text().remove(QLatin1Char('&')), QStringLiteral("Paste leg_a"));
+        // pasting needs a free face
+        paste->trigger();
+        QVERIFY(w.lastMessage().contains(QStringLiteral("free face")));
+        w.selectFace(QStringLiteral("body"), model::Face::BpX);
+        paste->trigger();
+        QCOMPARE(w.selectedModule(), QStringLiteral("leg_a_2"));
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+        w.document()->undoStack()->undo();
+        // mirror the selected leg
+        w.selectModule(QStringLiteral("leg_a"));
+        mirror->trigger();
+        QVERIFY(w.document()->design().module(w.selectedModule()));
+        QCOMPARE(w.document()->design().module(w.selectedModule())->connection->parentFace,
+                 model::Face::BpX);
+        QVERIFY(w.lastMessage().startsWith(QStringLiteral("Mirrored leg_a")));
+    }
+
+    // Help lists the shortcuts (Save As on Ctrl+Shift+S among them) and says what this is
+    void helpListsTheShortcuts() {
+        ScriptedWindow w;
+        QMap<QString, QString> keys;
+        for (const auto& [what, key] : w.keyboardShortcuts())
+            keys[what] = key;
+        QCOMPARE(keys.value(QStringLiteral("Save As\u2026")),
+                 QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S).toString(QKeySequence::NativeText));
+        QCOMPARE(keys.value(QStringLiteral("Undo")),
+                 QKeySequence(QKeySequence::Undo).toString(QKeySequence::NativeText));
+        QVERIFY(keys.value(QStringLiteral("Redo")).contains(QStringLiteral("Shift")));
+        QCOMPARE(keys.value(QStringLiteral("Frame All")), QStringLiteral("F"));
+        QVERIFY(keys.contains(QStringLiteral("Copy Subtree")));
+        QVERIFY(keys.contains(QStringLiteral("Mirror Subtree")));
+        QVERIFY(keys.contains(QStringLiteral("Delete Module")));
+        QVERIFY(keys.contains(QStringLiteral("Keyboard Shortcuts")));
+        QVERIFY(keys.contains(QStringLiteral("Orbit the 3D view")));
+        QVERIFY(menuAction(w, QStringLiteral("About Roombots Studio")));
     }
 
     void exportMenuWritesEachFormat() {
