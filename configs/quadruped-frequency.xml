@@ -46,6 +46,7 @@
           <neuron id="leg_a.j0" joint="0" sign="1" servo_offset="0">
             <param name="amplitude" value="30" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25" open="true" min="0.05" max="1" share="frequency"/>
+            <param name="leg" value="2"/>
             <param name="offset" value="0" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_a">
               <param name="phase_bias" value="90"/>
@@ -61,6 +62,7 @@
           <neuron id="leg_b.j0" joint="0" sign="-1" servo_offset="0">
             <param name="amplitude" value="30" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25" open="true" min="0.05" max="1" share="frequency"/>
+            <param name="leg" value="3"/>
             <param name="offset" value="0" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_a">
               <param name="phase_bias" value="-90"/>
@@ -76,6 +78,7 @@
           <neuron id="leg_c.j0" joint="0" sign="-1" servo_offset="0">
             <param name="amplitude" value="30" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25" open="true" min="0.05" max="1" share="frequency"/>
+            <param name="leg" value="0"/>
             <param name="offset" value="0" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_b">
               <param name="phase_bias" value="90"/>
@@ -91,6 +94,7 @@
           <neuron id="leg_d.j0" joint="0" sign="1" servo_offset="0">
             <param name="amplitude" value="30" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25" open="true" min="0.05" max="1" share="frequency"/>
+            <param name="leg" value="1"/>
             <param name="offset" value="0" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_b">
               <param name="phase_bias" value="-90"/>

@@ -51,6 +51,7 @@
           <neuron id="leg_a.j0" joint="0" sign="1" servo_offset="0">
             <param name="amplitude" value="87.94937508189476" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
+            <param name="leg" value="2"/>
             <param name="offset" value="-33.46197883867815" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_a">
               <param name="phase_bias" value="90"/>
@@ -66,6 +67,7 @@
           <neuron id="leg_b.j0" joint="0" sign="-1" servo_offset="0">
             <param name="amplitude" value="87.94937508189476" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
+            <param name="leg" value="3"/>
             <param name="offset" value="-33.46197883867815" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_a">
               <param name="phase_bias" value="-90"/>
@@ -81,6 +83,7 @@
           <neuron id="leg_c.j0" joint="0" sign="-1" servo_offset="0">
             <param name="amplitude" value="87.94937508189476" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
+            <param name="leg" value="0"/>
             <param name="offset" value="-33.46197883867815" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_b">
               <param name="phase_bias" value="90"/>
@@ -96,6 +99,7 @@
           <neuron id="leg_d.j0" joint="0" sign="1" servo_offset="0">
             <param name="amplitude" value="87.94937508189476" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
+            <param name="leg" value="1"/>
             <param name="offset" value="-33.46197883867815" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_b">
               <param name="phase_bias" value="-90"/>

@@ -49,6 +49,7 @@
           <neuron id="leg_a.j0" joint="0" sign="1" servo_offset="0">
             <param name="amplitude" value="30" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
+            <param name="leg" value="2"/>
             <param name="offset" value="0" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_a">
               <param name="phase_bias" value="90"/>
@@ -64,6 +65,7 @@
           <neuron id="leg_b.j0" joint="0" sign="-1" servo_offset="0">
             <param name="amplitude" value="30" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
+            <param name="leg" value="3"/>
             <param name="offset" value="0" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_a">
               <param name="phase_bias" value="-90"/>
@@ -79,6 +81,7 @@
           <neuron id="leg_c.j0" joint="0" sign="-1" servo_offset="0">
             <param name="amplitude" value="30" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
+            <param name="leg" value="0"/>
             <param name="offset" value="0" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_b">
               <param name="phase_bias" value="90"/>
@@ -94,6 +97,7 @@
           <neuron id="leg_d.j0" joint="0" sign="1" servo_offset="0">
             <param name="amplitude" value="30" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
+            <param name="leg" value="1"/>
             <param name="offset" value="0" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_b">
               <param name="phase_bias" value="-90"/>

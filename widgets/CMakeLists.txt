@@ -19,6 +19,7 @@ target_sources(roombots_widgets PRIVATE
   simulation_panel.h simulation_panel.cpp
   optimization_panel.h optimization_panel.cpp
   chart_support.h chart_support.cpp
+  cpg_layout.h cpg_layout.cpp
   cpg_editor.h cpg_editor.cpp
   simulation_settings_dialog.h simulation_settings_dialog.cpp
 )

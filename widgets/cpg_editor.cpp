@@ -6,6 +6,7 @@
 #include "core/model/cpg_edit.h"
 #include "core/symmetry/cpg_design.h"
 #include "core/util/error.h"
+#include "widgets/cpg_layout.h"
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -35,20 +36,15 @@
 namespace roombots::widgets {
 
 namespace {
-// node radius and smallest half width of the layout ellipse [scene units]
+// node radius [scene units]
 constexpr double kNodeRadius = 28;
-constexpr double kMinLayoutRadius = 150;
-// distance between neighbours along the layout ellipse [scene units], and its height over its
-// width (about the graph view's)
-constexpr double kNodeSpacing = 2 * kNodeRadius + 50;
-constexpr double kEllipseAspect = 0.45;
 // item data keys: a link arrow's child and parent, a node's neuron
 constexpr int kChildKey = 0;
 constexpr int kFromKey = 1;
 constexpr int kNeuronKey = 2;
 constexpr int kLabelKey = 3;
-// with more links than this, only the labels of the selected neuron's or link's links show
-constexpr int kMaxLabels = 10;
+constexpr int kFitsKey = 4;    // a label placed where it overlaps nothing
+constexpr int kMasterKey = 5;  // the ring of a master neuron
 // the form's names of how a neuron drives its servo (NeuronSpec::sign, servoOffset)
 const QString kSign = QStringLiteral("sign");
 const QString kServoOffset = QStringLiteral("servo_offset");
@@ -58,6 +54,7 @@ constexpr double kBoxRange = 1e4;
 constexpr int kFormWidth = 360;
 
 const QColor kNodeFill(200, 220, 255);
+const QColor kMasterFill(170, 200, 250);
 const QColor kSelected(Qt::red);
 
 // the graph, scaled to fit its view (never enlarged)
@@ -150,64 +147,6 @@ std::pair<double, double> suggestedBounds(const cpg::ParamInfo& info, double v) 
     return {std::min(lo, v), std::max(hi, v)};
 }
 
-// the neurons in depth-first order along the links (children first, then parents), starting
-// from each not yet visited neuron in file order: chains of linked neurons stay together
-std::vector<int> layoutOrder(const cpg::NetworkSpec& network) {
-    const int n = static_cast<int>(network.neurons.size());
-    std::map<QString, int> index;
-    for (int i = 0; i < n; ++i)
-        index[network.neurons[static_cast<size_t>(i)].id] = i;
-    std::vector<std::vector<int>> children(static_cast<size_t>(n)), parents(children);
-    for (int i = 0; i < n; ++i)
-        for (const cpg::LinkSpec& l : network.neurons[static_cast<size_t>(i)].links) {
-            const auto it = index.find(l.from);
-            if (it == index.end())
-                continue;
-            children[static_cast<size_t>(it->second)].push_back(i);
-            parents[static_cast<size_t>(i)].push_back(it->second);
-        }
-    std::vector<int> order;
-    std::vector<char> seen(static_cast<size_t>(n), 0);
-    std::function<void(int)> visit = [&](int i) {
-        if (seen[static_cast<size_t>(i)])
-            return;
-        seen[static_cast<size_t>(i)] = 1;
-        order.push_back(i);
-        for (int c : children[static_cast<size_t>(i)])
-            visit(c);
-        for (int p : parents[static_cast<size_t>(i)])
-            visit(p);
-    };
-    for (int i = 0; i < n; ++i)
-        visit(i);
-    return order;
-}
-
-// n points equally spaced along an ellipse kEllipseAspect times as high as wide, the first at
-// the top: at least kMinLayoutRadius wide (half axis), and kNodeSpacing apart along it
-std::vector<QPointF> ellipsePoints(int n) {
-    // the unit ellipse sampled finely, then scaled and cut into n equal lengths
-    constexpr int kSamples = 720;
-    std::vector<QPointF> samples;
-    std::vector<double> length{0.0};
-    for (int k = 0; k <= kSamples; ++k) {
-        const double t = 2 * M_PI * k / kSamples - M_PI / 2;
-        samples.emplace_back(std::cos(t), kEllipseAspect * std::sin(t));
-        if (k > 0)
-            length.push_back(length.back() + QLineF(samples[k - 1], samples[k]).length());
-    }
-    const double a = std::max(kMinLayoutRadius, kNodeSpacing * n / length.back());
-    std::vector<QPointF> points;
-    size_t k = 0;
-    for (int i = 0; i < n; ++i) {
-        const double want = length.back() * i / n;
-        while (k + 1 < length.size() && length[k + 1] <= want)
-            ++k;
-        points.push_back(samples[k] * a);
-    }
-    return points;
-}
-
 // the legs' names in gait order, for node labels
 QString legName(int leg) {
     static const char* names[] = {"LF", "RF", "LH", "RH"};
@@ -230,6 +169,43 @@ QPainterPath arrowPath(const QPointF& p, const QPointF& q, QPointF* middle, QPoi
     path.moveTo(b);
     path.lineTo(b - u * 10 - *side * 5);
     return path;
+}
+
+// a curved arrow from the rim of the node at p to the rim of the node at q, bulging to the side
+// by bend times its length (the two directions of a pair bulge to opposite sides): for the
+// couplings between legs drawn side by side, which would otherwise run through the nodes
+// between them
+QPainterPath curvedArrowPath(const QPointF& p, const QPointF& q, double bend) {
+    const QLineF line(p, q);
+    const QPointF u = (q - p) / line.length();
+    const QPointF side(-u.y(), u.x());
+    const QPointF control = (p + q) / 2 + side * (bend * line.length());
+    // leave the nodes towards the control point
+    const QPointF outOfP = QLineF(p, control).unitVector().p2() - p;
+    const QPointF intoQ = q - QLineF(q, control).unitVector().p2();
+    const QPointF a = p + outOfP * kNodeRadius, b = q - intoQ * kNodeRadius;
+    QPainterPath path(a);
+    path.quadTo(control, b);
+    const QPointF w(-intoQ.y(), intoQ.x());
+    path.moveTo(b);
+    path.lineTo(b - intoQ * 10 + w * 5);
+    path.moveTo(b);
+    path.lineTo(b - intoQ * 10 - w * 5);
+    return path;
+}
+
+// the first of the candidate boxes (a box moved to each candidate centre) that overlaps none
+// of taken, or an empty rectangle when all do
+QRectF freePlace(const QRectF& box, const std::vector<QPointF>& candidates,
+                 const std::vector<QRectF>& taken) {
+    for (const QPointF& c : candidates) {
+        QRectF r = box;
+        r.moveCenter(c);
+        if (std::none_of(taken.begin(), taken.end(),
+                         [&r](const QRectF& t) { return t.intersects(r); }))
+            return r;
+    }
+    return QRectF();
 }
 
 }  // namespace
@@ -306,6 +282,7 @@ CpgEditor::CpgEditor(QWidget* parent) : QWidget(parent) {
     share_->setToolTip(
         tr("Open parameters with the same share group are one optimization dimension"));
     apply_ = new QPushButton(tr("Apply"), this);
+    apply_->setToolTip(tr("Enter in a field applies it too"));
     auto* editPage = new QWidget(this);
     auto* form = new QGridLayout(editPage);
     form->setContentsMargins(0, 0, 0, 0);
@@ -401,26 +378,12 @@ CpgEditor::CpgEditor(QWidget* parent) : QWidget(parent) {
         showSelected();
     });
     connect(open_, &QCheckBox::toggled, this, &CpgEditor::setBoundsEnabled);
-    connect(apply_, &QPushButton::clicked, this, [this] {
-        if (child_.isEmpty() && neuron_.isEmpty())
-            return;
-        cpg::ParamSpec spec;
-        spec.value = value_->value();
-        spec.open = open_->isChecked();
-        spec.min = spec.open ? min_->value() : 0.0;
-        spec.max = spec.open ? max_->value() : 0.0;
-        spec.share = spec.open ? share_->text().trimmed() : QString();
-        const QString name = param_->currentText();
-        const cpg::NeuronSpec* n = neuronSpec(neuron_);
-        if (n && name == kSign)
-            Q_EMIT neuronServoRequested(neuron_, spec.value, n->servoOffset);
-        else if (n && name == kServoOffset)
-            Q_EMIT neuronServoRequested(neuron_, n->sign, spec.value);
-        else if (n)
-            Q_EMIT neuronParamRequested(neuron_, name, spec);
-        else
-            Q_EMIT linkParamRequested(child_, from_, param_->currentText(), spec);
-    });
+    // Apply, or Enter in a field (or leaving it) applies what changed
+    connect(apply_, &QPushButton::clicked, this, [this] { applyForm(true); });
+    for (QDoubleSpinBox* box : {value_, min_, max_})
+        connect(box, &QDoubleSpinBox::editingFinished, this, [this] { applyForm(false); });
+    connect(share_, &QLineEdit::editingFinished, this, [this] { applyForm(false); });
+    connect(open_, &QCheckBox::clicked, this, [this] { applyForm(false); });
 
     // the row of buttons asks for model, gait, additions and removals
     connect(model_, &QComboBox::currentTextChanged, this,
@@ -496,27 +459,40 @@ void CpgEditor::rebuild() {
     const cpg::NetworkSpec& network = design_.network();
     const auto& neurons = network.neurons;
 
-    // neurons on an ellipse about as wide as the view, equally spaced along it,
-    // linked neurons next to each other
-    std::map<QString, QPointF> centres;
-    const std::vector<int> order = layoutOrder(network);
-    const int n = static_cast<int>(order.size());
-    const std::vector<QPointF> places = ellipsePoints(n);
-    for (int i = 0; i < n; ++i) {
-        const cpg::NeuronSpec& neuron = neurons[static_cast<size_t>(order[static_cast<size_t>(i)])];
-        const QPointF c = places[static_cast<size_t>(i)];
-        centres[neuron.id] = c;
+    // neurons as the report's figures draw them: the body in a row, a column per leg
+    const CpgLayout layout = layoutCpg(design_, kNodeRadius);
+    std::map<QString, QPointF> centres = layout.centres;
+    std::vector<QRectF> taken;  // node and label boxes, so that labels never overlap
+    for (const cpg::NeuronSpec& neuron : neurons) {
+        if (!centres.count(neuron.id))
+            continue;
+        const QPointF c = centres[neuron.id];
+        const bool master = layout.masters.contains(neuron.id);
         auto* node = new Unframed<QGraphicsEllipseItem>;
         node->setRect(-kNodeRadius, -kNodeRadius, 2 * kNodeRadius, 2 * kNodeRadius);
         node->setPen(QPen(Qt::darkBlue, 2));
-        node->setBrush(kNodeFill);
+        node->setBrush(master ? kMasterFill : kNodeFill);
         scene_->addItem(node);
         node->setPos(c);
         node->setZValue(1);
         node->setFlag(QGraphicsItem::ItemIsSelectable);
         node->setData(kNeuronKey, neuron.id);
-        node->setToolTip(
-            tr("Neuron %1 on joint J%2 of %3").arg(neuron.id).arg(neuron.joint).arg(neuron.module));
+        node->setToolTip(master ? tr("Neuron %1 on joint J%2 of %3: the master of its leg (the "
+                                     "leg's other neurons follow its phase)")
+                                      .arg(neuron.id)
+                                      .arg(neuron.joint)
+                                      .arg(neuron.module)
+                                : tr("Neuron %1 on joint J%2 of %3")
+                                      .arg(neuron.id)
+                                      .arg(neuron.joint)
+                                      .arg(neuron.module));
+        // a master neuron: a second ring
+        if (master) {
+            auto* ring = new QGraphicsEllipseItem(-kNodeRadius - 4, -kNodeRadius - 4,
+                                                  2 * kNodeRadius + 8, 2 * kNodeRadius + 8, node);
+            ring->setPen(QPen(Qt::darkBlue, 1.5));
+            ring->setData(kMasterKey, true);
+        }
         // the label's lines centred in the node
         const QStringList lines = nodeLabel(neuron.id).split(QLatin1Char('\n'));
         const double lineHeight = QFontMetricsF(font()).height();
@@ -525,7 +501,19 @@ void CpgEditor::rebuild() {
             const QRectF r = line->boundingRect();
             line->setPos(-r.width() / 2, (k - lines.size() / 2.0) * lineHeight);
         }
+        taken.push_back(QRectF(c.x() - kNodeRadius - 4, c.y() - kNodeRadius - 4,
+                               2 * kNodeRadius + 8, 2 * kNodeRadius + 8));
         ++nodes_;
+    }
+    // the headings: "body", and each leg's first module
+    QFont headingFont = font();
+    headingFont.setBold(true);
+    for (const CpgLayout::Heading& h : layout.headings) {
+        auto* text = scene_->addSimpleText(h.text, headingFont);
+        text->setBrush(QColor(90, 90, 110));
+        const QRectF r = text->boundingRect();
+        text->setPos(h.at - r.center());
+        taken.push_back(text->sceneBoundingRect());
     }
 
     // links as arrows from the parent's rim to the child's rim
@@ -533,14 +521,22 @@ void CpgEditor::rebuild() {
     labelFont.setPointSizeF(labelFont.pointSizeF() * 0.85);
     for (const cpg::NeuronSpec& neuron : neurons)
         for (const cpg::LinkSpec& link : neuron.links) {
-            if (!centres.count(link.from))
+            if (!centres.count(link.from) || !centres.count(neuron.id))
                 continue;
             const QPointF p = centres[link.from], q = centres[neuron.id];
             if (QLineF(p, q).length() < 2 * kNodeRadius)
                 continue;
             QPointF middle, side;
             auto* arrow = new Unframed<QGraphicsPathItem>;
-            arrow->setPath(arrowPath(p, q, &middle, &side));
+            // (between nodes of one row, a curve: a straight line would run through the
+            // nodes between them)
+            const bool sameRow = std::abs(p.y() - q.y()) < 1e-6;
+            arrow->setPath(sameRow ? curvedArrowPath(p, q, 0.18) : arrowPath(p, q, &middle, &side));
+            if (sameRow) {
+                const QPointF u = (q - p) / QLineF(p, q).length();
+                side = QPointF(-u.y(), u.x());
+                middle = (p + q) / 2 + side * (0.09 * QLineF(p, q).length());
+            }
             arrow->setPen(QPen(Qt::darkGray, 2));
             scene_->addItem(arrow);
             arrow->setFlag(QGraphicsItem::ItemIsSelectable);
@@ -548,17 +544,30 @@ void CpgEditor::rebuild() {
             arrow->setData(kFromKey, link.from);
             const QString label = linkLabel(neuron.id, link.from);
             arrow->setToolTip(tr("Link %1 \u2192 %2: %3").arg(link.from, neuron.id, label));
-            // the label on a light background, readable over crossing arrows
+            // the label on a light background beside its arrow, where it overlaps no node and
+            // no other label; with no such place it shows only while its link is selected
             auto* text = new QGraphicsSimpleTextItem(label);
             text->setFont(labelFont);
             const QRectF box = text->boundingRect().adjusted(-2, 0, 2, 0);
-            auto* back = scene_->addRect(box, Qt::NoPen, QColor(255, 255, 255, 200));
+            const QPointF along = q - p;
+            std::vector<QPointF> candidates;
+            for (double t : {0.5, 0.38, 0.62, 0.28, 0.72})
+                for (double d : {12.0, -12.0, 26.0, -26.0, 40.0, -40.0}) {
+                    const QPointF m = sameRow ? middle + along * (t - 0.5) : p + along * t;
+                    candidates.push_back(m + side * d);
+                }
+            const QRectF place = freePlace(box, candidates, taken);
+            auto* back = scene_->addRect(box, Qt::NoPen, QColor(255, 255, 255, 220));
             text->setParentItem(back);
-            back->setPos(middle + side * 12 - box.center());
+            const QPointF where = place.isNull() ? middle + side * 12 : place.center();
+            back->setPos(where - box.center());
             back->setZValue(0.5);
             back->setData(kLabelKey, true);
+            back->setData(kFitsKey, !place.isNull());
             back->setData(kChildKey, neuron.id);
             back->setData(kFromKey, link.from);
+            if (!place.isNull())
+                taken.push_back(place);
             ++links_;
         }
 
@@ -571,10 +580,11 @@ void CpgEditor::rebuild() {
                 const cpg::Neuron& parent = built.neuron(l.from);
                 if (child.leg < 0 || parent.leg < 0)
                     continue;
-                QPointF middle, side;
-                auto* arrow = scene_->addPath(
-                    arrowPath(centres[parent.id], centres[child.id], &middle, &side),
-                    QPen(QColor(120, 160, 120), 1.5, Qt::DashLine));
+                if (!centres.count(parent.id) || !centres.count(child.id))
+                    continue;
+                auto* arrow =
+                    scene_->addPath(curvedArrowPath(centres[parent.id], centres[child.id], 0.22),
+                                    QPen(QColor(120, 160, 120), 1.5, Qt::DashLine));
                 arrow->setToolTip(
                     tr("%1 template: %2 \u2192 %3").arg(network.gait, parent.id, child.id));
                 ++gaitLinks_;
@@ -600,9 +610,8 @@ void CpgEditor::highlight() {
         const QString child = item->data(kChildKey).toString();
         const QString from = item->data(kFromKey).toString();
         if (item->data(kLabelKey).toBool()) {
-            // a link's label: all of them when they are few
-            item->setVisible(links_ <= kMaxLabels || child == neuron_ || from == neuron_ ||
-                             (child == child_ && from == from_));
+            // a link's label where it fits; the others while their link is selected
+            item->setVisible(item->data(kFitsKey).toBool() || (child == child_ && from == from_));
             continue;
         }
         bool selected = false;
@@ -802,6 +811,35 @@ void CpgEditor::setBoundsEnabled() {
         w->setEnabled(on);
 }
 
+cpg::ParamSpec CpgEditor::formSpec() const {
+    cpg::ParamSpec spec;
+    spec.value = value_->value();
+    spec.open = open_->isChecked();
+    spec.min = spec.open ? min_->value() : 0.0;
+    spec.max = spec.open ? max_->value() : 0.0;
+    spec.share = spec.open ? share_->text().trimmed() : QString();
+    return spec;
+}
+
+void CpgEditor::applyForm(bool always) {
+    if (child_.isEmpty() && neuron_.isEmpty())
+        return;
+    const cpg::ParamSpec spec = formSpec();
+    // (leaving a field unchanged edits nothing)
+    if (!always && shownSpec_ && spec == *shownSpec_)
+        return;
+    const QString name = param_->currentText();
+    const cpg::NeuronSpec* n = neuronSpec(neuron_);
+    if (n && name == kSign)
+        Q_EMIT neuronServoRequested(neuron_, spec.value, n->servoOffset);
+    else if (n && name == kServoOffset)
+        Q_EMIT neuronServoRequested(neuron_, n->sign, spec.value);
+    else if (n)
+        Q_EMIT neuronParamRequested(neuron_, name, spec);
+    else
+        Q_EMIT linkParamRequested(child_, from_, name, spec);
+}
+
 void CpgEditor::showSelected() {
     // the chosen parameter of the selected neuron or link, or nothing to edit
     const cpg::NeuronSpec* neuron = neuronSpec(neuron_);
@@ -834,6 +872,7 @@ void CpgEditor::showSelected() {
         return p.name == param_->currentText();
     });
     if (!any || info == params.end()) {
+        shownSpec_.reset();
         setBoundsEnabled();
         return;
     }
@@ -866,6 +905,7 @@ void CpgEditor::showSelected() {
     max_->setValue(spec.open ? spec.max : suggestedMax);
     share_->setText(spec.share);
     setBoundsEnabled();
+    shownSpec_ = formSpec();
 }
 
 }  // namespace roombots::widgets

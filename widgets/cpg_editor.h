@@ -1,18 +1,22 @@
 #pragma once
-// CpgEditor: the CPG of the design (QGraphicsView): neurons as nodes labelled by id, module and
-// joint (and leg, when a gait template uses it); links as arrows parent -> child labelled with
-// their parameters; a gait template's couplings as dashed arrows. A row of buttons chooses the
+// CpgEditor: the CPG of the design (QGraphicsView), laid out as the report draws it
+// (cpg_layout.h: the body's neurons in a row, a column per leg with its master ringed):
+// neurons as nodes labelled by module and joint (and leg, when a gait template uses it);
+// links as arrows parent -> child labelled with their parameters where a label overlaps
+// nothing; a gait template's couplings as dashed arcs. A row of buttons chooses the
 // model and the gait template, generates a CPG from the structure, adds a neuron (on a module's
 // joint) or a link (from one neuron to another) and removes the selected one. Selecting a
 // neuron or a link shows one of its parameters (those of the chosen model; for a neuron also
-// the sign and offset of its servo) with its open flag, bounds and share group. The editor edits
-// nothing itself: every change goes out as a request signal, which the main window applies as one
-// undoable edit of the design (saved in the XML).
+// the sign and offset of its servo) with its open flag, bounds and share group; Enter in a field
+// (or Apply) asks for the change. The editor edits nothing itself: every change goes out as a
+// request signal, which the main window applies as one undoable edit of the design (saved in the
+// XML).
 
 #include "core/cpg/model.h"
 #include "core/model/robot_design.h"
 
 #include <QWidget>
+#include <optional>
 
 class QCheckBox;
 class QComboBox;
@@ -130,6 +134,8 @@ private:
     void updateJointBox();
     void pickFreeJoint();
     void setBoundsEnabled();
+    cpg::ParamSpec formSpec() const;
+    void applyForm(bool always);
     const cpg::NeuronSpec* neuronSpec(const QString& id) const;
     const cpg::LinkSpec* linkSpec(const QString& child, const QString& from) const;
     std::vector<cpg::ParamInfo> shownParams() const;
@@ -138,6 +144,7 @@ private:
     QString child_, from_, neuron_;
     QString linkParam_ = QStringLiteral("phase_bias");  // last link parameter chosen
     QString neuronParam_;                               // last neuron parameter chosen
+    std::optional<cpg::ParamSpec> shownSpec_;           // the form as last filled
     int nodes_ = 0, links_ = 0, gaitLinks_ = 0;
     QGraphicsScene* scene_ = nullptr;
     QGraphicsView* view_ = nullptr;

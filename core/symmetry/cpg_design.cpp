@@ -104,26 +104,35 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> principalAxes(const std::vector<Eige
     return {orient(es.eigenvectors().col(2)), orient(es.eigenvectors().col(1))};
 }
 
-// lags (fractions of a period) of the legs for a gait, legs given with positions
-std::vector<double> legLags(const QString& gait, const std::vector<Eigen::Vector3d>& pos) {
+// the legs front to hind along their principal axis (ties by index), then in rows of two, left
+// (larger side) first: for four legs LF, RF, LH, RH
+std::vector<size_t> legOrder(const std::vector<Eigen::Vector3d>& pos) {
     const size_t n = pos.size();
-    std::vector<double> lag(n, 0.0);
+    std::vector<size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
     if (n <= 1)
-        return lag;
+        return order;
     const auto axes = principalAxes(pos);
     std::vector<double> along(n), side(n);
     for (size_t i = 0; i < n; ++i) {
         along[i] = pos[i].dot(axes.first);
         side[i] = pos[i].dot(axes.second);
     }
-    // legs front to hind (ties by index), then in rows of two, left (larger side) first
-    std::vector<size_t> order(n);
-    std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),
                      [&](size_t a, size_t b) { return along[a] > along[b] + 1e-9; });
     for (size_t r = 0; r + 1 < n; r += 2)
         if (side[order[r + 1]] > side[order[r]] + 1e-9)
             std::swap(order[r], order[r + 1]);
+    return order;
+}
+
+// lags (fractions of a period) of the legs for a gait, legs given with positions
+std::vector<double> legLags(const QString& gait, const std::vector<Eigen::Vector3d>& pos) {
+    const size_t n = pos.size();
+    std::vector<double> lag(n, 0.0);
+    if (n <= 1)
+        return lag;
+    const std::vector<size_t> order = legOrder(pos);
     const size_t rows = (n + 1) / 2;
     if (gait == QLatin1String("walk") || gait == QLatin1String("trot") ||
         gait == QLatin1String("pace") || gait == QLatin1String("bound")) {
@@ -412,8 +421,16 @@ CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s)
             for (int l : out.legGroups[gi])
                 groupOf[static_cast<size_t>(l)] = static_cast<int>(gi);
 
-        // leg neurons: a chain from the master, parameters shared by the leg group
-        const auto lags = legLags(out.gait, legPositions(poses, legs));
+        // leg neurons: a chain from the master, parameters shared by the leg group; with four
+        // legs the masters carry their place for the gait templates (leg 0..3 = LF, RF, LH, RH)
+        const auto positions = legPositions(poses, legs);
+        const auto lags = legLags(out.gait, positions);
+        std::vector<int> legIndex(legs.size(), -1);
+        if (legCount == 4) {
+            const std::vector<size_t> order = legOrder(positions);
+            for (size_t k = 0; k < order.size(); ++k)
+                legIndex[order[k]] = static_cast<int>(k);
+        }
         std::vector<QString> masters;
         int reference = -1;
         for (int l = 0; l < legCount; ++l) {
@@ -434,6 +451,8 @@ CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s)
                     ns.links.push_back(
                         makeLink(neuronId(g, joints_[k - 1].module, joints_[k - 1].joint),
                                  openParam(60, -180, 180, key + QStringLiteral(".phase_bias"))));
+                else if (legIndex[static_cast<size_t>(l)] >= 0)
+                    ns.params[QStringLiteral("leg")] = fixed(legIndex[static_cast<size_t>(l)]);
                 net.neurons.push_back(ns);
             }
             masters.push_back(neuronId(g, joints_[0].module, joints_[0].joint));

@@ -3,7 +3,9 @@
 // neuron, legs as chains with a master neuron nearest the body, inter-leg couplings from a
 // gait template chosen by the number of legs, body neurons in a chain tied to one leg master,
 // body offsets fixed at the most symmetric posture, symmetric legs sharing parameters. The
-// result is a phase-oscillator network with a small vector of open parameters.
+// result is a phase-oscillator network with a small vector of open parameters. With four legs
+// the masters carry the neuron parameter "leg" (0..3 = LF, RF, LH, RH: front to hind along
+// the legs' principal axis, left first), so the gait templates apply to the result.
 
 #include "core/model/config.h"
 #include "core/symmetry/analysis.h"

@@ -7,7 +7,9 @@
 #include "core/symmetry/cpg_design.h"
 #include "sim/gait_evaluation.h"
 #include "widgets/cpg_editor.h"
+#include "widgets/cpg_layout.h"
 #include "widgets/design_document.h"
+#include "widgets/design_editor.h"
 #include "widgets/main_window.h"
 
 #include <QCheckBox>
@@ -23,6 +25,7 @@
 #include <QTemporaryDir>
 #include <QToolButton>
 #include <QtTest>
+#include <set>
 
 using namespace roombots;
 using widgets::CpgEditor;
@@ -522,33 +525,128 @@ private Q_SLOTS:
         QCOMPARE(cpg->modelBox()->currentText(), QStringLiteral("hopf"));
     }
 
-    // a gait template: refused without legs, applied once the four legs are assigned
+    // the layout reads like the report's figures: the body in a row on top, a column per leg
+    // in the template's order (LF, RF, LH, RH), masters first and marked; no two labels overlap
+    void layoutPutsTheLegsInColumns() {
+        const auto r = model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml"));
+        QVERIFY(r.config);
+        const widgets::CpgLayout layout = widgets::layoutCpg(r.config->design, 28);
+        const auto at = [&layout](const char* id) { return layout.centres.at(QLatin1String(id)); };
+        QCOMPARE(at("thorax").y(), at("hip_a").y());
+        QCOMPARE(at("hip_b").y(), at("hip_a").y());
+        for (const char* leg : {"leg_a.j0", "leg_b.j0", "leg_c.j0", "leg_d.j0"}) {
+            QVERIFY(at(leg).y() > at("thorax").y() + 56);
+            QCOMPARE(at(leg).y(), at("leg_a.j0").y());
+            QVERIFY(layout.masters.contains(QLatin1String(leg)));
+        }
+        QVERIFY(!layout.masters.contains(QStringLiteral("thorax")));
+        // LF, RF, LH, RH from left to right
+        QVERIFY(at("leg_c.j0").x() < at("leg_d.j0").x());
+        QVERIFY(at("leg_d.j0").x() < at("leg_a.j0").x());
+        QVERIFY(at("leg_a.j0").x() < at("leg_b.j0").x());
+        QCOMPARE(layout.headings.front().text, QStringLiteral("body"));
+        QVERIFY(std::any_of(layout.headings.begin(), layout.headings.end(),
+                            [](const auto& h) { return h.text == QLatin1String("leg_c (LF)"); }));
+
+        // a generated hexapod: six columns of legs, each topped by its master
+        const auto hexapod =
+            model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/hexapod.xml"));
+        QVERIFY(hexapod.config);
+        model::RobotDesign generated = symmetry::designCpg(hexapod.config->design).design;
+        const widgets::CpgLayout six = widgets::layoutCpg(generated, 28);
+        QCOMPARE(six.masters.size(), 6);
+        std::set<double> columns;
+        for (const QString& m : six.masters)
+            columns.insert(six.centres.at(m).x());
+        QCOMPARE(columns.size(), size_t(6));
+        // (below the body's row: a leg's other neurons under its master)
+        const double legTop = six.centres.at(*six.masters.begin()).y();
+        for (const auto& [id, c] : six.centres)
+            if (columns.count(c.x()) && !six.masters.contains(id) && c.y() >= legTop)
+                QVERIFY(c.y() > legTop);
+
+        // in the editor: the labels shown overlap no node and no other label
+        MainWindow w;
+        w.document()->reset(*hexapod.config, QString());
+        w.editor()->generateCpg(QStringLiteral("auto"));
+        CpgEditor* cpg = w.cpgEditor();
+        std::vector<QRectF> labels, nodes;
+        for (QGraphicsItem* item : cpg->scene()->items()) {
+            if (item->data(3).toBool() && item->isVisible())
+                labels.push_back(item->sceneBoundingRect());
+            if (qgraphicsitem_cast<QGraphicsEllipseItem*>(item) && item->data(2).isValid())
+                nodes.push_back(item->sceneBoundingRect());
+        }
+        QVERIFY(labels.size() >= 5);
+        for (size_t i = 0; i < labels.size(); ++i) {
+            for (size_t j = i + 1; j < labels.size(); ++j)
+                QVERIFY(!labels[i].intersects(labels[j]));
+            for (const QRectF& n : nodes)
+                QVERIFY(!labels[i].intersects(n));
+        }
+    }
+
+    // Enter in a value field applies it (one undo step); leaving it unchanged edits nothing
+    void enterAppliesAValue() {
+        MainWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        w.show();
+        CpgEditor* cpg = w.cpgEditor();
+        QVERIFY(cpg->selectNeuron(QStringLiteral("thorax")));
+        cpg->paramBox()->setCurrentText(QStringLiteral("amplitude"));
+        QDoubleSpinBox* value = cpg->valueBox();
+        value->setFocus();
+        value->selectAll();
+        QTest::keyClicks(value, QStringLiteral("35"));
+        QTest::keyClick(value, Qt::Key_Return);
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+        const auto& thorax = w.document()->design().network().neurons;
+        const auto it = std::find_if(thorax.begin(), thorax.end(),
+                                     [](const auto& n) { return n.id == QLatin1String("thorax"); });
+        QCOMPARE(it->params.at(QStringLiteral("amplitude")).value, 35.0);
+        // again without a change: nothing
+        QTest::keyClick(value, Qt::Key_Return);
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+    }
+
+    // a gait template: the shipped quadruped's legs carry their places, so it applies at once;
+    // refused without a leg 0; applied again once the four legs are assigned by hand
     void gaitTemplatePersistsAndUndoes() {
         QTemporaryDir dir;
         MainWindow w;
         QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
         CpgEditor* cpg = w.cpgEditor();
         const model::RobotDesign before = w.document()->design();
-
         choose(cpg->gaitBox(), QStringLiteral("trot"));
-        QVERIFY(w.statusBar()->currentMessage().contains(QStringLiteral("no neuron is leg 0")));
+        QCOMPARE(w.document()->design().network().gait, QStringLiteral("trot"));
+        QCOMPARE(cpg->gaitLinkCount(), 12);
+        w.document()->undoStack()->undo();
         QCOMPARE(w.document()->design(), before);
-        QCOMPARE(cpg->gaitBox()->currentData().toString(), QString());  // back to none
-        QCOMPARE(w.document()->undoStack()->count(), 0);
 
-        // the legs LF, RF, LH, RH, then the template
-        const QStringList legs{QStringLiteral("leg_a.j0"), QStringLiteral("leg_b.j0"),
-                               QStringLiteral("leg_c.j0"), QStringLiteral("leg_d.j0")};
-        for (int i = 0; i < 4; ++i) {
-            setNeuronParam(cpg, legs[i], QStringLiteral("leg"), i);
-            QVERIFY(!cpg->openBox()->isEnabled());  // a whole number, never open
-        }
-        QCOMPARE(cpg->nodeLabel(legs[2]), QStringLiteral("leg_c\nJ0 LH"));
+        // without a leg 0: refused, saying so
+        setNeuronParam(cpg, QStringLiteral("leg_c.j0"), QStringLiteral("leg"), -1);
+        const model::RobotDesign withoutLeg0 = w.document()->design();
+        choose(cpg->gaitBox(), QStringLiteral("trot"));
+        QVERIFY2(w.statusBar()->currentMessage().contains(QStringLiteral("no neuron is leg 0")),
+                 qPrintable(w.statusBar()->currentMessage()));
+        QCOMPARE(w.document()->design(), withoutLeg0);
+        QCOMPARE(cpg->gaitBox()->currentData().toString(), QString());  // back to none
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+
+        // a leg index used twice is refused; leg 0 by hand again, then the template
+        setNeuronParam(cpg, QStringLiteral("leg_c.j0"), QStringLiteral("leg"), 1);
+        QVERIFY(w.statusBar()->currentMessage().startsWith(QStringLiteral("Cannot edit neuron")));
+        QCOMPARE(w.document()->design(), withoutLeg0);
+        setNeuronParam(cpg, QStringLiteral("leg_c.j0"), QStringLiteral("leg"), 0);
+        QVERIFY(!cpg->openBox()->isEnabled());  // a whole number, never open
+        QCOMPARE(cpg->nodeLabel(QStringLiteral("leg_c.j0")), QStringLiteral("leg_c\nJ0 LF"));
+        QCOMPARE(cpg->nodeLabel(QStringLiteral("leg_a.j0")), QStringLiteral("leg_a\nJ0 LH"));
         const model::RobotDesign withLegs = w.document()->design();
+        QCOMPARE(withLegs, before);
         choose(cpg->gaitBox(), QStringLiteral("trot"));
         QCOMPARE(w.document()->design().network().gait, QStringLiteral("trot"));
         QCOMPARE(cpg->gaitLinkCount(), 12);  // each leg from the three others
-        QCOMPARE(w.document()->undoStack()->count(), 5);
+        QCOMPARE(w.document()->undoStack()->count(), 3);
 
         QVERIFY(keptBySaveAndLoad(w, dir));
         const model::RobotDesign after = w.document()->design();

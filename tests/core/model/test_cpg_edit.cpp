@@ -243,7 +243,12 @@ private Q_SLOTS:
     void gaitTemplates() {
         const RobotConfig c = quadruped();
         RobotDesign d = c.design;
-        // without legs the template has nothing to couple
+        // the shipped quadruped's legs carry their places; without them the template has
+        // nothing to couple
+        cpg::NetworkSpec withoutLegs = d.network();
+        for (cpg::NeuronSpec& n : withoutLegs.neurons)
+            n.params.erase(QStringLiteral("leg"));
+        QVERIFY(setCpgNetwork(d, withoutLegs).ok());
         const RobotDesign before = d;
         expectRefused(setCpgGait(d, QStringLiteral("trot")), d, before, "no neuron is leg 0");
         expectRefused(setCpgGait(d, QStringLiteral("gallop")), d, before, "unknown gait");

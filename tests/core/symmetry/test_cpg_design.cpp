@@ -1,6 +1,8 @@
 // Heuristic CPG design (seed section 4.2.3): driven joints, legs, gait phases, sharing.
+#include "core/cpg/gait.h"
 #include "core/cpg/network.h"
 #include "core/model/config_xml.h"
+#include "core/model/cpg_edit.h"
 #include "core/symmetry/cpg_design.h"
 #include "symmetry_test_util.h"
 
@@ -113,6 +115,61 @@ private Q_SLOTS:
                 QVERIFY2(std::abs(gap - (j == partner ? 0.0 : 0.5)) < 0.02,
                          qPrintable(QStringLiteral("legs %1 %2 gap %3").arg(i).arg(j).arg(gap)));
             }
+    }
+
+    // the four masters carry their gait-template place (leg 0..3 = LF, RF, LH, RH: front to
+    // hind, left first), so a template applies to the generated CPG, and the shipped
+    // quadruped's leg neurons carry the same places
+    void quadrupedMastersCarryTheirLegForTemplates() {
+        const auto config = symtest::config("quadruped");
+        const auto d = designCpg(config.design);
+        std::map<QString, int> legOf;
+        for (const auto& n : d.design.network().neurons) {
+            const auto it = n.params.find(QStringLiteral("leg"));
+            if (it != n.params.end()) {
+                QVERIFY(!it->second.open);
+                legOf[n.id] = int(it->second.value);
+            }
+        }
+        QCOMPARE(int(legOf.size()), 4);
+        std::set<int> places;
+        for (const auto& [id, leg] : legOf)
+            places.insert(leg);
+        QCOMPARE(places, (std::set<int>{0, 1, 2, 3}));
+        // LF and RH (0, 3), RF and LH (1, 2) are diagonals: of the legs paired with each, their
+        // midpoint is nearest the centre of the four
+        const auto poses = model::forwardKinematics(d.design);
+        std::map<int, Eigen::Vector3d> at;
+        for (const auto& [id, leg] : legOf) {
+            const auto c = model::cubeCentres(
+                poses[size_t(d.design.indexOf(id.section(QLatin1Char('.'), 0, 0)))]);
+            at[leg] = (c[0] + c[1]) / 2;
+        }
+        const Eigen::Vector3d centre = (at[0] + at[1] + at[2] + at[3]) / 4;
+        const auto diagonal = [&](int i) {
+            int best = -1;
+            for (int k = 0; k < 4; ++k)
+                if (k != i && (best < 0 || ((at[i] + at[k]) / 2 - centre).norm() <
+                                               ((at[i] + at[best]) / 2 - centre).norm()))
+                    best = k;
+            return best;
+        };
+        QCOMPARE(diagonal(0), 3);
+        QCOMPARE(diagonal(1), 2);
+        // every template applies to it
+        for (const QString& g : cpg::gaitNames()) {
+            model::RobotDesign templated = d.design;
+            const auto r = model::setCpgGait(templated, g);
+            QVERIFY2(r.ok(), qPrintable(g + QStringLiteral(": ") + r.reason()));
+            cpg::Network built(templated.network());
+            QVERIFY(!built.links().empty());
+        }
+        // the shipped quadruped: the same places on its leg neurons, and the templates apply
+        for (const auto& n : config.design.network().neurons)
+            if (legOf.count(n.id))
+                QCOMPARE(int(n.params.at(QStringLiteral("leg")).value), legOf[n.id]);
+        model::RobotDesign shipped = config.design;
+        QVERIFY(model::setCpgGait(shipped, QStringLiteral("trot")).ok());
     }
 
     void gaitsNeedTheirLegs() {
