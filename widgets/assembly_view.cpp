@@ -1,6 +1,7 @@
 #include "widgets/assembly_view.h"
 
 #include "widgets/part_mesh.h"
+#include "widgets/role_colours.h"
 
 #include <QCheckBox>
 #include <QGuiApplication>
@@ -48,8 +49,8 @@ namespace {
 // the two parts of a cube), and by role: body blue, effector orange (darker and lighter parts)
 const QColor kPartColours[4] = {QColor(52, 101, 164), QColor(114, 159, 207), QColor(206, 92, 0),
                                 QColor(245, 149, 60)};
-const QColor kBodyColours[2] = {QColor(52, 101, 164), QColor(114, 159, 207)};
-const QColor kEffectorColours[2] = {QColor(206, 92, 0), QColor(245, 149, 60)};
+const QColor kBodyColours[2] = {bodyColour(0), bodyColour(1)};
+const QColor kEffectorColours[2] = {effectorColour(0), effectorColour(1)};
 const QColor kSelectedOutline(78, 200, 6);
 const QColor kHighlightOutline(200, 0, 200);
 const QColor kMarker(252, 233, 79);

@@ -36,6 +36,7 @@
 #include <QMessageBox>
 #include <QPainter>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTimer>
@@ -45,18 +46,23 @@ namespace roombots::widgets {
 
 namespace {
 const char* const kRecentFilesKey = "recentFiles";
+// the window's geometry and its docks' arrangement, and the arrangement's version
+const char* const kGeometryKey = "layout/geometry";
+const char* const kLayoutKey = "layout/docks";
+constexpr int kLayoutVersion = 2;
 constexpr int kMaxRecentFiles = 8;
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
-    resize(1280, 800);
+    resize(1200, 760);
     document_ = new DesignDocument(this);
     editor_ = new DesignEditor(document_, this);
     view_ = new AssemblyView(this);
     setCentralWidget(view_);
     createDocks();
     createActions();
-    defaultLayout_ = saveState();
+    defaultLayout_ = saveState(kLayoutVersion);
+    restoreLayout();
     statusBar()->showMessage(tr("Click a free face (yellow) to attach a module."));
 
     // the document drives every view
@@ -93,7 +99,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
             [this](const QString& a, const QString& b) {
                 view_->setHighlight(a.isEmpty() ? QStringList() : QStringList{a, b});
             });
-    connect(symmetry_, &SymmetryPanel::applyPostureRequested, editor_, &DesignEditor::applyPosture);
+    connect(symmetry_, &SymmetryPanel::applyPostureRequested, this,
+            [this](const std::vector<std::array<double, 3>>& joints) {
+                editor_->applyPosture(joints);
+                // (the new design cleared the panel: the outcome stays below its button)
+                symmetry_->showFeedback(lastMessage_);
+            });
 
     // the simulation view draws its snapshots in the 3D view
     connect(simulation_, &SimulationPanel::posesChanged, view_, &AssemblyView::setLivePoses);
@@ -118,69 +129,77 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
 MainWindow::~MainWindow() = default;
 
+QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWidget* content,
+                                 Qt::DockWidgetArea area, bool scrolled) {
+    // a tall form scrolls in a short window rather than setting the window's height
+    QWidget* inside = content;
+    if (scrolled) {
+        auto* scroll = new QScrollArea(this);
+        scroll->setWidget(content);
+        scroll->setWidgetResizable(true);
+        scroll->setFrameShape(QFrame::NoFrame);
+        scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+        inside = scroll;
+    }
+    auto* dock = new QDockWidget(title, this);
+    dock->setObjectName(name);
+    dock->setWidget(inside);
+    addDockWidget(area, dock);
+    return dock;
+}
+
 void MainWindow::createDocks() {
+    // the default arrangement fits a 1024x700 screen: the module tree and the symmetry view
+    // in tabs on the left, the properties and the attach form in tabs on the right, the
+    // simulation, optimization and CPG in tabs along the whole bottom
+    setCorner(Qt::BottomLeftCorner, Qt::BottomDockWidgetArea);
+    setCorner(Qt::BottomRightCorner, Qt::BottomDockWidgetArea);
+    setDockOptions(dockOptions() | QMainWindow::GroupedDragging);
+
     // module tree
     treeModel_ = new ModuleTreeModel(this);
     tree_ = new QTreeView(this);
     tree_->setModel(treeModel_);
     tree_->setSelectionMode(QAbstractItemView::SingleSelection);
     tree_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
-    auto* treeDock = new QDockWidget(tr("Modules"), this);
-    treeDock->setObjectName(QStringLiteral("modulesDock"));
-    treeDock->setWidget(tree_);
-    addDockWidget(Qt::LeftDockWidgetArea, treeDock);
+    QDockWidget* treeDock =
+        addDock(tr("Modules"), QStringLiteral("modulesDock"), tree_, Qt::LeftDockWidgetArea, false);
     connect(tree_->selectionModel(), &QItemSelectionModel::currentChanged, this,
             [this](const QModelIndex& current) {
                 if (!syncingTree_)
                     selectModule(treeModel_->moduleId(current));
             });
+    symmetry_ = new SymmetryPanel(this);
+    symmetryDock_ = addDock(tr("Symmetry"), QStringLiteral("symmetryDock"), symmetry_,
+                            Qt::LeftDockWidgetArea, true);
+    tabifyDockWidget(treeDock, symmetryDock_);
+    treeDock->raise();
 
     // properties and attach panels
     properties_ = new PropertyPanel(this);
-    auto* propertiesDock = new QDockWidget(tr("Properties"), this);
-    propertiesDock->setObjectName(QStringLiteral("propertiesDock"));
-    propertiesDock->setWidget(properties_);
-    addDockWidget(Qt::RightDockWidgetArea, propertiesDock);
+    propertiesDock_ = addDock(tr("Properties"), QStringLiteral("propertiesDock"), properties_,
+                              Qt::RightDockWidgetArea, true);
     attach_ = new AttachPanel(this);
-    auto* attachDock = new QDockWidget(tr("Attach module"), this);
-    attachDock->setObjectName(QStringLiteral("attachDock"));
-    attachDock->setWidget(attach_);
-    addDockWidget(Qt::RightDockWidgetArea, attachDock);
+    attachDock_ = addDock(tr("Attach module"), QStringLiteral("attachDock"), attach_,
+                          Qt::RightDockWidgetArea, true);
+    tabifyDockWidget(propertiesDock_, attachDock_);
+    propertiesDock_->raise();
 
-    // the symmetry view
-    symmetry_ = new SymmetryPanel(this);
-    symmetryDock_ = new QDockWidget(tr("Symmetry"), this);
-    symmetryDock_->setObjectName(QStringLiteral("symmetryDock"));
-    symmetryDock_->setWidget(symmetry_);
-    addDockWidget(Qt::LeftDockWidgetArea, symmetryDock_);
-
-    // the live simulation, below the 3D view only
-    setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
-    setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+    // the live simulation, the optimization and the CPG graph, in tabs
     simulation_ = new SimulationPanel(this);
-    simulationDock_ = new QDockWidget(tr("Simulation"), this);
-    simulationDock_->setObjectName(QStringLiteral("simulationDock"));
-    simulationDock_->setWidget(simulation_);
-    addDockWidget(Qt::BottomDockWidgetArea, simulationDock_);
-
-    // the optimization, in a tab beside the simulation
+    simulationDock_ = addDock(tr("Simulation"), QStringLiteral("simulationDock"), simulation_,
+                              Qt::BottomDockWidgetArea, false);
     optimization_ = new OptimizationPanel(this);
-    optimizationDock_ = new QDockWidget(tr("Optimization"), this);
-    optimizationDock_->setObjectName(QStringLiteral("optimizationDock"));
-    optimizationDock_->setWidget(optimization_);
-    addDockWidget(Qt::BottomDockWidgetArea, optimizationDock_);
+    optimizationDock_ = addDock(tr("Optimization"), QStringLiteral("optimizationDock"),
+                                optimization_, Qt::BottomDockWidgetArea, false);
     tabifyDockWidget(simulationDock_, optimizationDock_);
-
-    // the CPG graph, in a tab too
     cpg_ = new CpgEditor(this);
-    cpgDock_ = new QDockWidget(tr("CPG"), this);
-    cpgDock_->setObjectName(QStringLiteral("cpgDock"));
-    cpgDock_->setWidget(cpg_);
-    addDockWidget(Qt::BottomDockWidgetArea, cpgDock_);
+    cpgDock_ = addDock(tr("CPG"), QStringLiteral("cpgDock"), cpg_, Qt::BottomDockWidgetArea, false);
     tabifyDockWidget(optimizationDock_, cpgDock_);
     simulationDock_->raise();
-    // the 3D view keeps most of the height
-    resizeDocks({simulationDock_}, {200}, Qt::Vertical);
+    // the 3D view keeps most of the height, the side columns their forms' width
+    resizeDocks({simulationDock_}, {240}, Qt::Vertical);
+    resizeDocks({treeDock, propertiesDock_}, {250, 280}, Qt::Horizontal);
 }
 
 void MainWindow::connectCpgEditor() {
@@ -455,6 +474,7 @@ void MainWindow::selectFace(const QString& id, model::Face face) {
     selectedFace_ = face;
     view_->setSelection(id, face);
     attach_->setTarget(document_->design(), id, face);
+    attachDock_->raise();
     statusBar()->showMessage(
         tr("Face %1 of %2: choose the new module's face and rotation, then Attach.")
             .arg(model::faceName(face), id));
@@ -724,8 +744,21 @@ bool MainWindow::askConfirmation(const QString& title, const QString& text) {
 }
 
 void MainWindow::resetLayout() {
-    restoreState(defaultLayout_);
+    restoreState(defaultLayout_, kLayoutVersion);
     report(tr("The docks are back in their default places."), false);
+}
+
+void MainWindow::saveLayout() {
+    QSettings settings;
+    settings.setValue(QLatin1String(kGeometryKey), saveGeometry());
+    settings.setValue(QLatin1String(kLayoutKey), saveState(kLayoutVersion));
+}
+
+void MainWindow::restoreLayout() {
+    // the arrangement of the last session (a layout of another version is ignored)
+    const QSettings settings;
+    restoreGeometry(settings.value(QLatin1String(kGeometryKey)).toByteArray());
+    restoreState(settings.value(QLatin1String(kLayoutKey)).toByteArray(), kLayoutVersion);
 }
 
 void MainWindow::showError(const QString& title, const QString& text) {
@@ -737,6 +770,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
         event->ignore();
         return;
     }
+    saveLayout();
     // the workers stop before the window goes
     simulation_->shutDown();
     optimization_->shutDown();

@@ -135,6 +135,10 @@ protected:
 private:
     void createActions();
     void createDocks();
+    QDockWidget* addDock(const QString& title, const QString& name, QWidget* content,
+                         Qt::DockWidgetArea area, bool scrolled);
+    void saveLayout();
+    void restoreLayout();
     void connectCpgEditor();
     void designChanged();
     void updateTitle();
@@ -160,6 +164,8 @@ private:
     AttachPanel* attach_ = nullptr;
     SymmetryPanel* symmetry_ = nullptr;
     QDockWidget* symmetryDock_ = nullptr;
+    QDockWidget* propertiesDock_ = nullptr;
+    QDockWidget* attachDock_ = nullptr;
     SimulationPanel* simulation_ = nullptr;
     QDockWidget* simulationDock_ = nullptr;
     OptimizationPanel* optimization_ = nullptr;

@@ -81,7 +81,9 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
         tr("checkpoint file (written every iteration; read by Resume)"));
     settings_ = new QTableWidget(0, 2, this);
     settings_->setHorizontalHeaderLabels({tr("Setting"), tr("Value")});
-    settings_->horizontalHeader()->setStretchLastSection(true);
+    // (both columns readable: names as wide as they are, the values in the rest)
+    settings_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+    settings_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
     settings_->verticalHeader()->hide();
     auto* localPage = new QWidget(this);
     auto* form = new QGridLayout;
@@ -200,10 +202,11 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     }
     chart_ = new QChartView(chart, this);
     chart_->setRenderHint(QPainter::Antialiasing);
-    chart_->setMinimumHeight(100);
+    chart_->setMinimumSize(220, 150);
     bestTable_ = new QTableWidget(0, 2, this);
     bestTable_->setHorizontalHeaderLabels({tr("Parameter"), tr("Best value")});
-    bestTable_->horizontalHeader()->setStretchLastSection(true);
+    bestTable_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+    bestTable_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
     bestTable_->verticalHeader()->hide();
     bestTable_->setEditTriggers(QAbstractItemView::NoEditTriggers);
     // one line that never widens the dock (the whole text as tool tip)

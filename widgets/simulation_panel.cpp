@@ -77,8 +77,13 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
         tr("Simulate the gait from 4 turned starts at its time step, at half of it, and at a "
            "quarter with 4x the solver iterations, and compare the mean distances"));
     speed_ = new QComboBox(this);
-    speed_->addItems({tr("\u00d71 (real time)"), tr("\u00d74"), tr("As fast as possible")});
     joint_ = new QComboBox(this);
+    speed_->addItems({tr("\u00d71 (real time)"), tr("\u00d74"), tr("As fast as possible")});
+    // (narrow docks: the boxes shrink, their choices stay readable in the drop-down)
+    for (QComboBox* box : {speed_, joint_})
+        box->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    speed_->setMinimumContentsLength(8);
+    joint_->setMinimumContentsLength(8);
     loop_ = new QCheckBox(tr("Loop"), this);
     loop_->setToolTip(tr("Start again from the design when the run reaches its duration"));
     status_ = new QLabel(this);

@@ -13,6 +13,7 @@
 
 #include <QAction>
 #include <QComboBox>
+#include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
@@ -350,8 +351,40 @@ private Q_SLOTS:
         QVERIFY2(std::abs(body[2] + body[0]) < 1.0, qPrintable(QString::number(body[0])));
         QVERIFY(!(w.document()->design() == bent));
         QVERIFY(!panel->analysis());  // stale after the edit
+        // the outcome is said below the button
+        QVERIFY2(panel->feedbackLabel()->text().contains(QStringLiteral("most symmetric posture")),
+                 qPrintable(panel->feedbackLabel()->text()));
         w.document()->undoStack()->undo();
         QCOMPARE(w.document()->design(), bent);
+    }
+
+    // the hexapod: the labelled graph has no symmetry, the plain module tree's leg pairs are
+    // listed beside it; the summary explains the elected root and shows the role colours
+    void symmetryDockShowsBothGraphs() {
+        ScriptedWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/hexapod.xml")));
+        widgets::SymmetryPanel* panel = w.symmetryPanel();
+        QVERIFY(panel->analyse());
+        const auto& a = *panel->analysis();
+        QVERIFY(a.symmetricPairs.empty());
+        QCOMPARE(panel->pairList()->count(), 1);
+        QCOMPARE(panel->pairList()->item(0)->text(), QStringLiteral("none"));
+        QCOMPARE(int(a.plainSymmetricPairs.size()), panel->plainPairList()->count());
+        QVERIFY(panel->plainPairList()->count() >= 6);
+        QVERIFY(panel->plainGeneratorList()->count() >= 1);
+        // a plain pair highlights its legs in 3D
+        panel->plainPairList()->setCurrentRow(0);
+        QCOMPARE(w.assemblyView()->highlighted().size(), 2);
+        const QString summary = panel->summaryLabel()->text();
+        const QString root = w.document()->design().modules()[size_t(a.tree.root)].id;
+        QVERIFY2(summary.contains(QStringLiteral("Root <b>%1</b>").arg(root)) &&
+                     summary.contains(QStringLiteral("centre of the module tree")),
+                 qPrintable(summary));
+        if (a.tree.root != 0)
+            QVERIFY(summary.contains(QStringLiteral("off-centre")));
+        // the role colours of the 3D view
+        QVERIFY(summary.contains(QStringLiteral("#3465a4")));
+        QVERIFY(summary.contains(QStringLiteral("#ce5c00")));
     }
 
     void brokenFileShowsTheErrorAndKeepsTheDesign() {
@@ -532,6 +565,34 @@ private Q_SLOTS:
         QCOMPARE(w.document()->design().module(w.selectedModule())->connection->parentFace,
                  model::Face::BpX);
         QVERIFY(w.lastMessage().startsWith(QStringLiteral("Mirrored leg_a")));
+    }
+
+    // the window fits a 1024x700 screen, and the docks' arrangement is remembered
+    void fitsASmallScreenAndRemembersItsLayout() {
+        {
+            ScriptedWindow w;
+            QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+            w.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&w));
+            const QSize least = w.minimumSizeHint();
+            QVERIFY2(least.width() <= 1000 && least.height() <= 660,
+                     qPrintable(QStringLiteral("%1x%2").arg(least.width()).arg(least.height())));
+            w.resize(1024, 700);
+            QTRY_COMPARE(w.size(), QSize(1024, 700));
+            // every dock is there, the bottom ones in tabs
+            QVERIFY(w.simulationDock()->isVisible());
+            QVERIFY(!w.tabifiedDockWidgets(w.simulationDock()).isEmpty());
+            w.cpgDock()->hide();
+            QVERIFY(w.close());
+        }
+        ScriptedWindow again;
+        QVERIFY(again.cpgDock()->isHidden());
+        again.resetLayout();
+        QVERIFY(!again.cpgDock()->isHidden());
+        QVERIFY(again.lastMessage().contains(QStringLiteral("default")));
+        QVERIFY(again.close());
+        // (the next test starts with the default layout)
+        QSettings().remove(QStringLiteral("layout"));
     }
 
     // Help lists the shortcuts (Save As on Ctrl+Shift+S among them) and says what this is

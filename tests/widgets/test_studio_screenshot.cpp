@@ -38,7 +38,8 @@ private Q_SLOTS:
         // so coloured pixels are the robot drawn in the 3D view's area
         QImage image(out);
         QVERIFY2(!image.isNull(), qPrintable(log));
-        QCOMPARE(image.size(), QSize(1280, 800));
+        QVERIFY2(image.width() >= 1024 && image.height() >= 700,
+                 qPrintable(QStringLiteral("%1x%2").arg(image.width()).arg(image.height())));
         qint64 coloured = 0, colouredInCentre = 0;
         const QRect centre(image.width() / 4, image.height() / 5, image.width() / 2,
                            image.height() * 3 / 5);
