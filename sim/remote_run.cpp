@@ -112,6 +112,26 @@ void RemoteRun::closeObserver() {
     stopContributing();
 }
 
+std::optional<QString> RemoteRun::unusableFor(const model::RobotConfig& design) const {
+    if (!config_)
+        return tr(
+            "The server's config could not be read here: its best parameters cannot be "
+            "used.");
+    try {
+        const optim::ParameterSpace remote = parameterSpace(*config_);
+        const optim::ParameterSpace local = parameterSpace(design);
+        if (remote == local)
+            return std::nullopt;
+        const QString none = tr("none");
+        return tr("The server's run optimizes other open parameters (%1) than the design (%2); "
+                  "open the server's file to use its best parameters.")
+            .arg(remote.size() ? remote.names().join(QStringLiteral(", ")) : none,
+                 local.size() ? local.names().join(QStringLiteral(", ")) : none);
+    } catch (const Error& e) {
+        return e.message();
+    }
+}
+
 void RemoteRun::onConnected() {
     connectedMs_ = clock_.elapsed();
     // the run's open parameters, from the config the server sent

@@ -98,6 +98,9 @@ public:
     const std::optional<net::RunSummary>& summary() const { return summary_; }
     /// What the contributing worker does.
     const Contribution& contribution() const { return contribution_; }
+    /// Why the run's best parameters cannot be set into design (its config cannot be read
+    /// here, or it optimizes other open parameters), or nothing when they can.
+    std::optional<QString> unusableFor(const model::RobotConfig& design) const;
 
 Q_SIGNALS:
     /// The observer was let in; rows follow.

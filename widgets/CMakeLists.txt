@@ -17,6 +17,8 @@ target_sources(roombots_widgets PRIVATE
   symmetry_panel.h symmetry_panel.cpp
   simulation_worker.h simulation_worker.cpp
   simulation_panel.h simulation_panel.cpp
+  objective_view.h objective_view.cpp
+  optimization_forms.h optimization_forms.cpp
   optimization_panel.h optimization_panel.cpp
   chart_support.h chart_support.cpp
   cpg_layout.h cpg_layout.cpp

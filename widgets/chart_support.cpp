@@ -1,5 +1,7 @@
 #include "widgets/chart_support.h"
 
+#include <QtCharts/QChart>
+#include <QtCharts/QChartView>
 #include <QtCharts/QLineSeries>
 #include <QtCharts/QValueAxis>
 #include <algorithm>
@@ -73,6 +75,39 @@ void SeriesBuffer::flush() {
         return;
     series_->replace(shown());
     dirty_ = false;
+}
+
+QtCharts::QChartView* makeLineChart(const QString& title,
+                                    const std::vector<QtCharts::QLineSeries*>& series,
+                                    const QString& xTitle, const QString& yTitle,
+                                    QtCharts::QValueAxis** x, QtCharts::QValueAxis** y,
+                                    QWidget* parent) {
+    using namespace QtCharts;
+    // compact: the title as tool tip, the legend on the right
+    auto* chart = new QChart;
+    chart->setToolTip(title);
+    chart->setMargins(QMargins(2, 2, 2, 2));
+    chart->legend()->setAlignment(Qt::AlignRight);
+    chart->legend()->setVisible(series.size() > 1);
+    *x = new QValueAxis(chart);
+    (*x)->setTitleText(xTitle);
+    *y = new QValueAxis(chart);
+    (*y)->setTitleText(yTitle);
+    // (a small title fits the short charts of a docked panel)
+    QFont small = (*y)->titleFont();
+    small.setPointSizeF(small.pointSizeF() * 0.8);
+    (*y)->setTitleFont(small);
+    chart->addAxis(*x, Qt::AlignBottom);
+    chart->addAxis(*y, Qt::AlignLeft);
+    for (QLineSeries* s : series) {
+        chart->addSeries(s);
+        s->attachAxis(*x);
+        s->attachAxis(*y);
+    }
+    auto* view = new QChartView(chart, parent);
+    view->setRenderHint(QPainter::Antialiasing);
+    view->setMinimumHeight(100);
+    return view;
 }
 
 void niceAxisRange(QtCharts::QValueAxis* axis, double lo, double hi, bool integers, int intervals) {

@@ -6,9 +6,14 @@
 // ticks and labels with just the decimals their step needs (no "..." and no repeated labels).
 
 #include <QPointF>
+#include <QString>
 #include <QVector>
+#include <vector>
+
+class QWidget;
 
 namespace QtCharts {
+class QChartView;
 class QLineSeries;
 class QValueAxis;
 }  // namespace QtCharts
@@ -52,6 +57,14 @@ private:
     qint64 appended_ = 0;
     bool dirty_ = false;
 };
+
+/// A compact chart for a docked panel: series against two value axes (*x, *y), the title as
+/// its tool tip, the legend on the right when there are several series, a small y title.
+QtCharts::QChartView* makeLineChart(const QString& title,
+                                    const std::vector<QtCharts::QLineSeries*>& series,
+                                    const QString& xTitle, const QString& yTitle,
+                                    QtCharts::QValueAxis** x, QtCharts::QValueAxis** y,
+                                    QWidget* parent);
 
 /// Sets axis to a range covering [lo, hi] with round ticks (steps of 1, 2 or 5 times a power
 /// of ten, at most about `intervals` of them) and a label format with the decimals the step

@@ -19,6 +19,8 @@
 #include "core/model/config.h"
 #include "core/net/protocol.h"
 #include "core/optim/optimizer.h"
+#include "widgets/objective_view.h"
+#include "widgets/optimization_forms.h"
 
 #include <QWidget>
 #include <memory>
@@ -53,8 +55,6 @@ enum class SessionState;
 }  // namespace roombots::sim
 
 namespace roombots::widgets {
-
-class RemoteWorker;
 
 class OptimizationPanel : public QWidget {
     Q_OBJECT
@@ -129,18 +129,18 @@ public:
     const QString& lastError() const { return lastError_; }
 
     /// The chart series: best and mean objective against the iteration.
-    QtCharts::QLineSeries* bestSeries() const { return best_; }
-    QtCharts::QLineSeries* meanSeries() const { return mean_; }
+    QtCharts::QLineSeries* bestSeries() const { return results_->bestSeries(); }
+    QtCharts::QLineSeries* meanSeries() const { return results_->meanSeries(); }
 
     /// The widgets, for tests and keyboard users.
     QTabWidget* modeTabs() const { return mode_; }
-    QComboBox* algorithmBox() const { return algorithm_; }
-    QSpinBox* iterationsBox() const { return iterations_; }
-    QSpinBox* threadsBox() const { return threads_; }
-    QSpinBox* seedBox() const { return seed_; }
-    QTableWidget* settingsTable() const { return settings_; }
-    QTableWidget* bestTable() const { return bestTable_; }
-    QLineEdit* checkpointEdit() const { return checkpoint_; }
+    QComboBox* algorithmBox() const { return local_->algorithmBox(); }
+    QSpinBox* iterationsBox() const { return local_->iterationsBox(); }
+    QSpinBox* threadsBox() const { return local_->threadsBox(); }
+    QSpinBox* seedBox() const { return local_->seedBox(); }
+    QTableWidget* settingsTable() const { return local_->settingsTable(); }
+    QTableWidget* bestTable() const { return results_->bestTable(); }
+    QLineEdit* checkpointEdit() const { return local_->checkpointEdit(); }
     QLabel* progressLabel() const { return progress_; }
     /// After a local run: the best gait from 8 starts turned 45 degrees apart (its mean
     /// distance and range), and whether its distance depends on the start.
@@ -152,15 +152,15 @@ public:
     QPushButton* resumeButton() const { return resume_; }
     QPushButton* applyButton() const { return apply_; }
     QPushButton* watchButton() const { return watch_; }
-    QLineEdit* serverEdit() const { return server_; }
+    QLineEdit* serverEdit() const { return server_->serverEdit(); }
     /// "Token file:" (index 0) or "Token:" (index 1): how tokenEdit() is read.
-    QComboBox* tokenKindBox() const { return tokenKind_; }
-    QLineEdit* tokenEdit() const { return token_; }
-    QCheckBox* contributeBox() const { return contribute_; }
-    QSpinBox* contributeThreadsBox() const { return contributeThreads_; }
+    QComboBox* tokenKindBox() const { return server_->tokenKindBox(); }
+    QLineEdit* tokenEdit() const { return server_->tokenEdit(); }
+    QCheckBox* contributeBox() const { return server_->contributeBox(); }
+    QSpinBox* contributeThreadsBox() const { return server_->contributeThreadsBox(); }
     QPushButton* connectButton() const { return connect_; }
     QPushButton* disconnectButton() const { return disconnect_; }
-    QLabel* contributionLabel() const { return contribution_; }
+    QLabel* contributionLabel() const { return server_->contributionLabel(); }
 
     /// Sets a setting of the table by name (e.g. "swarm_size"); false when it has none.
     bool setSetting(const QString& name, const QString& value);
@@ -184,7 +184,6 @@ Q_SIGNALS:
     void watchBestRequested(const Eigen::VectorXd& parameters);
 
 private:
-    void fillSettings();
     bool launch(std::unique_ptr<sim::OptimizationSession> session);
     void clearCurve();
     void showRow(const optim::LogRow& row);
@@ -194,7 +193,6 @@ private:
     void showSessionState(sim::SessionState state);
     void showResult(const sim::SessionResult& result);
     void showStartsCheck(const QString& text);
-    void showContribution(const sim::Contribution& contribution);
     bool bestFitsDesign();
     void updateButtons();
     void fail(const QString& message);
@@ -214,15 +212,11 @@ private:
     sim::RemoteRun* remote_ = nullptr;
 
     QTabWidget* mode_ = nullptr;
+    LocalRunForm* local_ = nullptr;
+    ServerForm* server_ = nullptr;
     QStackedWidget* runButtons_ = nullptr;
     QStackedWidget* startPause_ = nullptr;
-    QComboBox* algorithm_ = nullptr;
-    QSpinBox* iterations_ = nullptr;
-    QSpinBox* threads_ = nullptr;
-    QSpinBox* seed_ = nullptr;
-    QTableWidget* settings_ = nullptr;
-    QTableWidget* bestTable_ = nullptr;
-    QLineEdit* checkpoint_ = nullptr;
+    ObjectiveView* results_ = nullptr;
     QLabel* progress_ = nullptr;
     QLabel* starts_ = nullptr;
     QPushButton* start_ = nullptr;
@@ -231,20 +225,8 @@ private:
     QPushButton* resume_ = nullptr;
     QPushButton* apply_ = nullptr;
     QPushButton* watch_ = nullptr;
-    QLineEdit* server_ = nullptr;
-    QComboBox* tokenKind_ = nullptr;
-    QLineEdit* token_ = nullptr;
-    QPushButton* browseToken_ = nullptr;
-    QCheckBox* contribute_ = nullptr;
-    QSpinBox* contributeThreads_ = nullptr;
     QPushButton* connect_ = nullptr;
     QPushButton* disconnect_ = nullptr;
-    QLabel* contribution_ = nullptr;
-    QtCharts::QChartView* chart_ = nullptr;
-    QtCharts::QLineSeries* best_ = nullptr;
-    QtCharts::QLineSeries* mean_ = nullptr;
-    QtCharts::QValueAxis* x_ = nullptr;
-    QtCharts::QValueAxis* y_ = nullptr;
     QTimer* refresh_ = nullptr;  // the curve's points go to the chart at display rate
     bool curveDirty_ = false;
 };

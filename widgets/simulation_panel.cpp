@@ -30,37 +30,6 @@ constexpr int kRefreshMs = 33;
 // points a trace keeps (older ones are thinned out)
 constexpr int kMaxPoints = 800;
 
-// a chart with time on x, the given series, and its two axes
-QChartView* makeChart(const QString& title, const std::vector<QLineSeries*>& series, QValueAxis** x,
-                      QValueAxis** y, const QString& yTitle, QWidget* parent) {
-    // compact: the title as tool tip, the legend on the right
-    auto* chart = new QChart;
-    chart->setToolTip(title);
-    chart->setMargins(QMargins(2, 2, 2, 2));
-    chart->legend()->setAlignment(Qt::AlignRight);
-    chart->legend()->setVisible(series.size() > 1);
-    *x = new QValueAxis(chart);
-    (*x)->setTitleText(QObject::tr("time [s]"));
-    niceAxisRange(*x, 0, kTraceWindow);
-    *y = new QValueAxis(chart);
-    (*y)->setTitleText(yTitle);
-    // (a small title fits the short charts of a docked panel)
-    QFont small = (*y)->titleFont();
-    small.setPointSizeF(small.pointSizeF() * 0.8);
-    (*y)->setTitleFont(small);
-    chart->addAxis(*x, Qt::AlignBottom);
-    chart->addAxis(*y, Qt::AlignLeft);
-    for (QLineSeries* s : series) {
-        chart->addSeries(s);
-        s->attachAxis(*x);
-        s->attachAxis(*y);
-    }
-    auto* view = new QChartView(chart, parent);
-    view->setRenderHint(QPainter::Antialiasing);
-    view->setMinimumHeight(100);
-    return view;
-}
-
 // radians to degrees
 double degrees(double radians) {
     return radians * 180.0 / M_PI;
@@ -110,10 +79,14 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     angle_->setName(tr("servo angle"));
     distance_ = new QLineSeries(this);
     distance_->setName(tr("distance"));
-    traceView_ = makeChart(tr("Neuron output and servo angle [\u00b0]"), {output_, target_, angle_},
-                           &traceX_, &traceY_, tr("angle [\u00b0]"), this);
-    distanceView_ = makeChart(tr("Distance covered by the centre of mass [m]"), {distance_},
-                              &distanceX_, &distanceY_, tr("distance [m]"), this);
+    traceView_ = makeLineChart(tr("Neuron output and servo angle [\u00b0]"),
+                               {output_, target_, angle_}, tr("time [s]"), tr("angle [\u00b0]"),
+                               &traceX_, &traceY_, this);
+    distanceView_ = makeLineChart(tr("Distance covered by the centre of mass [m]"), {distance_},
+                                  tr("time [s]"), tr("distance [m]"), &distanceX_, &distanceY_,
+                                  this);
+    niceAxisRange(traceX_, 0, kTraceWindow);
+    niceAxisRange(distanceX_, 0, kTraceWindow);
     outputPoints_ = std::make_unique<SeriesBuffer>(output_, kMaxPoints);
     targetPoints_ = std::make_unique<SeriesBuffer>(target_, kMaxPoints);
     anglePoints_ = std::make_unique<SeriesBuffer>(angle_, kMaxPoints);

@@ -2,6 +2,7 @@ roombots_add_test(test_module_tree_model SOURCES test_module_tree_model.cpp LIBS
 roombots_add_test(test_face_picker SOURCES test_face_picker.cpp LIBS roombots_widgets LABELS widgets)
 roombots_add_test(test_assembly_view SOURCES test_assembly_view.cpp LIBS roombots_widgets LABELS widgets)
 roombots_add_test(test_design_editor SOURCES test_design_editor.cpp LIBS roombots_widgets LABELS widgets)
+roombots_add_test(test_optimization_forms SOURCES test_optimization_forms.cpp LIBS roombots_widgets LABELS widgets)
 roombots_add_test(test_simulation_panel SOURCES test_simulation_panel.cpp LIBS roombots_widgets LABELS widgets)
 roombots_add_test(test_optimization_panel SOURCES test_optimization_panel.cpp LIBS roombots_widgets LABELS widgets)
 roombots_add_test(test_remote_run SOURCES test_remote_run.cpp LIBS roombots_widgets LABELS widgets)
