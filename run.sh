@@ -49,8 +49,4 @@ if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
     exec "$BUILD_DIR/app/roombots-studio" "$CONFIG"
 fi
 if [ $# -gt 0 ]; then exec "$BUILD_DIR/app/roombots" "$@"; fi
-if "$BUILD_DIR/app/roombots" optimize --help >/dev/null 2>&1; then
-    exec "$BUILD_DIR/app/roombots" optimize "$CONFIG"
-fi
-# the simulation-backed optimizer is not built yet: run what exists
-exec "$BUILD_DIR/app/roombots" info "$CONFIG"
+exec "$BUILD_DIR/app/roombots" optimize "$CONFIG"

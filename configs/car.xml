@@ -1,9 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!DOCTYPE roombot_config PUBLIC "-//Roombots Studio//DTD Roombot Config 1//EN" "roombot_config.dtd">
-<!-- A car-like robot (seed 3.1.2, [Le08]): a body module lying flat with four wheel modules on
-     its sides; each wheel module turns its outer half about its long axis (J1). Wheel neurons
-     on one side are reversed; open parameters: wheel amplitude, frequency, and the front-hind
-     phase bias. -->
+<!-- A car-like robot (report 3.1.2, [Le08]): a body module lying flat with four wheel modules
+     on its sides; each wheel module turns its outer half about its long axis (J1). Wheel
+     neurons on one side are reversed; open parameters: wheel amplitude, frequency, and the
+     front-hind phase bias. -->
 <roombot_config version="1" name="car">
   <module_tree>
     <cpg model="phase">

@@ -1,11 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!DOCTYPE roombot_config PUBLIC "-//Roombots Studio//DTD Roombot Config 1//EN" "roombot_config.dtd">
-<!-- The quadruped (configs/quadruped.xml) with the gait the seed's second chapter-3 experiment
-     finds, the frequency open (configs/quadruped-frequency.xml), each evaluation the mean of
-     trials="3" starts turned 120 degrees apart: PSO, 20 particles x 50 iterations, seed 1
-     (roombots optimize on that file with trials="3", 62 min on both cores). It walks 2.79 m in
-     30 s; from 8 starts turned 45 degrees apart, 2.78 m (2.74 to 2.85 m) at 1 ms / 40
-     iterations and 2.69 m at 0.25 ms / 160 (idle joints held by servos). Simulated as this
+<!-- The quadruped (configs/quadruped.xml) with the gait the report's second chapter-3
+     experiment finds, the frequency open (configs/quadruped-frequency.xml), each evaluation
+     the mean of trials="3" starts turned 120 degrees apart: PSO, 20 particles x 50 iterations,
+     seed 1 (roombots optimize on that file with trials="3", 62 min on both cores). It walks
+     2.79 m in 30 s; from 8 starts turned 45 degrees apart, 2.78 m (2.74 to 2.85 m) at 1 ms /
+     40 iterations and 2.69 m at 0.25 ms / 160 (idle joints held by servos). Simulated as this
      file is now, its idle joints rigid: 2.78 m from 8 starts (2.72 to 2.82 m), and 2.75 m at
      0.25 ms / 160. At 0.89 Hz the thorax swings 60 degrees, the hips 17 degrees, 165 degrees
      after it, and the legs 34 degrees about -8 degrees. Found with one start per evaluation,

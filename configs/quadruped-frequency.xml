@@ -1,10 +1,10 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!DOCTYPE roombot_config PUBLIC "-//Roombots Studio//DTD Roombot Config 1//EN" "roombot_config.dtd">
-<!-- The seed's quadruped (configs/quadruped.xml) for its second experiment (seed 3.2.1): the
-     same CPG with the frequency of all seven neurons open, shared, up to 1 Hz. With one start
-     per evaluation, as the seed, the best gait turns back from some starts; with trials="3" it
-     does not (configs/quadruped-frequency-optimized.xml). Simulated as configs/quadruped.xml,
-     at 1 ms / 40 with the idle joints rigid. -->
+<!-- The report's quadruped (configs/quadruped.xml) for its second experiment (report 3.2.1):
+     the same CPG with the frequency of all seven neurons open, shared, up to 1 Hz. With one
+     start per evaluation, as the report, the best gait turns back from some starts; with
+     trials="3" it does not (configs/quadruped-frequency-optimized.xml). Simulated as
+     configs/quadruped.xml, at 1 ms / 40 with the idle joints rigid. -->
 <roombot_config version="1" name="quadruped-frequency">
   <module_tree>
     <cpg model="phase">

@@ -1,10 +1,10 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!DOCTYPE roombot_config PUBLIC "-//Roombots Studio//DTD Roombot Config 1//EN" "roombot_config.dtd">
-<!-- The quadruped (configs/quadruped.xml) with the gait the seed's first chapter-3 experiment
-     finds: PSO, 20 particles x 50 iterations, seed 1, frequency fixed at 0.25 Hz (roombots
-     optimize on configs/quadruped.xml). It walked 1.97 m in 30 s from this start with the
-     physics of that time, and walks 2.04 m with what came after (contacts found ahead of
-     impact, one collision sphere per cube, warm-started hinges, compliant friction); from 8
+<!-- The quadruped (configs/quadruped.xml) with the gait the report's first chapter-3
+     experiment finds: PSO, 20 particles x 50 iterations, seed 1, frequency fixed at 0.25 Hz
+     (roombots optimize on configs/quadruped.xml). It walked 1.97 m in 30 s from this start
+     with the physics of that time, and walks 2.04 m with what came after (contacts found ahead
+     of impact, one collision sphere per cube, warm-started hinges, compliant friction); from 8
      starts turned 45 degrees apart, 2.02 m on average (standard error 0.005) at 1 ms / 40
      iterations and 1.96 m at 0.25 ms / 40. Simulated as this file is now, its idle joints
      rigid: 2.03 m from 8 starts (2.01 to 2.04 m), and 1.97 m at 0.25 ms / 160. The optimizer

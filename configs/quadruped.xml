@@ -1,10 +1,10 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!DOCTYPE roombot_config PUBLIC "-//Roombots Studio//DTD Roombot Config 1//EN" "roombot_config.dtd">
-<!-- The quadruped of the seed report (chapter 3): a body module with four leg modules. Hips
-     (body J0, J2) at +60/-60 degrees and thorax (body J1) at 180 degrees give the most
-     symmetric posture. The 7-neuron phase-oscillator CPG (seed Fig. 3.2) drives the hips, the
-     thorax and one joint per leg at 0.25 Hz; open parameters: leg amplitude and offset (shared
-     by the four legs), hip amplitude (shared), thorax amplitude, hip-thorax phase bias. It is
+<!-- The quadruped of the report (chapter 3): a body module with four leg modules. Hips (body
+     J0, J2) at +60/-60 degrees and thorax (body J1) at 180 degrees give the most symmetric
+     posture. The 7-neuron phase-oscillator CPG (report Fig. 3.2) drives the hips, the thorax
+     and one joint per leg at 0.25 Hz; open parameters: leg amplitude and offset (shared by the
+     four legs), hip amplitude (shared), thorax amplitude, hip-thorax phase bias. It is
      simulated at 1 ms / 40 iterations with its 8 idle joints (no neuron drives them) rigid,
      1.8 times faster than with servo-held idle joints; there the chapter-3 gaits walk within
      2.6% of 0.25 ms / 160 (README, Simulation). -->

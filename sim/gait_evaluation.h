@@ -1,5 +1,5 @@
 #pragma once
-// Gait evaluation (seed section 3.1.2): simulate a configuration for T seconds and measure the
+// Gait evaluation (report section 3.1.2): simulate a configuration for T seconds and measure the
 // horizontal distance D covered by the centre of mass (after an optional settle time);
 // objective 1 / (1 + D), minimized. GaitCalculator makes that an OFCalculator over the
 // configuration's open parameters, for every optimizer and evaluation back-end.

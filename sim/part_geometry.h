@@ -1,7 +1,7 @@
 #pragma once
 // Geometry of one Roombots part for the physics, ODE-free so it can be tested on its own:
 // its mass properties (exact, from the half ball minus its three face caps) and its
-// exact contact with a plane (seed section 2.2.2, with the flat-face case done right).
+// exact contact with a plane (report section 2.2.2, with the flat-face case done right).
 //
 // The part (core/model/module.h, PartShape) is the ball of radius rho around the cube centre,
 // on one side of the diagonal cut, with three small caps cut off by the cube's face planes.

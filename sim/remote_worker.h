@@ -1,5 +1,5 @@
 #pragma once
-// RemoteWorker: the studio contributing local threads to an optimizer server's run (seed 2.3).
+// RemoteWorker: the studio contributing local threads to an optimizer server's run (report 2.3).
 // A net::Worker, with the gait objective of the server's config bytes
 // (sim::makeCalculatorFromConfigBytes, as `roombots work` builds it), lives in a thread of its
 // own with its event loop, so neither the evaluations nor waiting for them when it stops ever

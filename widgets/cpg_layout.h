@@ -3,7 +3,7 @@
 // row at the top (in module-tree order, the chain apart from the legs), each leg's neurons in
 // a column below it (from the body outwards, its master neuron first and marked), the legs
 // side by side in their gait-template order (LF, RF, LH, RH) when the masters carry one, else
-// in the design's order. Legs and body come from the module roles (seed Algorithm 1 on the
+// in the design's order. Legs and body come from the module roles (report Algorithm 1 on the
 // elected root). Plain geometry, testable without a view.
 
 #include "core/model/robot_design.h"

@@ -241,7 +241,7 @@ void MainWindow::createActions() {
     QAction* saveAsAction = file->addAction(tr("Save &As\u2026"), this, [this] { saveAs(); });
     // (QKeySequence::SaveAs is empty on some desktops)
     saveAsAction->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
-    // export for other simulators (the seed's worldMaker, URDF, MuJoCo)
+    // export for other simulators (the report's worldMaker, URDF, MuJoCo)
     QMenu* exportMenu = file->addMenu(tr("&Export"));
     const std::pair<const char*, QString> formats[] = {{"wbt", tr("&Webots World\u2026")},
                                                        {"urdf", tr("&URDF\u2026")},
@@ -425,7 +425,7 @@ void MainWindow::designChanged() {
     treeModel_->setDesign(d);
     tree_->expandAll();
     view_->setDesign(d);
-    // the roles colour the modules (seed Algorithm 1 on the elected root: cheap)
+    // the roles colour the modules (report Algorithm 1 on the elected root: cheap)
     std::vector<bool> effector;
     for (symmetry::Role role : symmetry::moduleRoles(d))
         effector.push_back(role == symmetry::Role::Effector);

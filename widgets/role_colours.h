@@ -1,5 +1,5 @@
 #pragma once
-// The colours the studio gives the module roles (seed Algorithm 1), shared by the 3D view and
+// The colours the studio gives the module roles (report Algorithm 1), shared by the 3D view and
 // the symmetry dock's legend so that both say the same: body blue, effector orange, each in a
 // darker and a lighter shade (the view alternates them along a module's chain of parts).
 

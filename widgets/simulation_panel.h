@@ -2,7 +2,7 @@
 // SimulationPanel: the live simulation view. Play, pause, step and reset a SimulationWorker
 // running in its own thread at real time, x4 or as fast as possible, up to the file's
 // duration (then it says so, or starts again with Loop); plot the chosen joint's neuron
-// output, servo target and servo angle against time (the seed's Fig. 3.4/3.5) and the
+// output, servo target and servo angle against time (the report's Fig. 3.4/3.5) and the
 // distance covered by the centre of mass (Qt Charts). Snapshots are taken as they come but
 // shown at display rate: the charts get their points in one batch per refresh (bounded,
 // decimated series) and the 3D view the latest poses only (posesChanged()), so a simulation

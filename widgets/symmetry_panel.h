@@ -1,5 +1,5 @@
 #pragma once
-// SymmetryPanel: the structure analysis of seed chapter 4 (core/symmetry) for the edited
+// SymmetryPanel: the structure analysis of report chapter 4 (core/symmetry) for the edited
 // design: the elected root and why, the body/effector roles with the 3D view's colours, and
 // the two graphs side by side: the labelled structural graph (modules and how each connection
 // is made) and the plain module tree; for each its group order, automorphism generators and

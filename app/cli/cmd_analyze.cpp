@@ -1,4 +1,4 @@
-// roombots analyze FILE: structure analysis (seed chapter 4): root, roles, symmetries, the
+// roombots analyze FILE: structure analysis (report chapter 4): root, roles, symmetries, the
 // most symmetric posture.
 #include "app/cli/cli_util.h"
 #include "app/cli/commands.h"
@@ -51,7 +51,7 @@ int runAnalyze(const QStringList& args) {
     parser.addOptions({json, tolerance});
     const int exit = parseOrExit(
         parser, args,
-        QStringLiteral("Analyses the structure of a robot (seed chapter 4): the root that "
+        QStringLiteral("Analyses the structure of a robot (report chapter 4): the root that "
                        "minimizes the tree depth, body and effector modules, the automorphism "
                        "groups of the labelled and plain structural graphs (bliss), candidate "
                        "module pairs and the body posture that makes them most symmetric."));

@@ -1,4 +1,4 @@
-// roombots design-cpg FILE: a CPG generated from the structure (seed section 4.2.3).
+// roombots design-cpg FILE: a CPG generated from the structure (report section 4.2.3).
 #include "app/cli/cli_util.h"
 #include "app/cli/commands.h"
 #include "core/model/config_xml.h"

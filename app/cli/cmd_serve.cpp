@@ -1,5 +1,5 @@
 // roombots serve: `roombots optimize CONFIG.xml` with the evaluations handed out to workers
-// over TCP (core/net, seed 2.3 OptimizerServer), and optionally to local threads as well.
+// over TCP (core/net, report 2.3 OptimizerServer), and optionally to local threads as well.
 // Same options, progress and result as optimize, so a script can swap one for the other; the
 // same config and seed give the same result, whatever the workers and their failures.
 #include "app/cli/commands.h"

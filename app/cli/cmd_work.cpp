@@ -1,4 +1,4 @@
-// roombots work: a worker of `roombots serve` (core/net, seed 2.3). Connects (reconnecting with
+// roombots work: a worker of `roombots serve` (core/net, report 2.3). Connects (reconnecting with
 // back-off), receives the run's config once, evaluates its jobs on N threads and stops when the
 // server announces the end of the run.
 #include "app/cli/cli_util.h"

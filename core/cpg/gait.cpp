@@ -10,7 +10,7 @@ namespace roombots::cpg {
 namespace {
 
 const std::vector<Gait>& gaits() {
-    // the matrices of DESIGN.md section 4, rows = child leg, columns = parent leg
+    // the matrices of Righetti & Ijspeert 2008, rows = child leg, columns = parent leg
     static const std::vector<Gait> all = {
         {QStringLiteral("walk"),
          {{{0, -1, 1, -1}, {-1, 0, -1, 1}, {-1, 1, 0, -1}, {1, -1, -1, 0}}},

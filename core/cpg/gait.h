@@ -1,5 +1,5 @@
 #pragma once
-// Quadruped gait templates (DESIGN.md section 4; Righetti & Ijspeert 2008): the coupling matrix
+// Quadruped gait templates (Righetti & Ijspeert 2008): the coupling matrix
 // K of the Hopf model and the phase lags it produces. Leg order LF, RF, LH, RH everywhere.
 // A Network applies a template to its four "leg" neurons (NeuronSpec param "leg" = 0..3).
 

@@ -1,5 +1,5 @@
 #pragma once
-// Model "hopf": Hopf oscillators with separate stance and swing frequencies (seed eq. 1.5-1.7;
+// Model "hopf": Hopf oscillators with separate stance and swing frequencies (report eq. 1.5-1.7;
 // Righetti & Ijspeert 2008), with a smooth mapping to the joint and servo feedback:
 //
 //   dx_i/dt = alpha (mu - r_i^2) x_i - omega_i y_i                   - g_i y_i     (1.5)

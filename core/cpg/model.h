@@ -53,7 +53,7 @@ struct NeuronInput {
     double measured = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// The equations of one kind of neuron (seed section 2.1: what a CPG::Neuron computes).
+/// The equations of one kind of neuron (report section 2.1: what a CPG::Neuron computes).
 class Model {
 public:
     virtual ~Model() = default;

@@ -13,7 +13,7 @@
 //   net.step(dt);
 //   servo_i.setTarget(net.servoTarget(i));
 //
-// Splitting (seed section 2.1): several Networks built from the same spec can each integrate a
+// Splitting (report section 2.1): several Networks built from the same spec can each integrate a
 // subset of the neurons (setLocalNeurons) and exchange serialized States (serialization.h) once
 // per step. The other parts' neurons are then held at their start-of-step states during a step.
 // With Coupling::StartOfStep the whole network reads every parent that way too, so a split

@@ -41,7 +41,7 @@ struct NeuronSpec {
     QString id;      ///< unique in the robot, e.g. "leg_lf.j0"
     QString module;  ///< id of the module whose joint it drives
     int joint = 0;   ///< 0, 1 or 2: J0, J1, J2 of that module
-    double sign = 1.0;         ///< servo target = sign * output + servo_offset (seed 3.1.2)
+    double sign = 1.0;         ///< servo target = sign * output + servo_offset (report 3.1.2)
     double servoOffset = 0.0;  ///< degrees
     ParamMap params;
     std::vector<LinkSpec> links;  ///< incoming links (this neuron is the child)

@@ -1,6 +1,6 @@
 #pragma once
 // Model "phase": the amplitude-controlled phase oscillator with direct phase coupling
-// (seed eq. 1.1-1.4; Ijspeert & Crespi 2007), plus servo feedback. In SI units:
+// (report eq. 1.1-1.4; Ijspeert & Crespi 2007), plus servo feedback. In SI units:
 //
 //   dphi_i/dt = omega_i + sum_j w_ij r_j sin(phi_j - phi_i - psi_ij) + f_i        (1.1)
 //   d2r_i/dt2 = a_r (a_r / 4 (R_i - r_i) - dr_i/dt)                              (1.2)
@@ -12,7 +12,7 @@
 // i.e. the child lags its parent by psi_ij. (1.2) and (1.3) are critically damped (double pole
 // at -a/2): r and x reach R and X without overshoot.
 //
-// Servo feedback (seed section 3.2.2). With theta_m the measured joint angle in the neuron's
+// Servo feedback (report section 3.2.2). With theta_m the measured joint angle in the neuron's
 // frame and K = feedback_gain [1/s]:
 //
 //   f_i = -K sin(phi_i) (theta_m - Theta_i) / max(r_i, 1 deg)

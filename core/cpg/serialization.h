@@ -1,5 +1,5 @@
 #pragma once
-// States, Links and Params to bytes and back (seed section 2.1: a network split across programs
+// States, Links and Params to bytes and back (report section 2.1: a network split across programs
 // exchanges them). QDataStream, big-endian, versioned. Layout of version 1:
 //
 //   quint32 magic 0x52424347 ("RBCG"), quint16 version, quint8 kind (1 State, 2 Link, 3 Param),

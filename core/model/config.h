@@ -1,5 +1,5 @@
 #pragma once
-// RobotConfig: everything one configuration file holds (DESIGN.md section 8): the robot
+// RobotConfig: everything one configuration file holds (resources/roombot_config.dtd): the robot
 // design with its CPG, the simulation and servo settings, and the optimizer to use.
 
 #include "core/model/robot_design.h"

@@ -1,5 +1,5 @@
 #pragma once
-// Reading and writing configuration files (DESIGN.md section 8, resources/roombot_config.dtd).
+// Reading and writing configuration files (resources/roombot_config.dtd).
 // Reading is strict: unknown elements and attributes, bad numbers, out-of-range values and
 // dangling references are errors, each reported as file:line:column: message. A file with
 // any error gives no configuration at all (never a half-loaded one). Saving is atomic.

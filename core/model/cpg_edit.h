@@ -57,7 +57,7 @@ EditResult setNeuronParam(RobotDesign& design, const QString& id, const QString&
                           const cpg::ParamSpec& spec);
 
 /// Sets how neuron id drives its joint: servo target = sign * output + servoOffset (sign 1 or
-/// -1, seed section 3.1.2; offset in degrees). Refuses another sign or an offset that is not
+/// -1, report section 3.1.2; offset in degrees). Refuses another sign or an offset that is not
 /// a finite number of at most 1e5 degrees.
 EditResult setNeuronServo(RobotDesign& design, const QString& id, double sign, double servoOffset);
 

@@ -1,5 +1,5 @@
 #pragma once
-// The Roombots module: geometry, parts, joints and connector faces (DESIGN.md section 3).
+// The Roombots module: geometry, parts, joints and connector faces (core/model/README.md).
 // All lengths in metres, angles in radians, masses in kilograms. See core/model/README.md
 // for the axis and sign conventions, with a picture.
 

@@ -1,5 +1,5 @@
 #pragma once
-// A client that watches a server's run (seed 2.3; the GUI's live view): it connects as an
+// A client that watches a server's run (report 2.3; the GUI's live view): it connects as an
 // observer, proves the shared secret, and receives every log row of the run (the earlier ones
 // first), then the end of the run. It evaluates nothing.
 

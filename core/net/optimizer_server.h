@@ -1,5 +1,5 @@
 #pragma once
-// OptimizerServer (seed 2.3): an optim::Evaluator whose evaluations run on workers connected
+// OptimizerServer (report 2.3): an optim::Evaluator whose evaluations run on workers connected
 // over TCP, and optionally on local threads as well. runOptimization() drives it like the
 // thread pool; serveOptimization() also streams progress to observers and announces the end.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// The optimizer-server protocol (seed 2.3: OptimizerServer), described in core/net/PROTOCOL.md:
+// The optimizer-server protocol (report 2.3: OptimizerServer), described in core/net/PROTOCOL.md:
 // versioned, length-prefixed QDataStream frames with a maximum size, an HMAC-SHA256
 // challenge-response on a shared secret, heartbeats, jobs and results, progress for observers.
 // This file holds the messages, their encoding and the authentication proofs; the server,

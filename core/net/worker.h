@@ -1,5 +1,5 @@
 #pragma once
-// The worker side of the optimizer server (seed 2.3): connects to a server, proves the shared
+// The worker side of the optimizer server (report 2.3): connects to a server, proves the shared
 // secret, receives the run's config once (identified by its hash), turns it into an
 // OFCalculator through a factory (so this layer knows nothing of the simulation) and evaluates
 // the jobs it is sent on N threads. Reconnects with back-off when the connection is lost.

@@ -1,6 +1,6 @@
 #pragma once
 // OFCalculator (objective-function calculator): the user's problem. The Optimizer never calls
-// it: an Evaluator does, in whatever thread or process it likes (inverted control, seed 2.3).
+// it: an Evaluator does, in whatever thread or process it likes (inverted control, report 2.3).
 
 #include "core/optim/evaluation.h"
 

@@ -1,5 +1,5 @@
 #pragma once
-// Optimizer: the ask/tell interface every algorithm implements (seed 2.3: the optimizer never
+// Optimizer: the ask/tell interface every algorithm implements (report 2.3: the optimizer never
 // calls the objective; it hands out candidates and is told their values, in any order).
 //
 // A run goes: ask() -> evaluate the candidates anywhere -> tell(id, evaluation) for each ->

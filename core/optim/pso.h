@@ -1,5 +1,5 @@
 #pragma once
-// Particle swarm optimization (the seed's algorithm), synchronous by generation: a whole
+// Particle swarm optimization (the report's algorithm), synchronous by generation: a whole
 // generation is one batch, so it can be evaluated in parallel.
 //
 // Velocity update per coordinate, r1 and r2 uniform in [0, 1):

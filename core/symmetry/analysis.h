@@ -1,5 +1,5 @@
 #pragma once
-// The whole structure analysis of seed chapter 4 in one call: structural graph, root and
+// The whole structure analysis of report chapter 4 in one call: structural graph, root and
 // roles, automorphism groups (labelled and plain), candidate pairs and the most symmetric
 // posture with the truly symmetric pairs. What `roombots analyze` prints.
 

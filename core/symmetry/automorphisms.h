@@ -1,5 +1,5 @@
 #pragma once
-// Automorphisms of the structural graph with bliss (seed section 4.1.1): generators of the
+// Automorphisms of the structural graph with bliss (report section 4.1.1): generators of the
 // group, its order, orbits, and the module pairs that are candidates for morphological
 // symmetry. Two graphs: the labelled one (connections and their faces and rotations count,
 // a module may be turned by its 180-degree symmetry) and the plain module tree.

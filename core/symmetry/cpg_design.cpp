@@ -510,7 +510,7 @@ CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s)
     }
     if (net.neurons.empty())
         throw Error(
-            QStringLiteral("no joint of this robot qualifies for a neuron (seed Fig. "
+            QStringLiteral("no joint of this robot qualifies for a neuron (report Fig. "
                            "4.3 rules): connect at least two modules"));
     // neurons in the file's order: by module, as the module tree lists them
     std::stable_sort(net.neurons.begin(), net.neurons.end(),
@@ -531,7 +531,7 @@ model::RobotConfig withDesignedCpg(const model::RobotConfig& config,
     model::RobotConfig c = config;
     c.design = d.design;
     c.description = QStringLiteral(
-                        "Generated CPG (seed section 4.2.3): %1 neurons, %2 %3, gait %4, body "
+                        "Generated CPG (report section 4.2.3): %1 neurons, %2 %3, gait %4, body "
                         "at the most symmetric posture, %5 open parameters. %6")
                         .arg(c.design.network().neurons.size())
                         .arg(d.legs.size())

@@ -1,5 +1,5 @@
 #pragma once
-// Heuristic CPG design (seed section 4.2.3): from the structure analysis, which joints get a
+// Heuristic CPG design (report section 4.2.3): from the structure analysis, which joints get a
 // neuron, legs as chains with a master neuron nearest the body, inter-leg couplings from a
 // gait template chosen by the number of legs, body neurons in a chain tied to one leg master,
 // body offsets fixed at the most symmetric posture, symmetric legs sharing parameters. The
@@ -35,7 +35,7 @@ struct CpgDesignSettings {
 /// The gait names designCpg() accepts.
 QStringList cpgGaitNames();
 
-/// The joints that get a neuron by the two rules of seed Fig. 4.3, for module index m of the
+/// The joints that get a neuron by the two rules of report Fig. 4.3, for module index m of the
 /// rooted tree: a joint flanked by connections on both sides (parts up to it and parts after
 /// it both carry a connection) is driven; a module with no child drives only the joint next
 /// to the part that connects it to its parent, when that is an extremal part (P0: J0,

@@ -1,5 +1,5 @@
 #pragma once
-// Morphological symmetry (seed section 4.2.2): how far a pair of modules is from being
+// Morphological symmetry (report section 4.2.2): how far a pair of modules is from being
 // exchanged by an involution (R^2 = I, R the rotation from one module's frame to the other's),
 // and the body posture that makes the candidate pairs most symmetric, effector joints at zero.
 // Angles in degrees (configuration units) unless a name says otherwise.

@@ -1,8 +1,8 @@
 #pragma once
-// The structural (hierarchical) graph of a robot (seed section 4.1): a vertex per module, an
+// The structural (hierarchical) graph of a robot (report section 4.1): a vertex per module, an
 // edge per connection labelled by how the connection is made, and the tree notions built on
 // it: a root that minimizes the depth (a tree centre) and the body/effector classification of
-// the seed's Algorithm 1. See core/symmetry/README.md for the labelling.
+// the report's Algorithm 1. See core/symmetry/README.md for the labelling.
 
 #include "core/model/robot_design.h"
 
@@ -46,7 +46,7 @@ struct StructuralGraph {
 /// The structural graph of design.
 StructuralGraph structuralGraph(const model::RobotDesign& design);
 
-/// Role of a module (seed section 4.2.1).
+/// Role of a module (report section 4.2.1).
 enum class Role {
     Body,      ///< part of the body
     Effector,  ///< part of a leg: no child, or one child that is an effector
@@ -61,7 +61,7 @@ struct RootedTree {
     std::vector<int> parent;                 ///< parent by module index, -1 for the root
     std::vector<int> depth;                  ///< edges from the root
     std::vector<std::vector<int>> children;  ///< children by module index, ascending
-    std::vector<Role> role;                  ///< by module index (seed Algorithm 1)
+    std::vector<Role> role;                  ///< by module index (report Algorithm 1)
     /// Modules in depth-first preorder from the root (children in ascending index order).
     std::vector<int> preorder;
     /// Largest depth: the height of the tree.
@@ -73,7 +73,7 @@ struct RootedTree {
 /// design's own root) is taken, so the choice is deterministic.
 int electRoot(const StructuralGraph& graph);
 
-/// The tree hanging from root with the body/effector roles of the seed's Algorithm 1: a module
+/// The tree hanging from root with the body/effector roles of the report's Algorithm 1: a module
 /// with no child is an effector; a module with one child is an effector when that child is;
 /// every other module is body.
 RootedTree rootTree(const StructuralGraph& graph, int root);

@@ -1,4 +1,4 @@
-// Webots world writer (the seed's worldMaker): a floor and the robot, joints as HingeJoints.
+// Webots world writer (the report's worldMaker): a floor and the robot, joints as HingeJoints.
 #include "sim/export/exporters.h"
 
 #include <functional>

@@ -1,5 +1,5 @@
 #pragma once
-// Exporters: a robot configuration as a Webots world (the seed's worldMaker, section 2.4), a
+// Exporters: a robot configuration as a Webots world (the report's worldMaker, section 2.4), a
 // URDF robot or a MuJoCo MJCF model, so a design can be taken on to other simulators.
 // All three follow the rigid-body grouping of the simulation (PhysicsModel): one body (link,
 // Solid) per group of fused parts, one hinge per Roombots joint, arranged as a tree rooted at

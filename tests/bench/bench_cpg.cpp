@@ -1,4 +1,4 @@
-// CPG steps per second: the 7-neuron quadruped network of the seed (figure 3.2: four legs in a
+// CPG steps per second: the 7-neuron quadruped network of the report (figure 3.2: four legs in a
 // trot, two hips, a thorax) and a 100-neuron chain, for both models; plus the cost of building
 // a network (the optimizer builds one per evaluation) and of serializing the states exchanged
 // by a split network. Run: ./build/tests/bench/bench_cpg

@@ -1,4 +1,4 @@
-// Structure analysis speed (seed chapter 4): random 50-module trees, the whole analysis
+// Structure analysis speed (report chapter 4): random 50-module trees, the whole analysis
 // (graph, root, roles, both automorphism groups, the symmetric posture search). Prints the
 // mean and the largest time per tree; the target is < 100 ms each.
 #include "core/symmetry/analysis.h"

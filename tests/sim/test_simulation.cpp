@@ -191,7 +191,7 @@ private Q_SLOTS:
     }
 
     void moduleLyingOnTwoFacesComesToRest() {
-        // flat on A-z and B-z, dropped from 1 cm: the seed's oscillating case
+        // flat on A-z and B-z, dropped from 1 cm: the report's oscillating case
         model::RootPose pose;
         pose.z = model::kHalfEdge + 0.01;
         sim::Simulation s(loneModule(pose));
@@ -424,8 +424,8 @@ private Q_SLOTS:
     }
 
     void theQuadrupedFilesSettingsWalkAsFarAtAQuarterOfTheStep() {
-        // the quadruped files hold their idle joints rigid (README): the 0.25-Hz gait walks
-        // 0.5358 m in 10 s at 1 ms / 40 and 0.5305 m at 0.25 ms / 160
+        // the quadruped files hold their idle joints rigid (docs/simulation.md): the 0.25-Hz
+        // gait walks 0.5358 m in 10 s at 1 ms / 40 and 0.5305 m at 0.25 ms / 160
         const model::SimulationSettings file = loadConfig("quadruped-optimized.xml").simulation;
         QCOMPARE(file.timeStep, 0.001);
         QCOMPARE(file.solverIterations, 40);

@@ -264,7 +264,7 @@ private Q_SLOTS:
         QCOMPARE(w.document()->design(), steps.back());
         QCOMPARE(undo->count(), static_cast<int>(steps.size()) - 1);
 
-        // the result is the seed's quadruped, placed as in the file
+        // the result is the report's quadruped, placed as in the file
         QVERIFY(shapeOf(w.document()->design()) == shapeOf(quadruped()));
         QVERIFY(samePose(w.document()->design().rootPose(), quadruped().rootPose()));
 

@@ -1,6 +1,6 @@
 #pragma once
 // Helpers shared by the CPG tests: building NetworkSpecs in code, phase differences, zero
-// crossings, and the 7-neuron quadruped-like network of the seed (figure 3.2).
+// crossings, and the 7-neuron quadruped-like network of the report (figure 3.2).
 
 #include "core/cpg/network.h"
 #include "core/cpg/network_spec.h"
@@ -83,7 +83,7 @@ struct Crossings {
     }
 };
 
-/// The seed's quadruped CPG (figure 3.2): 4 leg neurons in a trot, 2 hips, 1 thorax.
+/// The report's quadruped CPG (figure 3.2): 4 leg neurons in a trot, 2 hips, 1 thorax.
 /// `hopf` chooses the model; the legs use the gait template "trot". Amplitudes in degrees.
 inline NetworkSpec quadrupedSpec(bool hopf, double frequency = 0.8, double legAmplitude = 30.0) {
     NetworkSpec spec;
@@ -98,7 +98,7 @@ inline NetworkSpec quadrupedSpec(bool hopf, double frequency = 0.8, double legAm
         NeuronSpec n = neuron(QString::fromLatin1(legs[leg]) + QStringLiteral(".j1"),
                               params({{"amplitude", legAmplitude}, {"offset", 5.0}, {"leg", leg}}),
                               QString::fromLatin1(legs[leg]), 1);
-        n.sign = (leg == 1 || leg == 3) ? -1.0 : 1.0;  // one side reversed (seed 3.1.2)
+        n.sign = (leg == 1 || leg == 3) ? -1.0 : 1.0;  // one side reversed (report 3.1.2)
         n.servoOffset = (leg < 2) ? 60.0 : -60.0;
         spec.neurons.push_back(n);
     }

@@ -1,4 +1,4 @@
-// Servo feedback (seed section 3.2.2): with a speed-limited servo (2.618 rad/s) and a trot at
+// Servo feedback (report section 3.2.2): with a speed-limited servo (2.618 rad/s) and a trot at
 // 0.8 Hz with a large amplitude, the RMS error between neuron output and servo angle is clearly
 // lower with feedback than without; a servo that keeps up is hardly disturbed.
 #include "core/cpg/network.h"

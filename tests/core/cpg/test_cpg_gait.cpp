@@ -43,7 +43,7 @@ double maxStepChange(Network& net, int steps, double dt) {
 class TestCpgGait : public QObject {
     Q_OBJECT
 private Q_SLOTS:
-    // DESIGN.md section 4, leg order LF, RF, LH, RH
+    // Righetti & Ijspeert 2008, leg order LF, RF, LH, RH
     void matricesAsPublished() {
         QCOMPARE(gaitNames(), (QStringList{"walk", "trot", "pace", "bound"}));
         const GaitMatrix trot = {{{0, -1, -1, 1}, {-1, 0, 1, -1}, {-1, 1, 0, -1}, {1, -1, -1, 0}}};

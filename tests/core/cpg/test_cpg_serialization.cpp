@@ -1,5 +1,5 @@
 // Serialization of State, Link and Param: round trips, rejection of truncated and garbled data,
-// and the seed's purpose: a network split in two parts that exchange serialized States every
+// and the report's purpose: a network split in two parts that exchange serialized States every
 // step follows the trajectory of the whole network.
 #include "core/cpg/serialization.h"
 

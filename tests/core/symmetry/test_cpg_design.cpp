@@ -1,4 +1,4 @@
-// Heuristic CPG design (seed section 4.2.3): driven joints, legs, gait phases, sharing.
+// Heuristic CPG design (report section 4.2.3): driven joints, legs, gait phases, sharing.
 #include "core/cpg/gait.h"
 #include "core/cpg/network.h"
 #include "core/model/config_xml.h"
@@ -58,7 +58,7 @@ class TestCpgDesign : public QObject {
     Q_OBJECT
 private Q_SLOTS:
     void quadrupedNeuronsAreTheSeeds() {
-        // the rules of Fig. 4.3 pick exactly the joints of the hand-made CPG (seed Fig. 3.2):
+        // the rules of Fig. 4.3 pick exactly the joints of the hand-made CPG (report Fig. 3.2):
         // hips and thorax of the body, J0 of each leg (attached by its P0 face A-y)
         const auto config = symtest::config("quadruped");
         const auto d = designCpg(config.design);

@@ -1,5 +1,5 @@
 // Morphological symmetry: pair distances against hand-made rigid motions, and the most
-// symmetric posture of the seed's quadruped (seed section 4.1.2).
+// symmetric posture of the report's quadruped (report section 4.1.2).
 #include "core/symmetry/analysis.h"
 #include "symmetry_test_util.h"
 
@@ -97,7 +97,7 @@ private Q_SLOTS:
         QVERIFY(pairSymmetry({p}, 0, 0).distance > 1);
     }
 
-    void quadrupedKeepsTheSeedPosture() {
+    void quadrupedKeepsTheReportPosture() {
         // the config's body posture (60, 180, -60) is most symmetric: it is kept
         const auto a = analyzeStructure(symtest::config("quadruped").design);
         QCOMPARE(a.posture.joints[0], (std::array<double, 3>{60, 180, -60}));

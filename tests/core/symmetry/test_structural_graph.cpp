@@ -1,4 +1,4 @@
-// The structural graph, root election and the body/effector classification (seed 4.2.1).
+// The structural graph, root election and the body/effector classification (report 4.2.1).
 #include "core/symmetry/structural_graph.h"
 #include "symmetry_test_util.h"
 
