@@ -253,6 +253,8 @@ AssemblyView::AssemblyView(QWidget* parent) : QWidget(parent), picker_(design_),
     row->setContentsMargins(6, 2, 6, 2);
     legendText_ = new QLabel(legend_);
     legendText_->setTextFormat(Qt::RichText);
+    // (a narrow view: the legend takes a second line rather than hiding items)
+    legendText_->setWordWrap(true);
     legendText_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
     followBox_ = new QCheckBox(tr("Follow the robot"), legend_);
     followBox_->setChecked(follow_);
@@ -431,6 +433,7 @@ void AssemblyView::setLivePoses(const std::vector<model::PartPoses>& poses) {
             const Eigen::Vector3d shift(centre.x() - followFrom_->x(),
                                         centre.y() - followFrom_->y(), 0);
             camera_.target += shift;
+            followShift_ += shift;
             cameraChanged();
         }
         followFrom_ = centre;
@@ -439,7 +442,14 @@ void AssemblyView::setLivePoses(const std::vector<model::PartPoses>& poses) {
 }
 
 void AssemblyView::clearLivePoses() {
+    // back to the design: the camera where it was before it followed the robot
     followFrom_.reset();
+    if (!followShift_.isZero()) {
+        camera_.target -= followShift_;
+        followShift_.setZero();
+        cameraChanged();
+        recentreGround(camera_.target);
+    }
     if (livePoses_.empty())
         return;
     livePoses_.clear();
@@ -449,6 +459,7 @@ void AssemblyView::clearLivePoses() {
 void AssemblyView::setFollow(bool on) {
     follow_ = on;
     followFrom_.reset();
+    followShift_.setZero();
     if (followBox_->isChecked() != on)
         followBox_->setChecked(on);
 }
@@ -610,7 +621,7 @@ void AssemblyView::updateLegend() {
                  .arg(swatch(kAxisColours[0], QStringLiteral("x")),
                       swatch(kAxisColours[1], QStringLiteral("y")),
                       swatch(kAxisColours[2], QStringLiteral("z")));
-    legendText_->setText(items.join(QStringLiteral("&nbsp;&nbsp; ")));
+    legendText_->setText(items.join(QStringLiteral(" &nbsp; ")));
 }
 
 void AssemblyView::cameraChanged() {
@@ -658,9 +669,11 @@ void AssemblyView::frameAll() {
     double radius = 0;
     for (const Eigen::Vector3d& c : centres)
         radius = std::max(radius, (c - centre).norm());
-    camera_.frame(centre, radius + model::kSphereRadius, viewportSize());
+    // (at least a module's reach around it, so that a module about to be attached is in view)
+    camera_.frame(centre, std::max(radius + model::kSphereRadius, 0.3), viewportSize());
     cameraChanged();
     followFrom_.reset();
+    followShift_.setZero();
     recentreGround(centre);
 }
 
@@ -744,7 +757,7 @@ bool AssemblyView::eventFilter(QObject* watched, QEvent* event) {
             return true;
         case QEvent::Wheel: {
             auto* e = static_cast<QWheelEvent*>(event);
-            camera_.zoom(std::pow(0.999, e->angleDelta().y()));
+            camera_.zoom(std::pow(0.998, e->angleDelta().y()));
             cameraChanged();
             return true;
         }

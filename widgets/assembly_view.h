@@ -154,6 +154,7 @@ private:
     std::vector<Qt3DCore::QTransform*> shadowTransforms_;  // by 2 * module + cube
     bool follow_ = true;
     std::optional<Eigen::Vector3d> followFrom_;  // the robot's centre the camera last followed
+    Eigen::Vector3d followShift_ = Eigen::Vector3d::Zero();  // how far the camera followed it
 
     // drawing (null without OpenGL)
     Qt3DExtras::Qt3DWindow* window3d_ = nullptr;

@@ -132,8 +132,10 @@ void niceAxisRange(QtCharts::QValueAxis* axis, double lo, double hi, bool intege
     }
     if (integers)
         step = std::max(1.0, std::round(step));
-    const double from = std::floor(lo / step + 1e-9) * step;
-    const double to = std::ceil(hi / step - 1e-9) * step;
+    // (whole numbers, e.g. iterations: from the first one, not from a multiple of the step)
+    const double from = integers ? std::floor(lo) : std::floor(lo / step + 1e-9) * step;
+    const double to = integers ? from + std::ceil((hi - from) / step - 1e-9) * step
+                               : std::ceil(hi / step - 1e-9) * step;
     const int ticks = std::max(1, static_cast<int>(std::lround((to - from) / step))) + 1;
     const int decimals =
         integers ? 0 : std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9)));

@@ -350,8 +350,22 @@ CpgEditor::CpgEditor(QWidget* parent) : QWidget(parent) {
     pages_->addWidget(editPage);
     pages_->addWidget(neuronPage);
     pages_->addWidget(linkPage);
+    // what the drawing's marks mean
+    auto* legend = new QLabel(
+        tr("\u25ce master neuron of a leg (its leg follows its phase) \u2003 \u2192 link, "
+           "labelled w weight, \u03c8 phase bias \u2003 - - gait template coupling"),
+        this);
+    legend->setWordWrap(true);
+    legend->setObjectName(QStringLiteral("cpgLegend"));
+    QFont small = legend->font();
+    small.setPointSizeF(small.pointSizeF() * 0.9);
+    legend->setFont(small);
+    auto* graph = new QVBoxLayout;
+    graph->setContentsMargins(0, 0, 0, 0);
+    graph->addWidget(view_, 1);
+    graph->addWidget(legend);
     auto* body = new QHBoxLayout;
-    body->addWidget(view_, 1);
+    body->addLayout(graph, 1);
     body->addWidget(pages_);
     pages_->setMaximumWidth(kFormWidth);
     auto* layout = new QVBoxLayout(this);
@@ -872,7 +886,12 @@ void CpgEditor::showSelected() {
         return p.name == param_->currentText();
     });
     if (!any || info == params.end()) {
+        // nothing selected: no values of an earlier selection
         shownSpec_.reset();
+        for (QDoubleSpinBox* box : {value_, min_, max_})
+            box->setValue(0);
+        share_->clear();
+        open_->setChecked(false);
         setBoundsEnabled();
         return;
     }

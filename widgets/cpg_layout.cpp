@@ -89,9 +89,39 @@ CpgLayout layoutCpg(const model::RobotDesign& design, double nodeRadius) {
         return pa < pb;
     });
 
-    // the body row(s) on top, centred over the legs
+    // the body row(s) on top, centred over the legs; a body neuron linked to legs goes over
+    // them (the mean of their columns), the others keep their place in the module tree, so
+    // that the links from the body to the legs do not cross
     const int legCount = static_cast<int>(columns.size());
     const double legWidth = (std::max(1, legCount) - 1) * dx;
+    std::map<QString, int> columnOf;
+    for (int c = 0; c < legCount; ++c)
+        for (const cpg::NeuronSpec* n : columns[static_cast<size_t>(c)].neurons)
+            columnOf[n->id] = c;
+    std::map<QString, std::vector<int>> legsOfBody;
+    for (const cpg::NeuronSpec& n : neurons)
+        for (const cpg::LinkSpec& l : n.links) {
+            if (columnOf.count(n.id) && !columnOf.count(l.from))
+                legsOfBody[l.from].push_back(columnOf[n.id]);
+            if (columnOf.count(l.from) && !columnOf.count(n.id))
+                legsOfBody[n.id].push_back(columnOf[l.from]);
+        }
+    std::map<QString, double> wanted;
+    for (size_t i = 0; i < body.size(); ++i) {
+        const auto legsOf = legsOfBody.find(body[i]->id);
+        double x = body.size() > 1
+                       ? legWidth * static_cast<double>(i) / static_cast<double>(body.size() - 1)
+                       : legWidth / 2;
+        if (legsOf != legsOfBody.end()) {
+            double sum = 0;
+            for (int c : legsOf->second)
+                sum += c * dx;
+            x = sum / static_cast<double>(legsOf->second.size());
+        }
+        wanted[body[i]->id] = x;
+    }
+    std::stable_sort(body.begin(), body.end(),
+                     [&](auto* a, auto* b) { return wanted[a->id] < wanted[b->id] - 1e-9; });
     const int bodyRows = (static_cast<int>(body.size()) + kBodyPerRow - 1) / kBodyPerRow;
     for (size_t i = 0; i < body.size(); ++i) {
         const int row = static_cast<int>(i) / kBodyPerRow;
@@ -116,7 +146,9 @@ CpgLayout layoutCpg(const model::RobotDesign& design, double nodeRadius) {
         QString title = design.modules()[static_cast<size_t>(leg.base)].id;
         if (leg.place >= 0 && leg.place < 4)
             title += QStringLiteral(" (%1)").arg(QLatin1String(kLegNames[leg.place]));
-        layout.headings.push_back({title, QPointF(x, top - nodeRadius - 18)});
+        // (under the column: the links from the body arrive from above)
+        const double bottom = top + static_cast<double>(leg.neurons.size() - 1) * dy;
+        layout.headings.push_back({title, QPointF(x, bottom + nodeRadius + 18)});
     }
 
     // the bounds of everything drawn

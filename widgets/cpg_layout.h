@@ -1,10 +1,10 @@
 #pragma once
 // Where the CPG editor draws the neurons, as the report's figures do: the body's neurons in a
-// row at the top (in module-tree order, the chain apart from the legs), each leg's neurons in
-// a column below it (from the body outwards, its master neuron first and marked), the legs
-// side by side in their gait-template order (LF, RF, LH, RH) when the masters carry one, else
-// in the design's order. Legs and body come from the module roles (report Algorithm 1 on the
-// elected root). Plain geometry, testable without a view.
+// row at the top (each over the legs it is linked to, else in module-tree order), each leg's
+// neurons in a column below it (from the body outwards, its master neuron first and marked),
+// the legs side by side in their gait-template order (LF, RF, LH, RH) when the masters carry
+// one, else in the design's order. Legs and body come from the module roles (report Algorithm 1 on
+// the elected root). Plain geometry, testable without a view.
 
 #include "core/model/robot_design.h"
 
@@ -25,7 +25,7 @@ struct CpgLayout {
     };
     std::map<QString, QPointF> centres;  ///< neuron id -> node centre [scene units]
     QSet<QString> masters;               ///< the first neuron of each leg
-    std::vector<Heading> headings;       ///< "body" over the body row, a leg's over its column
+    std::vector<Heading> headings;       ///< "body" over the body row, a leg's under its column
     QRectF bounds;                       ///< every node and heading
 };
 

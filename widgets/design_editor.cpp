@@ -296,7 +296,8 @@ model::EditResult DesignEditor::generateCpg(const QString& gait) {
             return checked;
         });
     if (r.ok())
-        Q_EMIT reported(tr("Generated a CPG: %1 neurons, %2 %3, gait %4, %5 open parameters.")
+        Q_EMIT reported(tr("Generated a CPG: %1 neurons, %2 %3 coupled as a %4 by fixed links, "
+                           "%5 open parameters.")
                             .arg(generated.design.network().neurons.size())
                             .arg(generated.legs.size())
                             .arg(generated.chain ? tr("chain") : tr("legs"))

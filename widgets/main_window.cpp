@@ -26,6 +26,7 @@
 #include <QCheckBox>
 #include <QCloseEvent>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHeaderView>
@@ -38,6 +39,7 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSettings>
+#include <QSpinBox>
 #include <QStatusBar>
 #include <QTimer>
 #include <QTreeView>
@@ -49,7 +51,7 @@ const char* const kRecentFilesKey = "recentFiles";
 // the window's geometry and its docks' arrangement, and the arrangement's version
 const char* const kGeometryKey = "layout/geometry";
 const char* const kLayoutKey = "layout/docks";
-constexpr int kLayoutVersion = 2;
+constexpr int kLayoutVersion = 3;
 constexpr int kMaxRecentFiles = 8;
 }  // namespace
 
@@ -149,9 +151,9 @@ QDockWidget* MainWindow::addDock(const QString& title, const QString& name, QWid
 }
 
 void MainWindow::createDocks() {
-    // the default arrangement fits a 1024x700 screen: the module tree and the symmetry view
-    // in tabs on the left, the properties and the attach form in tabs on the right, the
-    // simulation, optimization and CPG in tabs along the whole bottom
+    // the default arrangement fits a 1024x700 screen: the module tree on the left, the
+    // properties and the attach form in tabs on the right, the simulation, optimization, CPG
+    // and symmetry views in tabs along the whole bottom
     setCorner(Qt::BottomLeftCorner, Qt::BottomDockWidgetArea);
     setCorner(Qt::BottomRightCorner, Qt::BottomDockWidgetArea);
     setDockOptions(dockOptions() | QMainWindow::GroupedDragging);
@@ -169,11 +171,6 @@ void MainWindow::createDocks() {
                 if (!syncingTree_)
                     selectModule(treeModel_->moduleId(current));
             });
-    symmetry_ = new SymmetryPanel(this);
-    symmetryDock_ = addDock(tr("Symmetry"), QStringLiteral("symmetryDock"), symmetry_,
-                            Qt::LeftDockWidgetArea, true);
-    tabifyDockWidget(treeDock, symmetryDock_);
-    treeDock->raise();
 
     // properties and attach panels
     properties_ = new PropertyPanel(this);
@@ -196,9 +193,14 @@ void MainWindow::createDocks() {
     cpg_ = new CpgEditor(this);
     cpgDock_ = addDock(tr("CPG"), QStringLiteral("cpgDock"), cpg_, Qt::BottomDockWidgetArea, false);
     tabifyDockWidget(optimizationDock_, cpgDock_);
+    // the symmetry view's three columns need the width of the bottom row
+    symmetry_ = new SymmetryPanel(this);
+    symmetryDock_ = addDock(tr("Symmetry"), QStringLiteral("symmetryDock"), symmetry_,
+                            Qt::BottomDockWidgetArea, true);
+    tabifyDockWidget(cpgDock_, symmetryDock_);
     simulationDock_->raise();
     // the 3D view keeps most of the height, the side columns their forms' width
-    resizeDocks({simulationDock_}, {240}, Qt::Vertical);
+    resizeDocks({simulationDock_}, {220}, Qt::Vertical);
     resizeDocks({treeDock, propertiesDock_}, {250, 280}, Qt::Horizontal);
 }
 
@@ -268,6 +270,15 @@ void MainWindow::createActions() {
         {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)});
     edit->addAction(undoAction_);
     edit->addAction(redoAction_);
+    // (the status bar says what went back or came again)
+    connect(undoAction_, &QAction::triggered, this, [this] {
+        const QUndoStack* stack = document_->undoStack();
+        report(tr("Undone: %1 (Redo brings it back).").arg(stack->text(stack->index())), false);
+    });
+    connect(redoAction_, &QAction::triggered, this, [this] {
+        const QUndoStack* stack = document_->undoStack();
+        report(tr("Redone: %1.").arg(stack->text(stack->index() - 1)), false);
+    });
     edit->addSeparator();
     copyAction_ = edit->addAction(tr("&Copy Subtree"), this, &MainWindow::copySelected);
     copyAction_->setShortcut(QKeySequence::Copy);
@@ -337,6 +348,8 @@ QList<QPair<QString, QString>> MainWindow::keyboardShortcuts() const {
                 name = tr("Undo");
             else if (a == redoAction_)
                 name = tr("Redo");
+            else if (a == pasteAction_)
+                name = tr("Paste Subtree");
             list.append({name, keys.join(tr(" or "))});
         }
     }
@@ -373,15 +386,32 @@ void MainWindow::updateActions() {
     const bool child = m && m->connection;
     copyAction_->setEnabled(child);
     mirrorAction_->setEnabled(child);
-    deleteAction_->setEnabled(child);
+    // (the root too: Del then says why it stays)
+    deleteAction_->setEnabled(m != nullptr);
     pasteAction_->setEnabled(editor_->canPaste());
     pasteAction_->setText(editor_->canPaste() ? tr("&Paste %1").arg(editor_->copiedModule())
                                               : tr("&Paste Subtree"));
 }
 
+// whether a text field (a line edit, a spin box or its line edit) holds text the user typed
+// and has not entered yet
+bool MainWindow::hasUnenteredText(QWidget* field) {
+    QWidget* spin = qobject_cast<QAbstractSpinBox*>(field) ? field : field->parentWidget();
+    // a spin box: its text against the text of its value
+    if (auto* box = qobject_cast<QDoubleSpinBox*>(spin))
+        return box->text() != box->prefix() + box->textFromValue(box->value()) + box->suffix();
+    if (auto* box = qobject_cast<QSpinBox*>(spin))
+        return box->cleanText() != QString::number(box->value(), box->displayIntegerBase());
+    if (qobject_cast<QAbstractSpinBox*>(spin))
+        return false;
+    auto* edit = qobject_cast<QLineEdit*>(field);
+    return edit && edit->isModified();
+}
+
 bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
     // Undo and Redo are the design's, even while a text field of this window has the focus
-    // (a line edit or spin box would otherwise take the keys for its own text)
+    // (a line edit or spin box would otherwise take the keys for its own text); only text
+    // typed and not yet entered is undone in the field itself
     if (event->type() == QEvent::ShortcutOverride) {
         auto* key = static_cast<QKeyEvent*>(event);
         auto* widget = qobject_cast<QWidget*>(watched);
@@ -392,7 +422,8 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
             (mods == (Qt::ControlModifier | Qt::ShiftModifier) && key->key() == Qt::Key_Z) ||
             (mods == Qt::ControlModifier && key->key() == Qt::Key_Y);
         if (undoKey && widget && widget->window() == this &&
-            (qobject_cast<QLineEdit*>(widget) || qobject_cast<QAbstractSpinBox*>(widget))) {
+            (qobject_cast<QLineEdit*>(widget) || qobject_cast<QAbstractSpinBox*>(widget)) &&
+            !hasUnenteredText(widget)) {
             event->ignore();
             return true;
         }
@@ -448,6 +479,7 @@ void MainWindow::designChanged() {
 
 void MainWindow::selectModule(const QString& id) {
     selectedModule_ = document_->design().module(id) ? id : QString();
+    propertiesDock_->raise();
     selectedFace_.reset();
     view_->setSelection(selectedModule_, std::nullopt);
     properties_->showModule(document_->design(), selectedModule_);
@@ -475,6 +507,8 @@ void MainWindow::selectFace(const QString& id, model::Face face) {
     view_->setSelection(id, face);
     attach_->setTarget(document_->design(), id, face);
     attachDock_->raise();
+    // (Enter or Space attaches)
+    attach_->attachButton()->setFocus();
     statusBar()->showMessage(
         tr("Face %1 of %2: choose the new module's face and rotation, then Attach.")
             .arg(model::faceName(face), id));
@@ -512,11 +546,12 @@ void MainWindow::deleteModule(const QString& id) {
     const model::Module* m = document_->design().module(id);
     const QStringList below = editor_->modulesBelow(id);
     if (m && m->connection && !below.isEmpty() && !batchMode_ &&
-        !askConfirmation(tr("Delete %1").arg(id),
-                         tr("Delete %1 and the %2 module(s) below it (%3)? Undo brings them back.")
-                             .arg(id)
-                             .arg(below.size())
-                             .arg(below.join(QStringLiteral(", ")))))
+        !askConfirmation(
+            tr("Delete %1").arg(id),
+            tr("Delete %1 and %2 below it (%3)? Undo brings them back.")
+                .arg(id,
+                     below.size() == 1 ? tr("the module") : tr("the %1 modules").arg(below.size()),
+                     below.join(QStringLiteral(", ")))))
         return;
     editor_->removeSubtree(id);
 }
@@ -569,6 +604,8 @@ void MainWindow::watchParameters(const Eigen::VectorXd& parameters) {
     }
     simulationDock_->show();
     simulationDock_->raise();
+    // a gait is watched at its own pace
+    simulation_->setSpeed(SimulationPanel::Speed::RealTime);
     simulation_->play();
 }
 
@@ -718,7 +755,8 @@ MainWindow::UnsavedChoice MainWindow::askUnsavedChanges() {
 }
 
 QString MainWindow::askOpenFileName() {
-    return QFileDialog::getOpenFileName(this, tr("Open configuration"), QString(),
+    return QFileDialog::getOpenFileName(this, tr("Open configuration"),
+                                        QFileInfo(document_->filePath()).path(),
                                         tr("Roombots configurations (*.xml);;All files (*)"));
 }
 

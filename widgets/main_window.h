@@ -149,6 +149,7 @@ private:
     void reportRefusal(const QString& what, const QString& reason);
     void report(const QString& message, bool refused);
     void updateActions();
+    static bool hasUnenteredText(QWidget* field);
     QString shortcutsText() const;
     QString aboutText() const;
     void addRecentFile(const QString& path);

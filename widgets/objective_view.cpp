@@ -18,8 +18,10 @@ ObjectiveView::ObjectiveView(QWidget* parent) : QWidget(parent) {
     best_->setName(tr("best"));
     mean_ = new QtCharts::QLineSeries(this);
     mean_->setName(tr("mean"));
-    chart_ = makeLineChart(tr("Objective 1/(1+D) per iteration"), {best_, mean_}, tr("iteration"),
-                           tr("objective"), &x_, &y_, this);
+    // (no y title: the legend names the curves, the tool tip the objective)
+    chart_ = makeLineChart(tr("Objective 1/(1+D) per iteration: the best so far and the mean of "
+                              "the iteration"),
+                           {best_, mean_}, tr("iteration"), QString(), &x_, &y_, this);
     chart_->setMinimumSize(220, 150);
     table_ = new QTableWidget(0, 2, this);
     table_->setHorizontalHeaderLabels({tr("Parameter"), tr("Best value")});
@@ -38,11 +40,11 @@ void ObjectiveView::clear() {
     best_->clear();
     mean_->clear();
     table_->setRowCount(0);
-    niceAxisRange(x_, 0, 1, true);
+    niceAxisRange(x_, 1, 2, true);
     niceAxisRange(y_, 0, 1, false, 4);
 }
 
-void ObjectiveView::show(const std::vector<optim::LogRow>& rows, const QStringList& names) {
+void ObjectiveView::showRows(const std::vector<optim::LogRow>& rows, const QStringList& names) {
     // the curves, in one replace() per series
     QVector<QPointF> best, mean;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -57,9 +59,14 @@ void ObjectiveView::show(const std::vector<optim::LogRow>& rows, const QStringLi
     }
     best_->replace(best);
     mean_->replace(mean);
-    if (lo <= hi)
-        niceAxisRange(y_, lo, hi, false, 4);
-    niceAxisRange(x_, 0, rows.empty() ? 1.0 : std::max<double>(1, rows.back().iteration), true);
+    // (a flat curve gets a range of a few percent around it: round labels that fit)
+    if (lo <= hi) {
+        const double pad = std::max(0.0, 0.05 * std::max(std::abs(hi), 1e-3) - (hi - lo)) / 2;
+        niceAxisRange(y_, lo - pad, hi + pad, false, 4);
+    }
+    const double first = rows.empty() ? 1.0 : static_cast<double>(rows.front().iteration);
+    const double last = rows.empty() ? 2.0 : static_cast<double>(rows.back().iteration);
+    niceAxisRange(x_, first, std::max(first + 1, last), true);
 
     // the best parameters
     const Eigen::VectorXd x = rows.empty() ? Eigen::VectorXd() : rows.back().bestX;

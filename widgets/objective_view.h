@@ -25,7 +25,7 @@ public:
     explicit ObjectiveView(QWidget* parent = nullptr);
 
     /// Draws rows (in order) and the best point of the last one, its parameters called names.
-    void show(const std::vector<optim::LogRow>& rows, const QStringList& names);
+    void showRows(const std::vector<optim::LogRow>& rows, const QStringList& names);
     /// Draws nothing.
     void clear();
 

@@ -1,6 +1,7 @@
 #include "widgets/optimization_panel.h"
 
 #include "core/util/error.h"
+#include "sim/gait_evaluation.h"
 #include "sim/optimization_session.h"
 #include "sim/remote_run.h"
 #include "widgets/objective_view.h"
@@ -8,6 +9,7 @@
 
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QLineEdit>
 #include <QPushButton>
 #include <QStackedWidget>
 #include <QTabWidget>
@@ -108,6 +110,7 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     layout->addWidget(starts_);
 
     connect(local_, &LocalRunForm::problem, this, &OptimizationPanel::fail);
+    connect(checkpointEdit(), &QLineEdit::textChanged, this, &OptimizationPanel::updateButtons);
     connect(mode_, &QTabWidget::currentChanged, runButtons_, &QStackedWidget::setCurrentIndex);
     connect(start_, &QPushButton::clicked, this, &OptimizationPanel::start);
     connect(pause_, &QPushButton::clicked, this, [this](bool checked) {
@@ -191,6 +194,22 @@ void OptimizationPanel::setConfig(const model::RobotConfig& config) {
     config_ = config;
     if (newSpec && !isRunning())
         local_->setSpec(config.optimizer);
+    // the last local run's results belong to other open parameters: they go
+    if (isRunning() || isRemote() || remoteRows_ || rows_.empty())
+        return;
+    QStringList names;
+    try {
+        names = sim::parameterSpace(config).names();
+    } catch (const Error&) {
+    }
+    if (names != names_) {
+        clearCurve();
+        names_.clear();
+        updateButtons();
+        showProgress(
+            tr("The design's open parameters changed: the last run's results were "
+               "cleared."));
+    }
 }
 
 bool OptimizationPanel::setSetting(const QString& name, const QString& value) {
@@ -322,7 +341,7 @@ void OptimizationPanel::flushCurve() {
     if (!curveDirty_)
         return;
     curveDirty_ = false;
-    results_->show(rows_, names_);
+    results_->showRows(rows_, names_);
 }
 
 void OptimizationPanel::showLocalProgress(const sim::SessionProgress& p) {
@@ -516,7 +535,7 @@ void OptimizationPanel::updateButtons() {
     const bool remote = isRemote();
     const bool pausing = isPauseRequested();
     start_->setEnabled(!running && !remote);
-    resume_->setEnabled(!running && !remote);
+    resume_->setEnabled(!running && !remote && !checkpointEdit()->text().trimmed().isEmpty());
     stop_->setEnabled(running);
     pause_->setEnabled(running && session_->state() != sim::SessionState::Checking);
     startPause_->setCurrentWidget(running ? pause_ : start_);

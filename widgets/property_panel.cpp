@@ -128,7 +128,8 @@ void PropertyPanel::showModule(const model::RobotDesign& design, const QString& 
         pose_[i]->setValue(m && !m->connection ? pose[i] : 0.0);
         pose_[i]->setEnabled(m && !m->connection);
     }
-    delete_->setEnabled(m && m->connection);
+    // (the root too: asked, the editor says why it stays)
+    delete_->setEnabled(m != nullptr);
     updating_ = false;
 }
 

@@ -47,7 +47,7 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
            "quarter with 4x the solver iterations, and compare the mean distances"));
     speed_ = new QComboBox(this);
     joint_ = new QComboBox(this);
-    speed_->addItems({tr("\u00d71 (real time)"), tr("\u00d74"), tr("As fast as possible")});
+    speed_->addItems({tr("\u00d71 (real time)"), tr("\u00d74"), tr("Fastest")});
     // (narrow docks: the boxes shrink, their choices stay readable in the drop-down)
     for (QComboBox* box : {speed_, joint_})
         box->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
@@ -79,12 +79,12 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     angle_->setName(tr("servo angle"));
     distance_ = new QLineSeries(this);
     distance_->setName(tr("distance"));
-    traceView_ = makeLineChart(tr("Neuron output and servo angle [\u00b0]"),
-                               {output_, target_, angle_}, tr("time [s]"), tr("angle [\u00b0]"),
-                               &traceX_, &traceY_, this);
-    distanceView_ = makeLineChart(tr("Distance covered by the centre of mass [m]"), {distance_},
-                                  tr("time [s]"), tr("distance [m]"), &distanceX_, &distanceY_,
-                                  this);
+    traceView_ =
+        makeLineChart(tr("Neuron output and servo angle [\u00b0]"), {output_, target_, angle_},
+                      tr("time [s]"), tr("angle [\u00b0]"), &traceX_, &traceY_, this);
+    distanceView_ =
+        makeLineChart(tr("Distance covered by the centre of mass [m]"), {distance_}, tr("time [s]"),
+                      tr("distance [m]"), &distanceX_, &distanceY_, this);
     niceAxisRange(traceX_, 0, kTraceWindow);
     niceAxisRange(distanceX_, 0, kTraceWindow);
     outputPoints_ = std::make_unique<SeriesBuffer>(output_, kMaxPoints);

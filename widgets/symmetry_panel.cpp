@@ -4,6 +4,7 @@
 #include "widgets/role_colours.h"
 
 #include <QGridLayout>
+#include <QHBoxLayout>
 #include <QLabel>
 #include <QListWidget>
 #include <QPushButton>
@@ -22,15 +23,23 @@ QString swatch(const QColor& c) {
 }  // namespace
 
 SymmetryPanel::SymmetryPanel(QWidget* parent) : QWidget(parent) {
-    auto* layout = new QVBoxLayout(this);
+    // three columns, for the wide bottom dock: the analysis and its actions, then the
+    // labelled graph, then the plain module tree
     analyse_ = new QPushButton(tr("A&nalyse structure"), this);
-    layout->addWidget(analyse_);
     summary_ = new QLabel(this);
     summary_->setWordWrap(true);
     summary_->setTextFormat(Qt::RichText);
-    layout->addWidget(summary_);
+    summary_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+    apply_ = new QPushButton(tr("Apply most symmetric &posture"), this);
+    apply_->setToolTip(tr("Set the body joints to the posture found (one undo step)"));
+    feedback_ = new QLabel(this);
+    feedback_->setWordWrap(true);
+    auto* actions = new QVBoxLayout;
+    actions->addWidget(analyse_);
+    actions->addWidget(summary_, 1);
+    actions->addWidget(apply_);
+    actions->addWidget(feedback_);
 
-    // the two graphs side by side: a column each
     auto* graphs = new QGridLayout;
     labelledTitle_ = new QLabel(this);
     labelledTitle_->setWordWrap(true);
@@ -52,25 +61,26 @@ SymmetryPanel::SymmetryPanel(QWidget* parent) : QWidget(parent) {
         list->setToolTip(
             tr("Module pairs exchanged by an involution at the most symmetric posture, with "
                "the distance of T\u00b2 from the identity; select one to see it in 3D"));
-    graphs->addWidget(labelledTitle_, 0, 0);
-    graphs->addWidget(plainTitle_, 0, 1);
+    // per graph: its title over two lists side by side, generators and pairs
+    graphs->addWidget(labelledTitle_, 0, 0, 1, 2);
+    graphs->addWidget(plainTitle_, 0, 2, 1, 2);
     graphs->addWidget(new QLabel(tr("Generators:"), this), 1, 0);
-    graphs->addWidget(new QLabel(tr("Generators:"), this), 1, 1);
+    graphs->addWidget(new QLabel(tr("Symmetric pairs:"), this), 1, 1);
+    graphs->addWidget(new QLabel(tr("Generators:"), this), 1, 2);
+    graphs->addWidget(new QLabel(tr("More leg pairs:"), this), 1, 3);
     graphs->addWidget(generators_, 2, 0);
-    graphs->addWidget(plainGenerators_, 2, 1);
-    graphs->addWidget(new QLabel(tr("Symmetric pairs:"), this), 3, 0);
-    graphs->addWidget(new QLabel(tr("Symmetric leg pairs:"), this), 3, 1);
-    graphs->addWidget(pairs_, 4, 0);
-    graphs->addWidget(plainPairs_, 4, 1);
+    graphs->addWidget(pairs_, 2, 1);
+    graphs->addWidget(plainGenerators_, 2, 2);
+    graphs->addWidget(plainPairs_, 2, 3);
     graphs->setRowStretch(2, 1);
-    graphs->setRowStretch(4, 2);
-    layout->addLayout(graphs, 1);
-    apply_ = new QPushButton(tr("Apply most symmetric &posture"), this);
-    apply_->setToolTip(tr("Set the body joints to the posture found (one undo step)"));
-    layout->addWidget(apply_);
-    feedback_ = new QLabel(this);
-    feedback_->setWordWrap(true);
-    layout->addWidget(feedback_);
+    for (QListWidget* list : {generators_, pairs_, plainGenerators_, plainPairs_})
+        list->setMinimumHeight(60);
+    plainPairs_->setToolTip(plainPairs_->toolTip() +
+                            tr(" (pairs of the plain tree that are not already labelled-graph "
+                               "pairs)"));
+    auto* layout = new QHBoxLayout(this);
+    layout->addLayout(actions, 2);
+    layout->addLayout(graphs, 5);
 
     connect(analyse_, &QPushButton::clicked, this, &SymmetryPanel::analyse);
     connect(apply_, &QPushButton::clicked, this, [this] {
@@ -158,7 +168,8 @@ bool SymmetryPanel::analyse() {
     fillGenerators(plainGenerators_, a.plain);
     fillPairs(pairs_, a.symmetricPairs);
     fillPairs(plainPairs_, a.plainSymmetricPairs);
-    apply_->setEnabled(!a.posture.joints.empty());
+    // (nothing to apply without a candidate pair: the posture is the design's)
+    apply_->setEnabled(!a.posture.joints.empty() && !a.candidates.empty());
     return true;
 }
 

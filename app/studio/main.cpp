@@ -50,8 +50,8 @@ int main(int argc, char** argv) {
         QStringLiteral("OUT.png"));
     const QCommandLineOption after(
         QStringLiteral("screenshot-after"),
-        QStringLiteral("With --screenshot and --play: seconds of simulation to wait before the "
-                       "picture (default 3)."),
+        QStringLiteral("With --screenshot and --play: seconds to wait after the simulation "
+                       "starts before the picture (wall-clock time; default 3)."),
         QStringLiteral("S"), QStringLiteral("3"));
     parser.addOptions({play, screenshot, after});
     parser.addPositionalArgument(QStringLiteral("file"), QStringLiteral("Configuration to open."),

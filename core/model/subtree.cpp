@@ -82,6 +82,9 @@ EditResult pasteSubtree(RobotDesign& design, const Subtree& subtree, const QStri
     for (size_t i = 0; i < subtree.modules.size(); ++i) {
         Module m = subtree.modules[i];
         m.id = moduleId.value(m.id);
+        // (a name says where a module sits: the copy's is the original's, marked)
+        if (!m.name.isEmpty())
+            m.name = QStringLiteral("%1 (copy)").arg(m.name);
         if (i == 0) {
             m.connection->parent = parent;
             m.connection->parentFace = parentFace;

@@ -23,7 +23,8 @@ struct Subtree {
 Subtree copySubtree(const RobotDesign& design, const QString& id);
 
 /// Attaches a copy of subtree at parentFace of parent, turned as the copy was (the child face
-/// and rotation of its root). Modules and neurons get fresh ids (the old id with "_2", "_3", ...);
+/// and rotation of its root). Modules and neurons get fresh ids (the old id with "_2", "_3", ...)
+/// and names marked "(copy)";
 /// neurons keep their parameters and share groups, so a copied leg optimizes with its
 /// original, but lose a gait template's "leg" index. Refuses a used face, an unknown parent and
 /// a copy that would share space with a module. *ids receives the new modules' ids, root first.

@@ -87,6 +87,11 @@ private Q_SLOTS:
         view.setLivePoses(shifted(design, Eigen::Vector3d(0.5, -0.2, 0.1)));
         QVERIFY((view.camera().target - (start + Eigen::Vector3d(0.5, -0.2, 0))).norm() < 1e-9);
         QVERIFY((view.shownCentre() - view.camera().target).head<2>().norm() < 0.2);
+        // back to the design (a reset, the next loop): the camera where it was
+        view.clearLivePoses();
+        QVERIFY((view.camera().target - start).norm() < 1e-9);
+        view.setLivePoses(design);
+        view.setLivePoses(shifted(design, Eigen::Vector3d(0.5, -0.2, 0.1)));
 
         // toggled off: the camera stays
         view.followBox()->setChecked(false);

@@ -544,6 +544,17 @@ private Q_SLOTS:
         QVERIFY(at("leg_c.j0").x() < at("leg_d.j0").x());
         QVERIFY(at("leg_d.j0").x() < at("leg_a.j0").x());
         QVERIFY(at("leg_a.j0").x() < at("leg_b.j0").x());
+        // each body neuron over the legs it drives: the links from the body do not cross
+        std::vector<std::pair<QPointF, QPointF>> bodyToLeg;
+        for (const auto& n : r.config->design.network().neurons)
+            for (const auto& l : n.links)
+                if (at(l.from.toLatin1().constData()).y() < at(n.id.toLatin1().constData()).y())
+                    bodyToLeg.push_back({layout.centres.at(l.from), layout.centres.at(n.id)});
+        QCOMPARE(int(bodyToLeg.size()), 4);
+        for (const auto& [p1, q1] : bodyToLeg)
+            for (const auto& [p2, q2] : bodyToLeg)
+                if (p1.x() < p2.x())
+                    QVERIFY(q1.x() < q2.x());
         QCOMPARE(layout.headings.front().text, QStringLiteral("body"));
         QVERIFY(std::any_of(layout.headings.begin(), layout.headings.end(),
                             [](const auto& h) { return h.text == QLatin1String("leg_c (LF)"); }));
@@ -674,7 +685,7 @@ private Q_SLOTS:
         QVERIFY(trot);
         trot->trigger();
         QCOMPARE(w.document()->undoStack()->count(), 1);
-        QVERIFY(w.statusBar()->currentMessage().contains(QStringLiteral("gait trot")));
+        QVERIFY(w.statusBar()->currentMessage().contains(QStringLiteral("coupled as a trot")));
 
         // what the command line writes for the same file and gait, read back
         symmetry::CpgDesignSettings settings;

@@ -481,9 +481,20 @@ private Q_SLOTS:
         QTest::keyClick(spin, Qt::Key_Z, Qt::ControlModifier);
         QCOMPARE(w.document()->design().module(QStringLiteral("leg_a"))->joints[0], 0.0);
         QCOMPARE(w.document()->undoStack()->index(), 0);
+        // the status bar says what went back
+        QVERIFY2(w.lastMessage().startsWith(QStringLiteral("Undone: Set leg_a J0 to 45")),
+                 qPrintable(w.lastMessage()));
         QCOMPARE(spin->value(), 0.0);
         QTest::keyClick(spin, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
         QCOMPARE(w.document()->design().module(QStringLiteral("leg_a"))->joints[0], 45.0);
+        // text typed and not entered yet: Ctrl+Z undoes the typing, not the design
+        const int index = w.document()->undoStack()->index();
+        spin->selectAll();
+        QTest::keyClicks(spin, QStringLiteral("30"));
+        QTest::keyClick(spin, Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(w.document()->undoStack()->index(), index);
+        QCOMPARE(w.document()->design().module(QStringLiteral("leg_a"))->joints[0], 45.0);
+        QVERIFY(!spin->text().startsWith(QStringLiteral("30")));
         // the name field too
         w.propertyPanel()->nameEdit()->setFocus();
         QTest::keyClick(w.propertyPanel()->nameEdit(), Qt::Key_Z, Qt::ControlModifier);
@@ -525,10 +536,10 @@ private Q_SLOTS:
         del->trigger();
         QCOMPARE(w.confirmQuestions.size(), 2);
         QVERIFY(!w.document()->design().module(QStringLiteral("leg_b")));
-        // the root: Delete is disabled, and asked anyway it says why
+        // the root stays, and Delete says why
         w.selectModule(QStringLiteral("body"));
-        QVERIFY(!del->isEnabled());
-        w.deleteModule(QStringLiteral("body"));
+        QVERIFY(del->isEnabled());
+        del->trigger();
         QVERIFY(w.document()->design().module(QStringLiteral("body")));
         QVERIFY2(w.lastMessage().contains(QStringLiteral("root module")),
                  qPrintable(w.lastMessage()));

@@ -126,7 +126,7 @@ private Q_SLOTS:
             r.bestX = Eigen::VectorXd::Constant(2, i);
             rows.push_back(r);
         }
-        view.show(rows, {QStringLiteral("amplitude"), QStringLiteral("phase")});
+        view.showRows(rows, {QStringLiteral("amplitude"), QStringLiteral("phase")});
         QCOMPARE(view.bestSeries()->count(), 7);
         QCOMPARE(view.meanSeries()->count(), 6);  // (no mean where every evaluation failed)
         QCOMPARE(view.bestTable()->rowCount(), 2);
@@ -137,7 +137,7 @@ private Q_SLOTS:
         auto* x = qobject_cast<QtCharts::QValueAxis*>(view.bestSeries()->attachedAxes().value(0));
         QVERIFY(x && y);
         QVERIFY(y->min() <= 0.5 / 7 && y->max() >= 0.8);
-        QCOMPARE(x->min(), 0.0);
+        QCOMPARE(x->min(), 1.0);
         QVERIFY(x->max() >= 7);
         QCOMPARE(x->labelFormat(), QStringLiteral("%.0f"));
         view.clear();

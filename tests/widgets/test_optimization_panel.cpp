@@ -264,8 +264,20 @@ private Q_SLOTS:
         QTRY_VERIFY_WITH_TIMEOUT(
             w.simulationPanel()->lastSnapshot() && w.simulationPanel()->lastSnapshot()->steps > 0,
             kRunTimeout);
-        // the design itself is unchanged
+        // the design itself is unchanged, and the gait plays at its own pace
         QCOMPARE(w.document()->undoStack()->count(), 0);
+        QCOMPARE(w.simulationPanel()->speedBox()->currentIndex(),
+                 int(widgets::SimulationPanel::Speed::RealTime));
+
+        // another design with other open parameters: the results go
+        const auto single =
+            model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/single.xml"));
+        QVERIFY(single.config);
+        w.document()->reset(*single.config, QString());
+        QVERIFY(opt->rows().empty());
+        QCOMPARE(opt->bestSeries()->count(), 0);
+        QVERIFY(!opt->applyButton()->isEnabled());
+        QVERIFY(opt->progressLabel()->text().contains(QStringLiteral("changed")));
     }
 
     // closing the window during a run stops it
