@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.16)
-project(RoombotsStudio VERSION 0.1.0 LANGUAGES CXX)
+project(RoombotsStudio VERSION 0.2.0 LANGUAGES CXX
+  DESCRIPTION "Assemble Roombots modular robots, design their CPG, simulate and optimize their gaits")
+include(GNUInstallDirs)
 
 # build options
 option(ROOMBOTS_BUILD_GUI "Build the widgets library and roombots-studio" ON)
@@ -64,6 +66,8 @@ message(STATUS "MPI support (roombots optimize --mpi): ${ROOMBOTS_HAVE_MPI}")
 # a single definition so that every layer finds the DTD and the example configs
 set(ROOMBOTS_RESOURCES_DIR ${PROJECT_SOURCE_DIR}/resources)
 set(ROOMBOTS_CONFIGS_DIR ${PROJECT_SOURCE_DIR}/configs)
+# installed: PREFIX/share/roombots-studio (core/util/data_files.h finds it from PREFIX/bin)
+set(ROOMBOTS_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/roombots-studio)
 
 add_subdirectory(core)
 add_subdirectory(sim)
@@ -76,3 +80,34 @@ if(ROOMBOTS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# what `cmake --install` puts in place besides the programs (app/CMakeLists.txt)
+install(FILES resources/roombot_config.dtd resources/catalog.xml
+  DESTINATION ${ROOMBOTS_DATA_INSTALL_DIR})
+install(DIRECTORY configs/ DESTINATION ${ROOMBOTS_DATA_INSTALL_DIR}/configs
+  FILES_MATCHING PATTERN "*.xml" PATTERN "*.dtd")
+install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/roombots-studio)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/roombots-studio/docs)
+if(ROOMBOTS_BUILD_GUI)
+  install(FILES resources/roombots-studio.desktop
+    DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+  install(FILES resources/roombots-studio.svg
+    DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+endif()
+
+# a Debian package: cpack -G DEB in the build folder (Depends from the linked libraries)
+set(CPACK_PACKAGE_NAME roombots-studio)
+set(CPACK_PACKAGE_VENDOR "The Roombots Studio developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
+set(CPACK_GENERATOR DEB)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "The Roombots Studio developers <roombots-studio@localhost>")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
+  "Roombots Studio: a desktop application (roombots-studio) and a command-line tool
+(roombots) to assemble Roombots modular robots, give them a Central Pattern Generator,
+simulate them in ODE and learn their gaits by optimization, locally, with an optimizer
+server and remote workers, or on MPI.")
+include(CPack)

@@ -6,6 +6,10 @@ target_link_libraries(roombots_core PUBLIC Qt5::Core Qt5::Xml Qt5::Network Eigen
 
 # each subsystem lists its own sources
 add_subdirectory(util)
+# the source tree: where an uninstalled build finds its examples and the DTD (a source
+# property of this folder, where the target is made)
+set_property(SOURCE util/data_files.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  ROOMBOTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_subdirectory(model)
 add_subdirectory(cpg)
 add_subdirectory(optim)

@@ -5,6 +5,7 @@
 #include "core/symmetry/cpg_design.h"
 #include "core/symmetry/structural_graph.h"
 #include "core/util/atomic_file.h"
+#include "core/util/data_files.h"
 #include "core/util/error.h"
 #include "sim/export/exporters.h"
 #include "sim/gait_evaluation.h"
@@ -25,6 +26,7 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QCloseEvent>
+#include <QDir>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -238,6 +240,15 @@ void MainWindow::createActions() {
     });
     openAction->setShortcut(QKeySequence::Open);
     recentMenu_ = file->addMenu(tr("Open &Recent"));
+    // the example robots, wherever the programs are installed
+    QMenu* examples = file->addMenu(tr("Open E&xample"));
+    const QDir examplesDir(examplesDirectory());
+    for (const QString& f : examplesDir.entryList({QStringLiteral("*.xml")}, QDir::Files)) {
+        const QString path = examplesDir.filePath(f);
+        examples->addAction(QFileInfo(f).completeBaseName(), this, [this, path] { openFile(path); })
+            ->setToolTip(path);
+    }
+    examples->setEnabled(!examples->isEmpty());
     QAction* saveAction = file->addAction(tr("&Save"), this, [this] { save(); });
     saveAction->setShortcut(QKeySequence::Save);
     QAction* saveAsAction = file->addAction(tr("Save &As\u2026"), this, [this] { saveAs(); });

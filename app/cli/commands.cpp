@@ -1,6 +1,7 @@
 #include "app/cli/commands.h"
 
 #include "app/cli/cli_util.h"
+#include "core/util/data_files.h"
 
 #include <QCoreApplication>
 
@@ -51,6 +52,13 @@ QString usage() {
         "  -v, --version  show the version\n"
         "\n"
         "Run 'roombots <command> --help' for the options of a command.\n");
+    // where the examples and the file format are, installed or in the source tree
+    const QString examples = examplesDirectory(), format = formatDirectory();
+    if (!examples.isEmpty())
+        text += QStringLiteral("\nExample robots: %1\n").arg(examples);
+    if (!format.isEmpty())
+        text += QStringLiteral("File format: %1/roombot_config.dtd (XML catalog: %1/catalog.xml)\n")
+                    .arg(format);
     return text;
 }
 

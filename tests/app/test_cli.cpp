@@ -4,32 +4,25 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
+#include "tests/support/support.h"
+
 #include <QtTest>
 
 namespace {
 
+// the command-line tool (tests/support)
 struct Run {
     int exitCode = -1;
     QString out;
     QString err;
 };
-
-Run roombots(const QStringList& args) {
-    QProcess p;
-    p.start(QStringLiteral(ROOMBOTS_CLI), args);
-    Run r;
-    if (!p.waitForFinished(60000)) {
-        p.kill();
-        return r;
-    }
-    r.exitCode = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2;
-    r.out = QString::fromUtf8(p.readAllStandardOutput());
-    r.err = QString::fromUtf8(p.readAllStandardError());
-    return r;
+Run cli(const QStringList& args) {
+    const roombots::testing::CliRun r = roombots::testing::runCli(args, 60000);
+    return {r.exitCode, r.outText(), r.err};
 }
 
 QString config(const char* name) {
-    return QStringLiteral(ROOMBOTS_CONFIGS_DIR "/") + QLatin1String(name);
+    return roombots::testing::examplePath(QLatin1String(name));
 }
 
 }  // namespace
@@ -38,7 +31,7 @@ class TestCli : public QObject {
     Q_OBJECT
 private Q_SLOTS:
     void helpListsCommands() {
-        const Run r = roombots({QStringLiteral("--help")});
+        const Run r = cli({QStringLiteral("--help")});
         QCOMPARE(r.exitCode, 0);
         for (const char* c : {"validate", "info", "optimize"})
             QVERIFY2(r.out.contains(QLatin1String(c)), qPrintable(r.out));
@@ -46,7 +39,7 @@ private Q_SLOTS:
 
     void commandHelp() {
         for (const char* c : {"validate", "info"}) {
-            const Run r = roombots({QLatin1String(c), QStringLiteral("--help")});
+            const Run r = cli({QLatin1String(c), QStringLiteral("--help")});
             QCOMPARE(r.exitCode, 0);
             QVERIFY2(r.out.startsWith(QStringLiteral("Usage: roombots ") + QLatin1String(c)),
                      qPrintable(r.out));
@@ -54,11 +47,11 @@ private Q_SLOTS:
     }
 
     void unknownCommandFails() {
-        const Run r = roombots({QStringLiteral("fly")});
+        const Run r = cli({QStringLiteral("fly")});
         QVERIFY(r.exitCode != 0);
         QVERIFY(r.err.contains(QStringLiteral("unknown command 'fly'")));
-        QVERIFY(roombots({}).exitCode != 0);
-        const Run bad = roombots({QStringLiteral("info"), QStringLiteral("--frobnicate")});
+        QVERIFY(cli({}).exitCode != 0);
+        const Run bad = cli({QStringLiteral("info"), QStringLiteral("--frobnicate")});
         QCOMPARE(bad.exitCode, 2);
         QVERIFY(bad.err.contains(QStringLiteral("frobnicate")));
     }
@@ -67,7 +60,7 @@ private Q_SLOTS:
         QStringList files;
         for (const char* f : {"quadruped.xml", "single.xml", "snake.xml", "hexapod.xml", "car.xml"})
             files << config(f);
-        const Run r = roombots(QStringList{QStringLiteral("validate")} + files);
+        const Run r = cli(QStringList{QStringLiteral("validate")} + files);
         QCOMPARE(r.exitCode, 0);
         QCOMPARE(r.out.count(QStringLiteral(": valid")), 5);
     }
@@ -82,19 +75,19 @@ private Q_SLOTS:
             "j0=\"x\"/></module>\n"
             "</module_tree></roombot_config>\n");
         f.close();
-        const Run r = roombots({QStringLiteral("validate"), config("single.xml"), bad});
+        const Run r = cli({QStringLiteral("validate"), config("single.xml"), bad});
         QCOMPARE(r.exitCode, 1);
         QVERIFY2(r.err.startsWith(bad + QStringLiteral(":3:")), qPrintable(r.err));
         QVERIFY(r.err.contains(QStringLiteral("'j0'")));
         const Run missing =
-            roombots({QStringLiteral("validate"), dir.filePath(QStringLiteral("none.xml"))});
+            cli({QStringLiteral("validate"), dir.filePath(QStringLiteral("none.xml"))});
         QCOMPARE(missing.exitCode, 1);
         QVERIFY(missing.err.contains(QStringLiteral("cannot open")));
     }
 
     void infoJson() {
         const Run r =
-            roombots({QStringLiteral("info"), config("quadruped.xml"), QStringLiteral("--json")});
+            cli({QStringLiteral("info"), config("quadruped.xml"), QStringLiteral("--json")});
         QCOMPARE(r.exitCode, 0);
         const QJsonObject o = QJsonDocument::fromJson(r.out.toUtf8()).object();
         QCOMPARE(o.value(QStringLiteral("modules")).toArray().size(), 5);
@@ -114,7 +107,7 @@ private Q_SLOTS:
     }
 
     void infoTable() {
-        const Run r = roombots({QStringLiteral("info"), config("hexapod.xml")});
+        const Run r = cli({QStringLiteral("info"), config("hexapod.xml")});
         QCOMPARE(r.exitCode, 0);
         QVERIFY(r.out.contains(QStringLiteral("9 modules, 27 joints, 6 neurons")));
         QVERIFY(r.out.contains(QStringLiteral("leg_amplitude")));

@@ -3,33 +3,20 @@
 #include <QDir>
 #include <QProcess>
 #include <QTemporaryDir>
+#include "tests/support/support.h"
+
 #include <QtTest>
 
 namespace {
 
-struct Run {
-    int exitCode = -1;
-    QByteArray out;
-    QString err;
-};
-
-Run roombots(const QStringList& args) {
-    QProcess p;
-    p.start(QStringLiteral(ROOMBOTS_CLI), args);
-    Run r;
-    if (!p.waitForFinished(120000)) {
-        p.kill();
-        p.waitForFinished();
-        return r;
-    }
-    r.exitCode = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2;
-    r.out = p.readAllStandardOutput();
-    r.err = QString::fromUtf8(p.readAllStandardError());
-    return r;
+// the command-line tool (tests/support)
+using Run = roombots::testing::CliRun;
+Run cli(const QStringList& args) {
+    return roombots::testing::runCli(args, 120000);
 }
 
 QString config(const QString& name) {
-    return QStringLiteral(ROOMBOTS_CONFIGS_DIR "/") + name;
+    return roombots::testing::examplePath(name);
 }
 
 }  // namespace
@@ -47,13 +34,13 @@ private slots:
         for (const QString& f : files)
             for (const QString& format :
                  {QStringLiteral("wbt"), QStringLiteral("urdf"), QStringLiteral("mjcf")}) {
-                const Run toStdout = roombots(
-                    {QStringLiteral("export"), config(f), QStringLiteral("--format"), format});
+                const Run toStdout =
+                    cli({QStringLiteral("export"), config(f), QStringLiteral("--format"), format});
                 QVERIFY2(toStdout.exitCode == 0, qPrintable(toStdout.err));
                 const QString path = dir.filePath(f + QLatin1Char('.') + format);
                 const Run toFile =
-                    roombots({QStringLiteral("export"), config(f), QStringLiteral("--format"),
-                              format, QStringLiteral("-o"), path});
+                    cli({QStringLiteral("export"), config(f), QStringLiteral("--format"), format,
+                         QStringLiteral("-o"), path});
                 QVERIFY2(toFile.exitCode == 0, qPrintable(toFile.err));
                 QVERIFY(toFile.out.isEmpty());
                 QFile written(path);
@@ -69,8 +56,8 @@ private slots:
     }
 
     void unknownFormat() {
-        const Run r = roombots({QStringLiteral("export"), config(QStringLiteral("single.xml")),
-                                QStringLiteral("--format"), QStringLiteral("sdf")});
+        const Run r = cli({QStringLiteral("export"), config(QStringLiteral("single.xml")),
+                           QStringLiteral("--format"), QStringLiteral("sdf")});
         QCOMPARE(r.exitCode, 2);
         QVERIFY(r.out.isEmpty());
         QVERIFY2(r.err.contains(QLatin1String("unknown format 'sdf'")) &&
@@ -79,14 +66,13 @@ private slots:
     }
 
     void missingFormatOrFile() {
-        Run r = roombots({QStringLiteral("export"), config(QStringLiteral("single.xml"))});
+        Run r = cli({QStringLiteral("export"), config(QStringLiteral("single.xml"))});
         QCOMPARE(r.exitCode, 2);
         QVERIFY(r.err.contains(QLatin1String("--format")));
-        r = roombots(
-            {QStringLiteral("export"), QStringLiteral("--format"), QStringLiteral("urdf")});
+        r = cli({QStringLiteral("export"), QStringLiteral("--format"), QStringLiteral("urdf")});
         QCOMPARE(r.exitCode, 2);
-        r = roombots({QStringLiteral("export"), QStringLiteral("/nonexistent/robot.xml"),
-                      QStringLiteral("--format"), QStringLiteral("urdf")});
+        r = cli({QStringLiteral("export"), QStringLiteral("/nonexistent/robot.xml"),
+                 QStringLiteral("--format"), QStringLiteral("urdf")});
         QCOMPARE(r.exitCode, 1);
         QVERIFY(r.err.contains(QLatin1String("/nonexistent/robot.xml")));
     }
@@ -100,15 +86,15 @@ private slots:
         f.write("<roombot_config version=\"1\"><module_tree>");
         f.close();
         const QString out = dir.filePath(QStringLiteral("out.urdf"));
-        const Run r = roombots({QStringLiteral("export"), bad, QStringLiteral("--format"),
-                                QStringLiteral("urdf"), QStringLiteral("-o"), out});
+        const Run r = cli({QStringLiteral("export"), bad, QStringLiteral("--format"),
+                           QStringLiteral("urdf"), QStringLiteral("-o"), out});
         QCOMPARE(r.exitCode, 1);
         QVERIFY2(r.err.contains(QLatin1String("bad.xml:")), qPrintable(r.err));
         QVERIFY(!QFile::exists(out));
     }
 
     void listedInHelp() {
-        const Run r = roombots({QStringLiteral("--help")});
+        const Run r = cli({QStringLiteral("--help")});
         QCOMPARE(r.exitCode, 0);
         QVERIFY(r.out.contains("export"));
     }

@@ -5,21 +5,16 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
+#include "tests/support/support.h"
+
 #include <QtTest>
 
 namespace {
 
-struct Run {
-    int exitCode = -1;
-    QByteArray out;
-    QString err;
-};
-
-Run roombots(const QStringList& args) {
-    QProcess p;
-    p.start(QStringLiteral(ROOMBOTS_CLI), QStringList{QStringLiteral("optimize")} + args);
-    p.waitForFinished(120000);
-    return {p.exitCode(), p.readAllStandardOutput(), QString::fromUtf8(p.readAllStandardError())};
+// the command-line tool (tests/support)
+using Run = roombots::testing::CliRun;
+Run cli(const QStringList& args) {
+    return roombots::testing::runCli(QStringList{QStringLiteral("optimize")} + args, 120000);
 }
 
 }  // namespace
@@ -28,8 +23,8 @@ class TestCliOptimize : public QObject {
     Q_OBJECT
 private Q_SLOTS:
     void jsonResult() {
-        const Run r = roombots({"--function", "sphere", "--dimension", "5", "--budget", "3000",
-                                "--algorithm", "cmaes", "--seed", "4", "--json"});
+        const Run r = cli({"--function", "sphere", "--dimension", "5", "--budget", "3000",
+                           "--algorithm", "cmaes", "--seed", "4", "--json"});
         QCOMPARE(r.exitCode, 0);
         const QJsonObject o = QJsonDocument::fromJson(r.out).object();
         QCOMPARE(o.value("evaluations").toInt(), 3000);
@@ -42,7 +37,7 @@ private Q_SLOTS:
     }
 
     void plainResult() {
-        const Run r = roombots({"--function", "rastrigin", "--dimension", "3", "--budget", "200"});
+        const Run r = cli({"--function", "rastrigin", "--dimension", "3", "--budget", "200"});
         QCOMPARE(r.exitCode, 0);
         const QString out = QString::fromUtf8(r.out);
         QVERIFY(out.contains(QStringLiteral("best_objective: ")));
@@ -55,8 +50,8 @@ private Q_SLOTS:
         for (const char* algorithm : {"pso", "cmaes", "powell", "random"}) {
             const QStringList args{"--function", "rosenbrock",  "--dimension", "6",     "--budget",
                                    "2000",       "--algorithm", algorithm,     "--json"};
-            const Run one = roombots(args + QStringList{"--threads", "1"});
-            const Run four = roombots(args + QStringList{"--threads", "4"});
+            const Run one = cli(args + QStringList{"--threads", "1"});
+            const Run four = cli(args + QStringList{"--threads", "4"});
             QCOMPARE(one.exitCode, 0);
             // everything but the wall time
             QJsonObject a = QJsonDocument::fromJson(one.out).object();
@@ -76,7 +71,7 @@ private Q_SLOTS:
         const QStringList args{"--function", "ellipsoid",     "--dimension", "4",
                                "--budget",   "400",           "--algorithm", "pso",
                                "--set",      "swarm_size=20", "--json"};
-        const Run a = roombots(args + QStringList{"--log", csv, "--checkpoint", checkpoint});
+        const Run a = cli(args + QStringList{"--log", csv, "--checkpoint", checkpoint});
         QCOMPARE(a.exitCode, 0);
         QFile f(csv);
         QVERIFY(f.open(QIODevice::ReadOnly));
@@ -85,14 +80,14 @@ private Q_SLOTS:
                  QByteArray("iteration,evaluations,best,mean,spread,failures,x0,x1,x2,x3"));
         QCOMPARE(lines.size(), 1 + 400 / 20);
         QVERIFY(QFile::exists(checkpoint));
-        const Run b = roombots(args + QStringList{"--log", jsonl});
+        const Run b = cli(args + QStringList{"--log", jsonl});
         QFile j(jsonl);
         QVERIFY(j.open(QIODevice::ReadOnly));
         const QList<QByteArray> rows = j.readAll().trimmed().split('\n');
         QCOMPARE(rows.size(), 20);
         QCOMPARE(QJsonDocument::fromJson(rows.last()).object().value("evaluations").toInt(), 400);
         // resuming a finished run gives its result again
-        const Run c = roombots(args + QStringList{"--resume", checkpoint});
+        const Run c = cli(args + QStringList{"--resume", checkpoint});
         QCOMPARE(c.exitCode, 0);
         QCOMPARE(QJsonDocument::fromJson(c.out).object().value("best_objective"),
                  QJsonDocument::fromJson(a.out).object().value("best_objective"));
@@ -132,14 +127,14 @@ private Q_SLOTS:
     void badArguments() {
         QFETCH(QStringList, args);
         QFETCH(QString, message);
-        const Run r = roombots(args);
+        const Run r = cli(args);
         QCOMPARE(r.exitCode, 2);
         QVERIFY2(r.err.contains(message), qPrintable(r.err));
         QVERIFY(r.out.isEmpty());
     }
 
     void helpStatesTheFunctions() {
-        const Run r = roombots({"--help"});
+        const Run r = cli({"--help"});
         QCOMPARE(r.exitCode, 0);
         const QString help = QString::fromUtf8(r.out);
         for (const char* name : {"sphere", "ellipsoid", "rosenbrock", "rastrigin", "schwefel"})

@@ -4,33 +4,20 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
+#include "tests/support/support.h"
+
 #include <QtTest>
 
 namespace {
 
-struct Run {
-    int exitCode = -1;
-    QByteArray out;
-    QString err;
-};
-
-Run roombots(const QStringList& args) {
-    QProcess p;
-    p.start(QStringLiteral(ROOMBOTS_CLI), args);
-    Run r;
-    if (!p.waitForFinished(300000)) {
-        p.kill();
-        p.waitForFinished();
-        return r;
-    }
-    r.exitCode = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2;
-    r.out = p.readAllStandardOutput();
-    r.err = QString::fromUtf8(p.readAllStandardError());
-    return r;
+// the command-line tool (tests/support)
+using Run = roombots::testing::CliRun;
+Run cli(const QStringList& args) {
+    return roombots::testing::runCli(args, 300000);
 }
 
 QString config(const char* name) {
-    return QStringLiteral(ROOMBOTS_CONFIGS_DIR "/") + QLatin1String(name);
+    return roombots::testing::examplePath(QLatin1String(name));
 }
 
 // a copy of an example with a shorter simulated duration
@@ -55,8 +42,8 @@ class TestCliSim : public QObject {
 private Q_SLOTS:
     void simulateJson() {
         const Run r =
-            roombots({QStringLiteral("simulate"), config("snake.xml"), QStringLiteral("--duration"),
-                      QStringLiteral("2"), QStringLiteral("--json")});
+            cli({QStringLiteral("simulate"), config("snake.xml"), QStringLiteral("--duration"),
+                 QStringLiteral("2"), QStringLiteral("--json")});
         QCOMPARE(r.exitCode, 0);
         const QJsonObject o = QJsonDocument::fromJson(r.out).object();
         for (const char* key :
@@ -76,9 +63,8 @@ private Q_SLOTS:
         const QStringList args = {QStringLiteral("simulate"), config("snake.xml"),
                                   QStringLiteral("--duration"), QStringLiteral("1"),
                                   QStringLiteral("--json")};
-        const Run one = roombots(args);
-        const Run three =
-            roombots(args + QStringList{QStringLiteral("--trials"), QStringLiteral("3")});
+        const Run one = cli(args);
+        const Run three = cli(args + QStringList{QStringLiteral("--trials"), QStringLiteral("3")});
         QCOMPARE(one.exitCode, 0);
         QCOMPARE(three.exitCode, 0);
         const QJsonObject a = QJsonDocument::fromJson(one.out).object();
@@ -91,8 +77,8 @@ private Q_SLOTS:
         const double mean = (runs[0].toDouble() + runs[1].toDouble() + runs[2].toDouble()) / 3;
         QVERIFY(std::abs(b.value(QStringLiteral("distance")).toDouble() - mean) < 1e-12);
 
-        const Run bad = roombots({QStringLiteral("simulate"), config("snake.xml"),
-                                  QStringLiteral("--trials"), QStringLiteral("0")});
+        const Run bad = cli({QStringLiteral("simulate"), config("snake.xml"),
+                             QStringLiteral("--trials"), QStringLiteral("0")});
         QCOMPARE(bad.exitCode, 2);
         QVERIFY2(bad.err.contains(QStringLiteral("--trials")), qPrintable(bad.err));
     }
@@ -105,8 +91,8 @@ private Q_SLOTS:
                                   QStringLiteral("--headings"),  QStringLiteral("2"),
                                   QStringLiteral("--settings"),  QStringLiteral("2/10,1/20"),
                                   QStringLiteral("--json")};
-        const Run one = roombots(args + QStringList{QStringLiteral("--threads"), "1"});
-        const Run two = roombots(args + QStringList{QStringLiteral("--threads"), "2"});
+        const Run one = cli(args + QStringList{QStringLiteral("--threads"), "1"});
+        const Run two = cli(args + QStringList{QStringLiteral("--threads"), "2"});
         QCOMPARE(one.exitCode, 0);
         QCOMPARE(two.exitCode, 0);
         QCOMPARE(one.out, two.out);
@@ -132,9 +118,9 @@ private Q_SLOTS:
         QCOMPARE(o.value(QStringLiteral("converged")).toBool(), error <= 0.05);
 
         // the text report names the verdict; the defaults come from the file (1 ms / 40)
-        const Run text = roombots({QStringLiteral("convergence"), config("single.xml"),
-                                   QStringLiteral("--duration"), QStringLiteral("0.2"),
-                                   QStringLiteral("--headings"), QStringLiteral("1")});
+        const Run text =
+            cli({QStringLiteral("convergence"), config("single.xml"), QStringLiteral("--duration"),
+                 QStringLiteral("0.2"), QStringLiteral("--headings"), QStringLiteral("1")});
         QCOMPARE(text.exitCode, 0);
         const QString report = QString::fromUtf8(text.out);
         QVERIFY2(report.contains(QStringLiteral("1ms/40")) &&
@@ -147,11 +133,11 @@ private Q_SLOTS:
 
         // with a setting at the first one's step and the reference's iterations, the JSON
         // splits the error into the iterations' and the time step's
-        const Run split = roombots({QStringLiteral("convergence"), config("single.xml"),
-                                    QStringLiteral("--duration"), QStringLiteral("0.5"),
-                                    QStringLiteral("--headings"), QStringLiteral("2"),
-                                    QStringLiteral("--settings"), QStringLiteral("2/5,2/20,1/20"),
-                                    QStringLiteral("--json")});
+        const Run split =
+            cli({QStringLiteral("convergence"), config("single.xml"), QStringLiteral("--duration"),
+                 QStringLiteral("0.5"), QStringLiteral("--headings"), QStringLiteral("2"),
+                 QStringLiteral("--settings"), QStringLiteral("2/5,2/20,1/20"),
+                 QStringLiteral("--json")});
         QCOMPARE(split.exitCode, 0);
         const QJsonObject so = QJsonDocument::fromJson(split.out).object();
         const QJsonArray sr = so.value(QStringLiteral("settings")).toArray();
@@ -169,28 +155,27 @@ private Q_SLOTS:
     }
 
     void convergenceBadInput() {
-        const Run setting =
-            roombots({QStringLiteral("convergence"), config("single.xml"),
-                      QStringLiteral("--settings"), QStringLiteral("1/40,0.5/abc")});
+        const Run setting = cli({QStringLiteral("convergence"), config("single.xml"),
+                                 QStringLiteral("--settings"), QStringLiteral("1/40,0.5/abc")});
         QCOMPARE(setting.exitCode, 2);
         QVERIFY2(setting.err.contains(QStringLiteral("0.5/abc")), qPrintable(setting.err));
-        const Run single = roombots({QStringLiteral("convergence"), config("single.xml"),
-                                     QStringLiteral("--settings"), QStringLiteral("1/40")});
+        const Run single = cli({QStringLiteral("convergence"), config("single.xml"),
+                                QStringLiteral("--settings"), QStringLiteral("1/40")});
         QCOMPARE(single.exitCode, 2);
         QVERIFY2(single.err.contains(QStringLiteral("at least two")), qPrintable(single.err));
         // 4 ms does not divide the 10-ms control step: it would run the CPG every 12 ms
-        const Run step = roombots({QStringLiteral("convergence"), config("single.xml"),
-                                   QStringLiteral("--settings"), QStringLiteral("4/40,1/40")});
+        const Run step = cli({QStringLiteral("convergence"), config("single.xml"),
+                              QStringLiteral("--settings"), QStringLiteral("4/40,1/40")});
         QCOMPARE(step.exitCode, 2);
         QVERIFY2(step.err.contains(QStringLiteral("--settings: 4ms/40")) &&
                      step.err.contains(QStringLiteral("10 ms")),
                  qPrintable(step.err));
-        const Run headings = roombots({QStringLiteral("convergence"), config("single.xml"),
-                                       QStringLiteral("--headings"), QStringLiteral("0")});
+        const Run headings = cli({QStringLiteral("convergence"), config("single.xml"),
+                                  QStringLiteral("--headings"), QStringLiteral("0")});
         QCOMPARE(headings.exitCode, 2);
         QVERIFY2(headings.err.contains(QStringLiteral("--headings")), qPrintable(headings.err));
         const Run missing =
-            roombots({QStringLiteral("convergence"), QStringLiteral("/nonexistent.xml")});
+            cli({QStringLiteral("convergence"), QStringLiteral("/nonexistent.xml")});
         QCOMPARE(missing.exitCode, 1);
         QVERIFY(missing.err.contains(QStringLiteral("cannot open")));
     }
@@ -199,37 +184,37 @@ private Q_SLOTS:
         // --heading and --setting repeat one run of the convergence study, bit for bit (the
         // quadruped's distance depends on its heading and setting; a lone module's would not)
         const QString file = config("quadruped-optimized.xml");
-        const Run study = roombots(
-            {QStringLiteral("convergence"), file, QStringLiteral("--duration"), QStringLiteral("1"),
-             QStringLiteral("--headings"), QStringLiteral("4"), QStringLiteral("--settings"),
-             QStringLiteral("2/10,1/20"), QStringLiteral("--json")});
+        const Run study = cli({QStringLiteral("convergence"), file, QStringLiteral("--duration"),
+                               QStringLiteral("1"), QStringLiteral("--headings"),
+                               QStringLiteral("4"), QStringLiteral("--settings"),
+                               QStringLiteral("2/10,1/20"), QStringLiteral("--json")});
         QCOMPARE(study.exitCode, 0);
         const QJsonArray rows =
             QJsonDocument::fromJson(study.out).object().value(QStringLiteral("settings")).toArray();
         const QJsonArray coarse = rows[0].toObject().value(QStringLiteral("distances")).toArray();
         QCOMPARE(coarse.size(), 4);
         QVERIFY(coarse[0].toDouble() != coarse[1].toDouble());
-        const Run run = roombots({QStringLiteral("simulate"), file, QStringLiteral("--duration"),
-                                  QStringLiteral("1"), QStringLiteral("--heading"),
-                                  QStringLiteral("90"), QStringLiteral("--setting"),
-                                  QStringLiteral("2/10"), QStringLiteral("--json")});
+        const Run run =
+            cli({QStringLiteral("simulate"), file, QStringLiteral("--duration"),
+                 QStringLiteral("1"), QStringLiteral("--heading"), QStringLiteral("90"),
+                 QStringLiteral("--setting"), QStringLiteral("2/10"), QStringLiteral("--json")});
         QCOMPARE(run.exitCode, 0);
         const QJsonObject o = QJsonDocument::fromJson(run.out).object();
         QCOMPARE(o.value(QStringLiteral("time_step")).toDouble(), 0.002);
         QCOMPARE(o.value(QStringLiteral("distance")).toDouble(), coarse[1].toDouble());
 
-        const Run badSetting = roombots({QStringLiteral("simulate"), file,
-                                         QStringLiteral("--setting"), QStringLiteral("2/many")});
+        const Run badSetting = cli({QStringLiteral("simulate"), file, QStringLiteral("--setting"),
+                                    QStringLiteral("2/many")});
         QCOMPARE(badSetting.exitCode, 2);
         QVERIFY2(badSetting.err.contains(QStringLiteral("--setting")) &&
                      badSetting.err.contains(QStringLiteral("2/many")),
                  qPrintable(badSetting.err));
-        const Run badHeading = roombots({QStringLiteral("simulate"), file,
-                                         QStringLiteral("--heading"), QStringLiteral("north")});
+        const Run badHeading = cli({QStringLiteral("simulate"), file, QStringLiteral("--heading"),
+                                    QStringLiteral("north")});
         QCOMPARE(badHeading.exitCode, 2);
         QVERIFY2(badHeading.err.contains(QStringLiteral("--heading")), qPrintable(badHeading.err));
-        const Run badStep = roombots({QStringLiteral("simulate"), file, QStringLiteral("--setting"),
-                                      QStringLiteral("3/40")});
+        const Run badStep = cli({QStringLiteral("simulate"), file, QStringLiteral("--setting"),
+                                 QStringLiteral("3/40")});
         QCOMPARE(badStep.exitCode, 2);
         QVERIFY2(badStep.err.contains(QStringLiteral("--setting: 3ms/40")) &&
                      badStep.err.contains(QStringLiteral("divide")),
@@ -239,9 +224,9 @@ private Q_SLOTS:
     void simulateTrace() {
         QTemporaryDir dir;
         const QString csv = dir.filePath(QStringLiteral("trace.csv"));
-        const Run r = roombots({QStringLiteral("simulate"), config("quadruped.xml"),
-                                QStringLiteral("--duration"), QStringLiteral("1"),
-                                QStringLiteral("--trace"), csv});
+        const Run r =
+            cli({QStringLiteral("simulate"), config("quadruped.xml"), QStringLiteral("--duration"),
+                 QStringLiteral("1"), QStringLiteral("--trace"), csv});
         QCOMPARE(r.exitCode, 0);
         QFile f(csv);
         QVERIFY(f.open(QIODevice::ReadOnly));
@@ -256,12 +241,11 @@ private Q_SLOTS:
     }
 
     void simulateBadInput() {
-        const Run missing =
-            roombots({QStringLiteral("simulate"), QStringLiteral("/nonexistent.xml")});
+        const Run missing = cli({QStringLiteral("simulate"), QStringLiteral("/nonexistent.xml")});
         QCOMPARE(missing.exitCode, 1);
         QVERIFY(missing.err.contains(QStringLiteral("cannot open")));
-        const Run duration = roombots({QStringLiteral("simulate"), config("snake.xml"),
-                                       QStringLiteral("--duration"), QStringLiteral("-1")});
+        const Run duration = cli({QStringLiteral("simulate"), config("snake.xml"),
+                                  QStringLiteral("--duration"), QStringLiteral("-1")});
         QCOMPARE(duration.exitCode, 2);
         QVERIFY(duration.err.contains(QStringLiteral("--duration")));
     }
@@ -274,9 +258,8 @@ private Q_SLOTS:
                                QStringLiteral("--iterations"), QStringLiteral("3"),
                                QStringLiteral("--set"),        QStringLiteral("swarm_size=6"),
                                QStringLiteral("--json")};
-        const Run one =
-            roombots(args + QStringList{QStringLiteral("--threads"), QStringLiteral("1"),
-                                        QStringLiteral("--output"), best});
+        const Run one = cli(args + QStringList{QStringLiteral("--threads"), QStringLiteral("1"),
+                                               QStringLiteral("--output"), best});
         QCOMPARE(one.exitCode, 0);
         QVERIFY(one.err.contains(QStringLiteral("eval/s")));
         QVERIFY(one.err.contains(QStringLiteral("ETA")));
@@ -311,28 +294,27 @@ private Q_SLOTS:
                  lo < 0.9 * mean || hi > 1.1 * mean);
         // as text, from 2 starts; none with --check-starts 0
         const Run text =
-            roombots({QStringLiteral("optimize"), file, QStringLiteral("--iterations"),
-                      QStringLiteral("1"), QStringLiteral("--set"), QStringLiteral("swarm_size=6"),
-                      QStringLiteral("--check-starts"), QStringLiteral("2")});
+            cli({QStringLiteral("optimize"), file, QStringLiteral("--iterations"),
+                 QStringLiteral("1"), QStringLiteral("--set"), QStringLiteral("swarm_size=6"),
+                 QStringLiteral("--check-starts"), QStringLiteral("2")});
         QCOMPARE(text.exitCode, 0);
         QVERIFY2(text.out.contains("from 2 starts turned 180 degrees apart: mean "),
                  text.out.constData());
         const Run unchecked =
-            roombots(args + QStringList{QStringLiteral("--check-starts"), QStringLiteral("0")});
+            cli(args + QStringList{QStringLiteral("--check-starts"), QStringLiteral("0")});
         QCOMPARE(unchecked.exitCode, 0);
         QVERIFY(
             !QJsonDocument::fromJson(unchecked.out).object().contains(QStringLiteral("starts")));
         // the best gait written back is a valid configuration that walks that far
-        QCOMPARE(roombots({QStringLiteral("validate"), best}).exitCode, 0);
-        const Run replay = roombots({QStringLiteral("simulate"), best, QStringLiteral("--json")});
+        QCOMPARE(cli({QStringLiteral("validate"), best}).exitCode, 0);
+        const Run replay = cli({QStringLiteral("simulate"), best, QStringLiteral("--json")});
         QCOMPARE(QJsonDocument::fromJson(replay.out)
                      .object()
                      .value(QStringLiteral("objective"))
                      .toDouble(),
                  objective);
         // the same result on two threads
-        const Run two =
-            roombots(args + QStringList{QStringLiteral("--threads"), QStringLiteral("2")});
+        const Run two = cli(args + QStringList{QStringLiteral("--threads"), QStringLiteral("2")});
         QJsonObject b = QJsonDocument::fromJson(two.out).object();
         a.remove(QStringLiteral("wall_time"));
         b.remove(QStringLiteral("wall_time"));
@@ -348,13 +330,13 @@ private Q_SLOTS:
             "<roombot_config version=\"1\"><module_tree><module "
             "id=\"m\"/></module_tree></roombot_config>\n");
         f.close();
-        const Run none = roombots({QStringLiteral("optimize"), bad});
+        const Run none = cli({QStringLiteral("optimize"), bad});
         QCOMPARE(none.exitCode, 1);
         QVERIFY2(none.err.contains(QStringLiteral("no open parameters")), qPrintable(none.err));
         f.open(QIODevice::WriteOnly);
         f.write("<roombot_config version=\"1\"><module_tree>");
         f.close();
-        const Run broken = roombots({QStringLiteral("optimize"), bad});
+        const Run broken = cli({QStringLiteral("optimize"), bad});
         QCOMPARE(broken.exitCode, 1);
         QVERIFY(broken.err.startsWith(bad + QLatin1Char(':')));
     }

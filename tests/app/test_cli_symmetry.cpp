@@ -4,24 +4,24 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
+#include "tests/support/support.h"
+
 #include <QtTest>
 
 namespace {
 
+// the command-line tool (tests/support)
 struct Run {
     int code = -1;
     QByteArray out, err;
 };
-
-Run roombots(const QStringList& args) {
-    QProcess p;
-    p.start(QStringLiteral(ROOMBOTS_CLI), args);
-    p.waitForFinished(120000);
-    return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
+Run cli(const QStringList& args) {
+    const roombots::testing::CliRun r = roombots::testing::runCli(args, 120000);
+    return {r.exitCode, r.out, r.err.toUtf8()};
 }
 
 QString config(const char* name) {
-    return QStringLiteral(ROOMBOTS_CONFIGS_DIR "/%1.xml").arg(QString::fromLatin1(name));
+    return roombots::testing::examplePath(QLatin1String(name));
 }
 
 }  // namespace
@@ -31,7 +31,7 @@ class TestCliSymmetry : public QObject {
 private Q_SLOTS:
     void analyzeJson() {
         const Run r =
-            roombots({QStringLiteral("analyze"), config("quadruped"), QStringLiteral("--json")});
+            cli({QStringLiteral("analyze"), config("quadruped"), QStringLiteral("--json")});
         QCOMPARE(r.code, 0);
         const QJsonObject o = QJsonDocument::fromJson(r.out).object();
         QCOMPARE(o[QStringLiteral("root")].toString(), QStringLiteral("body"));
@@ -63,7 +63,7 @@ private Q_SLOTS:
     }
 
     void analyzeText() {
-        const Run r = roombots({QStringLiteral("analyze"), config("hexapod")});
+        const Run r = cli({QStringLiteral("analyze"), config("hexapod")});
         QCOMPARE(r.code, 0);
         QVERIFY(r.out.contains("root b1"));
         QVERIFY(r.out.contains("group of order 16"));
@@ -74,16 +74,16 @@ private Q_SLOTS:
         for (const char* name : {"quadruped", "snake", "hexapod"}) {
             const QString out = dir.filePath(QString::fromLatin1(name) + QStringLiteral(".xml"));
             const Run r =
-                roombots({QStringLiteral("design-cpg"), config(name), QStringLiteral("-o"), out});
+                cli({QStringLiteral("design-cpg"), config(name), QStringLiteral("-o"), out});
             QCOMPARE(r.code, 0);
-            QCOMPARE(roombots({QStringLiteral("validate"), out}).code, 0);
+            QCOMPARE(cli({QStringLiteral("validate"), out}).code, 0);
             // the open parameters: few, and the CPG drives the robot in a short simulation
-            const Run info = roombots({QStringLiteral("info"), out, QStringLiteral("--json")});
+            const Run info = cli({QStringLiteral("info"), out, QStringLiteral("--json")});
             const QJsonObject io = QJsonDocument::fromJson(info.out).object();
             QVERIFY(io[QStringLiteral("open_parameters")].toArray().size() <= 10);
             QVERIFY(io[QStringLiteral("neurons")].toInt() > 0);
-            const Run sim = roombots({QStringLiteral("simulate"), out, QStringLiteral("--duration"),
-                                      QStringLiteral("2"), QStringLiteral("--json")});
+            const Run sim = cli({QStringLiteral("simulate"), out, QStringLiteral("--duration"),
+                                 QStringLiteral("2"), QStringLiteral("--json")});
             QCOMPARE(sim.code, 0);
             const double d =
                 QJsonDocument::fromJson(sim.out).object()[QStringLiteral("distance")].toDouble();
@@ -92,8 +92,8 @@ private Q_SLOTS:
     }
 
     void designCpgToStandardOutput() {
-        const Run r = roombots({QStringLiteral("design-cpg"), config("snake"),
-                                QStringLiteral("--gait"), QStringLiteral("wave")});
+        const Run r = cli({QStringLiteral("design-cpg"), config("snake"), QStringLiteral("--gait"),
+                           QStringLiteral("wave")});
         QCOMPARE(r.code, 0);
         QVERIFY(r.out.startsWith("<?xml"));
         QVERIFY(r.out.contains("wave_bias"));
@@ -103,14 +103,14 @@ private Q_SLOTS:
         QTemporaryDir dir;
         const QString out = dir.filePath(QStringLiteral("out.xml"));
         // a gait that does not fit the robot
-        Run r = roombots({QStringLiteral("design-cpg"), config("hexapod"), QStringLiteral("--gait"),
-                          QStringLiteral("trot"), QStringLiteral("-o"), out});
+        Run r = cli({QStringLiteral("design-cpg"), config("hexapod"), QStringLiteral("--gait"),
+                     QStringLiteral("trot"), QStringLiteral("-o"), out});
         QCOMPARE(r.code, 1);
         QVERIFY(r.err.contains("needs 4 legs"));
         QVERIFY(!QFile::exists(out));
         // an unknown gait
-        r = roombots({QStringLiteral("design-cpg"), config("hexapod"), QStringLiteral("--gait"),
-                      QStringLiteral("gallop"), QStringLiteral("-o"), out});
+        r = cli({QStringLiteral("design-cpg"), config("hexapod"), QStringLiteral("--gait"),
+                 QStringLiteral("gallop"), QStringLiteral("-o"), out});
         QCOMPARE(r.code, 2);
         QVERIFY(!QFile::exists(out));
         // a broken file
@@ -119,12 +119,12 @@ private Q_SLOTS:
         QVERIFY(f.open(QIODevice::WriteOnly));
         f.write("<roombot_config version=\"1\"><module_tree>");
         f.close();
-        r = roombots({QStringLiteral("design-cpg"), broken, QStringLiteral("-o"), out});
+        r = cli({QStringLiteral("design-cpg"), broken, QStringLiteral("-o"), out});
         QCOMPARE(r.code, 1);
         QVERIFY(r.err.contains("broken.xml:"));
         QVERIFY(!QFile::exists(out));
-        QCOMPARE(roombots({QStringLiteral("analyze"), broken}).code, 1);
-        QCOMPARE(roombots({QStringLiteral("analyze")}).code, 2);
+        QCOMPARE(cli({QStringLiteral("analyze"), broken}).code, 1);
+        QCOMPARE(cli({QStringLiteral("analyze")}).code, 2);
     }
 };
 

@@ -1,5 +1,5 @@
 roombots_add_test(test_part_geometry SOURCES test_part_geometry.cpp LIBS roombots_sim LABELS sim)
-roombots_add_test(test_simulation SOURCES test_simulation.cpp LIBS roombots_sim LABELS sim)
+roombots_add_test(test_simulation SOURCES test_simulation.cpp LIBS roombots_sim LABELS sim slow)
 roombots_add_test(test_warm_start SOURCES test_warm_start.cpp LIBS roombots_sim LABELS sim)
 roombots_add_test(test_gait_evaluation SOURCES test_gait_evaluation.cpp LIBS roombots_sim LABELS sim)
 # exporters; MuJoCo loading of the MJCF only where MuJoCo is installed (libmujoco-dev)
@@ -14,3 +14,5 @@ else()
   message(STATUS "MuJoCo not found: test_export_mujoco not built (apt-get install libmujoco-dev)")
 endif()
 roombots_add_test(test_optimization_session SOURCES test_optimization_session.cpp LIBS roombots_sim LABELS sim)
+# the golden trajectories: any change of the physics changes their hashes
+roombots_add_test(test_golden SOURCES test_golden.cpp LIBS roombots_sim LABELS sim)

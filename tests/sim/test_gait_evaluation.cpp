@@ -4,6 +4,8 @@
 #include "sim/gait_evaluation.h"
 #include "sim/simulation.h"
 
+#include "tests/support/support.h"
+
 #include <QtTest>
 
 using namespace roombots;
@@ -11,11 +13,7 @@ using namespace roombots;
 namespace {
 
 model::RobotConfig loadConfig(const char* name) {
-    const auto r =
-        model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/") + QLatin1String(name));
-    if (!r.config)
-        qFatal("%s", qPrintable(r.errorText()));
-    return *r.config;
+    return testing::loadExample(QLatin1String(name));
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 
 #include <ode/ode.h>
 
+#include "tests/support/support.h"
+
 #include <QtTest>
 #include <set>
 #include <thread>
@@ -17,11 +19,7 @@ using namespace roombots;
 namespace {
 
 model::RobotConfig loadConfig(const char* name) {
-    const auto r =
-        model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/") + QLatin1String(name));
-    if (!r.config)
-        qFatal("%s", qPrintable(r.errorText()));
-    return *r.config;
+    return testing::loadExample(QLatin1String(name));
 }
 
 // a lone module without CPG at the given root pose and joints

@@ -606,6 +606,22 @@ private Q_SLOTS:
         QSettings().remove(QStringLiteral("layout"));
     }
 
+    // File > Open Example lists the shipped robots and opens them
+    void openExampleFromTheMenu() {
+        ScriptedWindow w;
+        QAction* examples = menuAction(w, QStringLiteral("Open Example"));
+        QVERIFY(examples && examples->menu());
+        QAction* hexapod = nullptr;
+        for (QAction* a : examples->menu()->actions())
+            if (a->text() == QLatin1String("hexapod"))
+                hexapod = a;
+        QVERIFY(hexapod);
+        QVERIFY(examples->menu()->actions().size() >= 5);
+        hexapod->trigger();
+        QCOMPARE(QFileInfo(w.document()->filePath()).fileName(), QStringLiteral("hexapod.xml"));
+        QVERIFY(w.document()->design().module(QStringLiteral("l1")));
+    }
+
     // Help lists the shortcuts (Save As on Ctrl+Shift+S among them) and says what this is
     void helpListsTheShortcuts() {
         ScriptedWindow w;

@@ -4,6 +4,8 @@
 
 #include <QDir>
 #include <QRegularExpression>
+#include "tests/support/support.h"
+
 #include <QtTest>
 #include <random>
 
@@ -12,12 +14,13 @@ using namespace roombots::model;
 namespace {
 
 std::vector<std::pair<QString, QByteArray>> examples() {
+    // (every example: at least the five shipped, so no loop below passes over none)
     std::vector<std::pair<QString, QByteArray>> out;
-    const QDir dir(QStringLiteral(ROOMBOTS_CONFIGS_DIR));
-    for (const QString& f : dir.entryList({QStringLiteral("*.xml")})) {
-        QFile file(dir.filePath(f));
-        if (file.open(QIODevice::ReadOnly))
-            out.emplace_back(f, file.readAll());
+    for (const QString& f : roombots::testing::exampleNames()) {
+        QFile file(roombots::testing::examplePath(f));
+        if (!file.open(QIODevice::ReadOnly))
+            qFatal("%s: %s", qPrintable(f), qPrintable(file.errorString()));
+        out.emplace_back(f, file.readAll());
     }
     return out;
 }
