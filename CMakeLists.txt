@@ -23,7 +23,13 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
-add_compile_options(-Wall -Wextra -Wpedantic)
+# the warnings every target of the project compiles with (roombots_layer, roombots_add_test);
+# ROOMBOTS_WERROR makes them errors (CI)
+option(ROOMBOTS_WERROR "Treat the project's warnings as errors" OFF)
+set(ROOMBOTS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
+if(ROOMBOTS_WERROR)
+  list(APPEND ROOMBOTS_WARNINGS -Werror)
+endif()
 if(ROOMBOTS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -62,6 +68,22 @@ elseif(NOT ROOMBOTS_WITH_MPI STREQUAL "OFF")
   message(FATAL_ERROR "ROOMBOTS_WITH_MPI must be AUTO, ON or OFF, got '${ROOMBOTS_WITH_MPI}'")
 endif()
 message(STATUS "MPI support (roombots optimize --mpi): ${ROOMBOTS_HAVE_MPI}")
+
+# roombots_layer(TARGET FOLDER): TARGET's headers are included as "FOLDER/name.h", by TARGET and
+# by what links it, and by nothing else: its include root is a folder of the build tree that
+# holds a link to FOLDER alone. So a layer that includes a header of a layer it does not link
+# (core reaching sim, sim reaching widgets, model reaching net) fails to compile, and the
+# dependencies between the libraries are the layering.
+function(roombots_layer target folder)
+  set(root ${PROJECT_BINARY_DIR}/include/${target})
+  get_filename_component(parent ${root}/${folder} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  if(NOT EXISTS ${root}/${folder})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
+  endif()
+  target_include_directories(${target} PUBLIC ${root})
+  target_compile_options(${target} PRIVATE ${ROOMBOTS_WARNINGS})
+endfunction()
 
 # a single definition so that every layer finds the DTD and the example configs
 set(ROOMBOTS_RESOURCES_DIR ${PROJECT_SOURCE_DIR}/resources)

@@ -25,10 +25,13 @@ install_packages() {
     fi
 }
 
-# configure (once) and build the given targets (all by default)
+# configure (once) and build the given targets (all by default); ROOMBOTS_CMAKE_ARGS adds
+# options to the configuration (CI: -DROOMBOTS_WERROR=ON)
 build() {
     local dir=$1; shift
     local cmake_args=()
+    read -r -a extra <<< "${ROOMBOTS_CMAKE_ARGS:-}"
+    cmake_args+=("${extra[@]}")
     while [ $# -gt 0 ] && [ "$1" != "--" ]; do cmake_args+=("$1"); shift; done
     [ "${1:-}" = "--" ] && shift
     export CCACHE_BASEDIR="$ROOT" CCACHE_NOHASHDIR=1

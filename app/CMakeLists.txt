@@ -1,7 +1,7 @@
 # the command-line tool: thin, every command lives in roombots_cli so tests can reach it
 add_library(roombots_cli STATIC)
-target_include_directories(roombots_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(roombots_cli PUBLIC roombots_core roombots_sim)
+roombots_layer(roombots_cli app/cli)
+target_link_libraries(roombots_cli PUBLIC roombots_sim roombots_symmetry)
 target_sources(roombots_cli PRIVATE
   cli/commands.h cli/commands.cpp
   cli/cli_util.h cli/cli_util.cpp
@@ -27,11 +27,13 @@ endif()
 add_executable(roombots cli/main.cpp)
 target_compile_definitions(roombots PRIVATE ROOMBOTS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(roombots PRIVATE roombots_cli)
+target_compile_options(roombots PRIVATE ${ROOMBOTS_WARNINGS})
 install(TARGETS roombots RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(ROOMBOTS_BUILD_GUI)
   add_executable(roombots-studio studio/main.cpp)
   target_link_libraries(roombots-studio PRIVATE roombots_widgets)
+  target_compile_options(roombots-studio PRIVATE ${ROOMBOTS_WARNINGS})
   target_compile_definitions(roombots-studio PRIVATE ROOMBOTS_VERSION="${PROJECT_VERSION}")
   install(TARGETS roombots-studio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

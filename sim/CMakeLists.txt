@@ -1,7 +1,7 @@
 # roombots_sim: the ODE world built from a robot model. Knows no GUI.
 add_library(roombots_sim STATIC)
-target_include_directories(roombots_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(roombots_sim PUBLIC roombots_core PkgConfig::ODE)
+roombots_layer(roombots_sim sim)
+target_link_libraries(roombots_sim PUBLIC roombots_model roombots_optim roombots_net PkgConfig::ODE)
 target_sources(roombots_sim PRIVATE
   ode_thread.h ode_thread.cpp
   part_geometry.h part_geometry.cpp

@@ -3,7 +3,8 @@ add_custom_target(roombots_sanitized_tests)
 
 # what the tests share: the CLI runner, the examples, loop guards (tests/support)
 add_library(roombots_test_support STATIC support/support.h support/support.cpp)
-target_link_libraries(roombots_test_support PUBLIC roombots_core Qt5::Core)
+roombots_layer(roombots_test_support tests/support)
+target_link_libraries(roombots_test_support PUBLIC roombots_model Qt5::Core)
 target_compile_definitions(roombots_test_support PRIVATE
   ROOMBOTS_CONFIGS_DIR="${ROOMBOTS_CONFIGS_DIR}"
   ROOMBOTS_CLI="$<TARGET_FILE:roombots>")
@@ -18,6 +19,7 @@ function(roombots_add_test name)
     set(T_TIMEOUT 300)
   endif()
   add_executable(${name} ${T_SOURCES})
+  target_compile_options(${name} PRIVATE ${ROOMBOTS_WARNINGS})
   target_link_libraries(${name} PRIVATE ${T_LIBS} roombots_test_support Qt5::Test)
   target_compile_definitions(${name} PRIVATE
     ROOMBOTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -31,6 +33,11 @@ function(roombots_add_test name)
     add_dependencies(roombots_sanitized_tests ${name})
   endif()
 endfunction()
+
+# the sources as .clang-format says
+add_test(NAME test_format COMMAND bash ${PROJECT_SOURCE_DIR}/tests/check_format.sh
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_format PROPERTIES LABELS format TIMEOUT 120)
 
 add_subdirectory(core)
 add_subdirectory(sim)

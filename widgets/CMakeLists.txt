@@ -1,7 +1,7 @@
 # roombots_widgets: views and item models. Never touches ODE objects directly.
 add_library(roombots_widgets STATIC)
-target_include_directories(roombots_widgets PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(roombots_widgets PUBLIC roombots_core roombots_sim
+roombots_layer(roombots_widgets widgets)
+target_link_libraries(roombots_widgets PUBLIC roombots_sim roombots_symmetry
   Qt5::Widgets Qt5::3DCore Qt5::3DRender Qt5::3DExtras Qt5::3DInput Qt5::Charts)
 target_sources(roombots_widgets PRIVATE
   main_window.h main_window.cpp

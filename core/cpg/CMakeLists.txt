@@ -1,5 +1,5 @@
-# sources of core/cpg
-target_sources(roombots_core PRIVATE
+# roombots_cpg: the CPG models (phase and Hopf oscillators), networks, gait templates
+add_library(roombots_cpg STATIC
   network_spec.h
   model.h model.cpp
   model_registry.h model_registry.cpp
@@ -10,3 +10,5 @@ target_sources(roombots_core PRIVATE
   network.h network.cpp
   serialization.h serialization.cpp
 )
+roombots_layer(roombots_cpg core/cpg)
+target_link_libraries(roombots_cpg PUBLIC roombots_util Eigen3::Eigen)

@@ -38,9 +38,9 @@ struct LinkSpec {
 
 /// A neuron (oscillator) driving one joint of one module.
 struct NeuronSpec {
-    QString id;      ///< unique in the robot, e.g. "leg_lf.j0"
-    QString module;  ///< id of the module whose joint it drives
-    int joint = 0;   ///< 0, 1 or 2: J0, J1, J2 of that module
+    QString id;                ///< unique in the robot, e.g. "leg_lf.j0"
+    QString module;            ///< id of the module whose joint it drives
+    int joint = 0;             ///< 0, 1 or 2: J0, J1, J2 of that module
     double sign = 1.0;         ///< servo target = sign * output + servo_offset (report 3.1.2)
     double servoOffset = 0.0;  ///< degrees
     ParamMap params;

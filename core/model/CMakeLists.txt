@@ -1,4 +1,5 @@
-target_sources(roombots_core PRIVATE
+# roombots_model: the robot design, kinematics, configuration files, edits
+add_library(roombots_model STATIC
   module.h module.cpp
   robot_design.h robot_design.cpp
   kinematics.h kinematics.cpp
@@ -7,3 +8,5 @@ target_sources(roombots_core PRIVATE
   cpg_edit.h cpg_edit.cpp
   subtree.h subtree.cpp
 )
+roombots_layer(roombots_model core/model)
+target_link_libraries(roombots_model PUBLIC roombots_cpg Eigen3::Eigen)

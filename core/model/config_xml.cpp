@@ -108,12 +108,12 @@ bool buildTree(const QByteArray& data, Context& ctx, Node& root, QString& descri
                 break;
             case QXmlStreamReader::Characters:
                 if (!xml.isWhitespace()) {
-                    const QString where = stack.empty()
+                    const QString place = stack.empty()
                                               ? QStringLiteral("outside the root element")
                                               : QStringLiteral("in <%1>").arg(stack.back()->name);
                     ctx.error(line, column,
                               QStringLiteral("unexpected text '%1' %2")
-                                  .arg(xml.text().toString().trimmed().left(40), where));
+                                  .arg(xml.text().toString().trimmed().left(40), place));
                     return false;
                 }
                 break;

@@ -1,8 +1,10 @@
-# sources of core/net: the optimizer-server protocol, server, worker and observer (Qt Network)
-target_sources(roombots_core PRIVATE
+# roombots_net: the optimizer-server protocol, server, worker and observer (Qt Network)
+add_library(roombots_net STATIC
   protocol.h protocol.cpp
   connection.h connection.cpp
   optimizer_server.h optimizer_server.cpp
   worker.h worker.cpp
   observer_client.h observer_client.cpp
 )
+roombots_layer(roombots_net core/net)
+target_link_libraries(roombots_net PUBLIC roombots_optim Qt5::Network)

@@ -1,5 +1,5 @@
-# sources of core/optim: ask/tell optimizers, evaluation back-ends, checkpoints, logs
-target_sources(roombots_core PRIVATE
+# roombots_optim: ask/tell optimizers, evaluation back-ends, checkpoints, logs
+add_library(roombots_optim STATIC
   random.h random.cpp
   parameter_space.h parameter_space.cpp
   settings.h settings.cpp
@@ -18,3 +18,5 @@ target_sources(roombots_core PRIVATE
   optimization_log.h optimization_log.cpp
   test_functions.h test_functions.cpp
 )
+roombots_layer(roombots_optim core/optim)
+target_link_libraries(roombots_optim PUBLIC roombots_util Eigen3::Eigen)

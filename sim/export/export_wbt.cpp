@@ -54,7 +54,8 @@ QByteArray exportWebots(const model::RobotConfig& config) {
 
     // header and world
     w(QStringLiteral("#VRML_SIM R2023b utf8"));
-    w(QStringLiteral("# Roombots robot %1 exported by Roombots Studio (format wbt, the worldMaker).")
+    w(QStringLiteral(
+          "# Roombots robot %1 exported by Roombots Studio (format wbt, the worldMaker).")
           .arg(str(config.name)));
     w(
         QStringLiteral("# Units: metres, radians, kilograms. A Solid per rigid body (parts fused "

@@ -3,7 +3,7 @@ roombots_add_test(test_simulation SOURCES test_simulation.cpp LIBS roombots_sim 
 roombots_add_test(test_warm_start SOURCES test_warm_start.cpp LIBS roombots_sim LABELS sim)
 roombots_add_test(test_gait_evaluation SOURCES test_gait_evaluation.cpp LIBS roombots_sim LABELS sim)
 # exporters; MuJoCo loading of the MJCF only where MuJoCo is installed (libmujoco-dev)
-roombots_add_test(test_export SOURCES test_export.cpp LIBS roombots_sim LABELS sim)
+roombots_add_test(test_export SOURCES test_export.cpp LIBS roombots_sim Qt5::Xml LABELS sim)
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
 find_library(MUJOCO_LIBRARY mujoco)
 if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)

@@ -131,13 +131,13 @@ private slots:
                 const int ours = QString::fromLatin1(mj_id2name(m, mjOBJ_BODY, b)).mid(4).toInt();
                 const Eigen::Isometry3d& p = want[static_cast<size_t>(ours)];
                 const Eigen::Vector3d x(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
-                Eigen::Matrix3d r;
+                Eigen::Matrix3d rotation;
                 for (int i = 0; i < 3; ++i)
                     for (int k = 0; k < 3; ++k)
-                        r(i, k) = d->xmat[9 * b + 3 * i + k];
+                        rotation(i, k) = d->xmat[9 * b + 3 * i + k];
                 worstPosition = std::max(worstPosition, (x - p.translation()).norm());
-                worstRotation =
-                    std::max(worstRotation, Eigen::AngleAxisd(r.transpose() * p.linear()).angle());
+                worstRotation = std::max(
+                    worstRotation, Eigen::AngleAxisd(rotation.transpose() * p.linear()).angle());
             }
         }
         mj_deleteData(d);

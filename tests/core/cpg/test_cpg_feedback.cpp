@@ -2,7 +2,7 @@
 // 0.8 Hz with a large amplitude, the RMS error between neuron output and servo angle is clearly
 // lower with feedback than without; a servo that keeps up is hardly disturbed.
 #include "core/cpg/network.h"
-#include "tests/core/cpg/cpg_test_util.h"
+#include "cpg_test_util.h"
 
 #include <QtTest>
 

@@ -6,7 +6,7 @@
 #include "core/cpg/network.h"
 #include "core/cpg/phase_oscillator.h"
 #include "core/util/error.h"
-#include "tests/core/cpg/cpg_test_util.h"
+#include "cpg_test_util.h"
 
 #include <QtTest>
 

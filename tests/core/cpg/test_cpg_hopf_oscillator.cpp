@@ -5,7 +5,7 @@
 
 #include "core/cpg/gait.h"
 #include "core/cpg/network.h"
-#include "tests/core/cpg/cpg_test_util.h"
+#include "cpg_test_util.h"
 
 #include <QtTest>
 #include <algorithm>

@@ -7,7 +7,7 @@
 #include "core/cpg/phase_oscillator.h"
 #include "core/model/config_xml.h"
 #include "core/util/error.h"
-#include "tests/core/cpg/cpg_test_util.h"
+#include "cpg_test_util.h"
 
 #include <QDir>
 #include <QtTest>

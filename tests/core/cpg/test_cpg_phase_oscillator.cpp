@@ -3,7 +3,7 @@
 #include "core/cpg/phase_oscillator.h"
 
 #include "core/cpg/network.h"
-#include "tests/core/cpg/cpg_test_util.h"
+#include "cpg_test_util.h"
 
 #include <QtTest>
 

@@ -5,7 +5,7 @@
 
 #include "core/cpg/network.h"
 #include "core/util/error.h"
-#include "tests/core/cpg/cpg_test_util.h"
+#include "cpg_test_util.h"
 
 #include <QDataStream>
 #include <QtTest>
