@@ -2,7 +2,7 @@
 # evaluation back-ends (optim), the optimizer-server protocol (net), the structure analysis
 # and CPG design (symmetry), shared utilities (util). Qt Core and Network, Eigen and bliss:
 # never QtGui, QtWidgets or a physics engine. One library per folder, linked as
-#   util <- cpg <- model <- symmetry,   util <- optim <- net
+#   util <- cpg <- model <- symmetry,   util <- optim <- net,   optim <- model
 # (roombots_core is all of them).
 add_subdirectory(util)
 add_subdirectory(cpg)

@@ -128,33 +128,10 @@ GaitResult evaluateGait(const model::RobotConfig& config, double duration,
     return total;
 }
 
-optim::ParameterSpace parameterSpace(const model::RobotConfig& config) {
-    std::vector<optim::Dimension> dims;
-    for (const model::OpenParameter& p : model::openParameters(config.design))
-        dims.push_back({p.name, p.min, p.max, p.targets});
-    return optim::ParameterSpace(dims);
-}
-
-model::RobotConfig withParameters(const model::RobotConfig& config, const Eigen::VectorXd& x) {
-    const std::vector<model::OpenParameter> open = model::openParameters(config.design);
-    if (x.size() != static_cast<Eigen::Index>(open.size()))
-        throw Error(
-            QStringLiteral("expected %1 parameter values, got %2").arg(open.size()).arg(x.size()));
-    model::RobotConfig c = config;
-    cpg::NetworkSpec net = c.design.network();
-    for (size_t i = 0; i < open.size(); ++i)
-        for (const QString& key : open[i].targets)
-            model::applyParameter(net, key, x[static_cast<Eigen::Index>(i)]);
-    const model::EditResult r = c.design.setNetwork(net);
-    if (!r.ok())
-        throw Error(r.reason());
-    return c;
-}
-
 GaitCalculator::GaitCalculator(model::RobotConfig config) : config_(std::move(config)) {}
 
 optim::Evaluation GaitCalculator::evaluate(const Eigen::VectorXd& x) {
-    const GaitResult r = evaluateGait(withParameters(config_, x));
+    const GaitResult r = evaluateGait(model::withParameters(config_, x));
     if (!r.ok)
         return optim::Evaluation::failure(r.error);
     return optim::Evaluation::success(r.objective);

@@ -2,11 +2,12 @@
 // Gait evaluation (report section 3.1.2): simulate a configuration for T seconds and measure the
 // horizontal distance D covered by the centre of mass (after an optional settle time);
 // objective 1 / (1 + D), minimized. GaitCalculator makes that an OFCalculator over the
-// configuration's open parameters, for every optimizer and evaluation back-end.
+// configuration's open parameters (core/model/parameters.h), for every optimizer and
+// evaluation back-end.
 
 #include "core/model/config.h"
+#include "core/model/parameters.h"
 #include "core/optim/of_calculator.h"
-#include "core/optim/parameter_space.h"
 
 #include <functional>
 #include <vector>
@@ -50,12 +51,6 @@ model::RobotConfig turnedStart(const model::RobotConfig& config, double degrees)
 /// become a failed result (naming the trial).
 GaitResult evaluateGait(const model::RobotConfig& config, double duration = 0,
                         const StepObserver& observer = {});
-
-/// The search space of a configuration: its open parameters.
-optim::ParameterSpace parameterSpace(const model::RobotConfig& config);
-
-/// The configuration with the open parameters set to x (in parameterSpace() order).
-model::RobotConfig withParameters(const model::RobotConfig& config, const Eigen::VectorXd& x);
 
 /// Objective 1 / (1 + D) of a configuration's open parameters. Thread-safe: every call builds
 /// its own world.

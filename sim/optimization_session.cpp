@@ -17,7 +17,7 @@ namespace roombots::sim {
 
 OptimizationProblem gaitProblem(const model::RobotConfig& config) {
     OptimizationProblem p;
-    p.space = parameterSpace(config);
+    p.space = model::parameterSpace(config);
     if (p.space.size() == 0)
         throw Error(QStringLiteral("the configuration has no open parameters to optimize"));
     p.objective = std::make_shared<GaitCalculator>(config);
@@ -211,7 +211,7 @@ SessionResult OptimizationSession::run() {
                           result.run.bestParameters.size() == problem_.space.size();
         if (gait && !settings_.outputPath.isEmpty()) {
             const model::RobotConfig best =
-                withParameters(*problem_.config, result.run.bestParameters);
+                model::withParameters(*problem_.config, result.run.bestParameters);
             QString error;
             if (!model::saveConfigFile(best, settings_.outputPath, &error))
                 throw Error(error);
@@ -223,7 +223,7 @@ SessionResult OptimizationSession::run() {
             }
             setState(SessionState::Checking);
             result.starts =
-                checkFromStarts(withParameters(*problem_.config, result.run.bestParameters),
+                checkFromStarts(model::withParameters(*problem_.config, result.run.bestParameters),
                                 settings_.checkStarts, checkThreads(), &stopRequested_);
         }
     } catch (const Error& e) {

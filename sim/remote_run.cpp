@@ -118,8 +118,8 @@ std::optional<QString> RemoteRun::unusableFor(const model::RobotConfig& design) 
             "The server's config could not be read here: its best parameters cannot be "
             "used.");
     try {
-        const optim::ParameterSpace remote = parameterSpace(*config_);
-        const optim::ParameterSpace local = parameterSpace(design);
+        const optim::ParameterSpace remote = model::parameterSpace(*config_);
+        const optim::ParameterSpace local = model::parameterSpace(design);
         if (remote == local)
             return std::nullopt;
         const QString none = tr("none");
@@ -139,7 +139,7 @@ void RemoteRun::onConnected() {
         model::parseConfig(observer_->config(), QStringLiteral("config of %1").arg(address_));
     try {
         if (r.config) {
-            names_ = parameterSpace(*r.config).names();
+            names_ = model::parameterSpace(*r.config).names();
             config_ = *r.config;
         }
     } catch (const Error&) {

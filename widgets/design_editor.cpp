@@ -134,9 +134,9 @@ model::EditResult DesignEditor::applyParameters(const Eigen::VectorXd& parameter
             model::RobotConfig config = document_->config();
             config.design = d;
             try {
-                if (sim::parameterSpace(config).size() != parameters.size())
+                if (model::parameterSpace(config).size() != parameters.size())
                     return model::EditResult::refused(tr("the open parameters changed"));
-                d = sim::withParameters(config, parameters).design;
+                d = model::withParameters(config, parameters).design;
             } catch (const Error& e) {
                 return model::EditResult::refused(e.message());
             }

@@ -604,11 +604,11 @@ void MainWindow::watchParameters(const Eigen::VectorXd& parameters) {
     // the design with these parameters, playing in the simulation view
     try {
         const model::RobotConfig& config = document_->config();
-        if (sim::parameterSpace(config).size() != parameters.size()) {
+        if (model::parameterSpace(config).size() != parameters.size()) {
             reportRefusal(tr("Cannot watch the best gait"), tr("the open parameters changed"));
             return;
         }
-        simulation_->setConfig(sim::withParameters(config, parameters));
+        simulation_->setConfig(model::withParameters(config, parameters));
     } catch (const Error& e) {
         reportRefusal(tr("Cannot watch the best gait"), e.message());
         return;

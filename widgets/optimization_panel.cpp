@@ -199,7 +199,7 @@ void OptimizationPanel::setConfig(const model::RobotConfig& config) {
         return;
     QStringList names;
     try {
-        names = sim::parameterSpace(config).names();
+        names = model::parameterSpace(config).names();
     } catch (const Error&) {
     }
     if (names != names_) {

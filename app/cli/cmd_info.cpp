@@ -2,6 +2,7 @@
 #include "app/cli/cli_util.h"
 #include "app/cli/commands.h"
 #include "core/model/config_xml.h"
+#include "core/model/parameters.h"
 
 #include <QJsonArray>
 
@@ -63,7 +64,10 @@ int runInfo(const QStringList& args) {
             po[QStringLiteral("min")] = p.min;
             po[QStringLiteral("max")] = p.max;
             po[QStringLiteral("share")] = p.share.isEmpty() ? QJsonValue() : QJsonValue(p.share);
-            po[QStringLiteral("targets")] = QJsonArray::fromStringList(p.targets);
+            QJsonArray targets;
+            for (const model::ParamRef& t : p.targets)
+                targets.append(t.key());
+            po[QStringLiteral("targets")] = targets;
             params.append(po);
         }
         o[QStringLiteral("open_parameters")] = params;

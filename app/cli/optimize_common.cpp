@@ -63,7 +63,7 @@ std::optional<Problem> configProblem(const QString& path, const QCommandLinePars
     Problem p;
     p.config = *r.config;
     try {
-        p.space = sim::parameterSpace(*p.config);
+        p.space = model::parameterSpace(*p.config);
     } catch (const Error& e) {
         err() << path << ": " << e.message() << "\n";
         return std::nullopt;

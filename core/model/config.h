@@ -104,23 +104,6 @@ struct RobotConfig {
     }
 };
 
-/// One dimension of the search space a configuration opens: an open CPG parameter, or a
-/// group of them sharing one value.
-struct OpenParameter {
-    QString name;  ///< the share name, or "<neuron>.<param>" / "<neuron>.<from>.<param>"
-    double min = 0, max = 0;
-    QString share;        ///< share group (empty when not shared)
-    QStringList targets;  ///< the parameters it drives, as keys for applyParameters()
-};
-
-/// The open parameters of a configuration, in file order of their first occurrence.
-std::vector<OpenParameter> openParameters(const RobotDesign& design);
-
-/// Sets the parameters named by targets keys ("neuron:<id>:<param>",
-/// "link:<child>:<from>:<param>" or "global:<param>") to values. Throws roombots::Error on
-/// an unknown key.
-void applyParameter(cpg::NetworkSpec& network, const QString& key, double value);
-
 /// Number of Roombots joints of a design (3 per module).
 inline int jointCount(const RobotDesign& d) {
     return d.moduleCount() * kJointCount;

@@ -1,4 +1,5 @@
 #include "core/symmetry/cpg_design.h"
+#include "core/model/parameters.h"
 
 #include "core/cpg/gait.h"
 #include "core/model/kinematics.h"

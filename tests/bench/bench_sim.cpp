@@ -173,7 +173,7 @@ void stepCost(const model::RobotConfig& config, double h, const std::vector<int>
 // evaluations per second of n evaluations on a pool of threads
 double evaluationsPerSecond(const model::RobotConfig& config, int threads, int n) {
     sim::GaitCalculator calc(config);
-    const optim::ParameterSpace space = sim::parameterSpace(config);
+    const optim::ParameterSpace space = model::parameterSpace(config);
     optim::ThreadPoolEvaluator pool(calc, threads);
     std::vector<optim::Candidate> batch;
     for (int i = 0; i < n; ++i)
@@ -258,7 +258,7 @@ int main(int argc, char** argv) {
     // a seed-sized PSO run
     if (argc > 1 && QByteArray(argv[1]) == "--pso") {
         sim::GaitCalculator calc(config);
-        const optim::ParameterSpace space = sim::parameterSpace(config);
+        const optim::ParameterSpace space = model::parameterSpace(config);
         optim::SettingsMap settings;
         settings[QStringLiteral("swarm_size")] = QStringLiteral("20");
         settings[QStringLiteral("max_iterations")] = QStringLiteral("50");

@@ -246,23 +246,24 @@ private Q_SLOTS:
 
     void openParametersChangeTheGait() {
         const model::RobotConfig c = loadConfig("quadruped.xml");
-        const optim::ParameterSpace space = sim::parameterSpace(c);
+        const optim::ParameterSpace space = model::parameterSpace(c);
         QCOMPARE(space.size(), 5);
         Eigen::VectorXd x = (space.lower() + space.upper()) / 2;
-        const model::RobotConfig moved = sim::withParameters(c, x);
+        const model::RobotConfig moved = model::withParameters(c, x);
         QVERIFY(!(moved.design == c.design));
         const int leg = space.indexOf(QStringLiteral("leg_amplitude"));
         for (const auto& n : moved.design.network().neurons)
             if (n.module.startsWith(QStringLiteral("leg")))
                 QCOMPARE(n.params.at(QStringLiteral("amplitude")).value, x[leg]);
-        QVERIFY_EXCEPTION_THROWN(sim::withParameters(c, Eigen::VectorXd::Zero(2)), roombots::Error);
+        QVERIFY_EXCEPTION_THROWN(model::withParameters(c, Eigen::VectorXd::Zero(2)),
+                                 roombots::Error);
     }
 
     void calculatorIsDeterministic() {
         model::RobotConfig c = loadConfig("quadruped.xml");
         c.simulation.duration = 2.0;
         sim::GaitCalculator calc(c);
-        const optim::ParameterSpace space = sim::parameterSpace(c);
+        const optim::ParameterSpace space = model::parameterSpace(c);
         const Eigen::VectorXd x = space.lower() + 0.3 * (space.upper() - space.lower());
         const optim::Evaluation a = calc.evaluate(x);
         const optim::Evaluation b = calc.clone()->evaluate(x);

@@ -319,7 +319,8 @@ private Q_SLOTS:
         // the file: the configuration with the best parameters
         const auto written = model::readConfigFile(s.outputPath);
         QVERIFY2(written.config, qPrintable(written.errorText()));
-        QCOMPARE(written.config->design, sim::withParameters(config, r.run.bestParameters).design);
+        QCOMPARE(written.config->design,
+                 model::withParameters(config, r.run.bestParameters).design);
 
         // no check when asked for none, and none for a design without open parameters
         s.checkStarts = 0;

@@ -159,7 +159,7 @@ private Q_SLOTS:
         CpgEditor* cpg = w.cpgEditor();
         const QString hip = QStringLiteral("hip_a"), thorax = QStringLiteral("thorax");
         const QString leg = QStringLiteral("leg_a.j0");
-        const int dimensions = sim::parameterSpace(w.document()->config()).size();
+        const int dimensions = model::parameterSpace(w.document()->config()).size();
 
         // the phase bias of thorax -> hip_a to 45 degrees, still open and shared
         QVERIFY(cpg->selectLink(hip, thorax));
@@ -194,8 +194,8 @@ private Q_SLOTS:
         QCOMPARE(opened.min, -90.0);
         QCOMPARE(opened.max, 120.0);
         QCOMPARE(opened.share, QStringLiteral("leg_bias"));
-        QCOMPARE(sim::parameterSpace(w.document()->config()).size(), dimensions + 1);
-        QVERIFY(sim::parameterSpace(w.document()->config())
+        QCOMPARE(model::parameterSpace(w.document()->config()).size(), dimensions + 1);
+        QVERIFY(model::parameterSpace(w.document()->config())
                     .names()
                     .contains(QStringLiteral("leg_bias")));
         QCOMPARE(w.document()->undoStack()->count(), 3);
@@ -216,7 +216,7 @@ private Q_SLOTS:
         QUndoStack* undo = w.document()->undoStack();
         undo->undo();
         QVERIFY(!phaseBias(w.document()->design(), leg, hip).open);
-        QCOMPARE(sim::parameterSpace(w.document()->config()).size(), dimensions);
+        QCOMPARE(model::parameterSpace(w.document()->config()).size(), dimensions);
         undo->undo();
         QCOMPARE(cpg->linkLabel(hip, thorax), QStringLiteral("w 1, \u03c8 45\u00b0"));
         undo->undo();
@@ -386,7 +386,7 @@ private Q_SLOTS:
         QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
         CpgEditor* cpg = w.cpgEditor();
         const model::RobotDesign before = w.document()->design();
-        const int dimensions = sim::parameterSpace(w.document()->config()).size();
+        const int dimensions = model::parameterSpace(w.document()->config()).size();
         const QString f = QStringLiteral("frequency"), group = QStringLiteral("leg_frequency");
 
         // the form shows the model's neuron parameters
@@ -412,7 +412,7 @@ private Q_SLOTS:
         expected.share = group;
         QCOMPARE(neuron(w.document()->design(), QStringLiteral("leg_a.j0"))->params.at(f),
                  expected);
-        QCOMPARE(sim::parameterSpace(w.document()->config()).size(), dimensions + 1);
+        QCOMPARE(model::parameterSpace(w.document()->config()).size(), dimensions + 1);
 
         // a second leg in the same group: still one dimension
         QVERIFY(cpg->selectNeuron(QStringLiteral("leg_b.j0")));
@@ -423,8 +423,8 @@ private Q_SLOTS:
         cpg->shareEdit()->setText(group);
         cpg->applyButton()->click();
         QVERIFY(neuron(w.document()->design(), QStringLiteral("leg_b.j0"))->params.at(f).open);
-        QCOMPARE(sim::parameterSpace(w.document()->config()).size(), dimensions + 1);
-        QVERIFY(sim::parameterSpace(w.document()->config()).names().contains(group));
+        QCOMPARE(model::parameterSpace(w.document()->config()).size(), dimensions + 1);
+        QVERIFY(model::parameterSpace(w.document()->config()).names().contains(group));
         QCOMPARE(w.document()->undoStack()->count(), 2);
 
         // refused: a value outside the bounds; the boxes keep to the model's ranges
@@ -443,7 +443,7 @@ private Q_SLOTS:
         w.document()->undoStack()->undo();
         w.document()->undoStack()->undo();
         QCOMPARE(w.document()->design(), before);
-        QCOMPARE(sim::parameterSpace(w.document()->config()).size(), dimensions);
+        QCOMPARE(model::parameterSpace(w.document()->config()).size(), dimensions);
         w.document()->undoStack()->redo();
         w.document()->undoStack()->redo();
         QCOMPARE(w.document()->design(), after);

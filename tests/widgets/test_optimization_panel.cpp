@@ -116,7 +116,7 @@ private Q_SLOTS:
 
         // the best gait checked from 8 starts, as `roombots optimize` does: the same runs
         const model::RobotConfig bestConfig =
-            sim::withParameters(w.document()->config(), opt->bestParameters());
+            model::withParameters(w.document()->config(), opt->bestParameters());
         const auto check = sim::checkFromStarts(bestConfig, 8, 1);
         QVERIFY(check);
         QVERIFY(opt->startsLabel()->isVisibleTo(opt));
@@ -126,7 +126,7 @@ private Q_SLOTS:
                  check->dependsOnStart);
 
         // the best parameters in the table
-        const int n = sim::parameterSpace(w.document()->config()).size();
+        const int n = model::parameterSpace(w.document()->config()).size();
         QCOMPARE(opt->bestTable()->rowCount(), n);
         QCOMPARE(opt->bestTable()->item(0, 0)->text(), opt->parameterNames().first());
         QCOMPARE(opt->bestParameters().size(), n);
@@ -137,7 +137,7 @@ private Q_SLOTS:
         opt->applyButton()->click();
         QVERIFY(!(w.document()->design() == before));
         const model::RobotConfig expected =
-            sim::withParameters(w.document()->config(), opt->bestParameters());
+            model::withParameters(w.document()->config(), opt->bestParameters());
         QCOMPARE(w.document()->design(), expected.design);
         QCOMPARE(w.document()->undoStack()->count(), 1);
         w.document()->undoStack()->undo();
@@ -259,7 +259,7 @@ private Q_SLOTS:
         QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeout);
         opt->watchButton()->click();
         const model::RobotConfig best =
-            sim::withParameters(w.document()->config(), opt->bestParameters());
+            model::withParameters(w.document()->config(), opt->bestParameters());
         QCOMPARE(w.simulationPanel()->config(), best);
         QTRY_VERIFY_WITH_TIMEOUT(
             w.simulationPanel()->lastSnapshot() && w.simulationPanel()->lastSnapshot()->steps > 0,

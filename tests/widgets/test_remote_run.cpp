@@ -355,7 +355,7 @@ private Q_SLOTS:
         const std::unique_ptr<optim::OFCalculator> fromBytes =
             sim::makeCalculatorFromConfigBytes(bytes, QStringLiteral("config of test"));
         sim::GaitCalculator direct(*r.config);
-        const optim::ParameterSpace space = sim::parameterSpace(*r.config);
+        const optim::ParameterSpace space = model::parameterSpace(*r.config);
         const Eigen::VectorXd x = space.toReal(Eigen::VectorXd::Constant(space.size(), 0.3));
         const optim::Evaluation a = fromBytes->evaluate(x);
         const optim::Evaluation b = direct.evaluate(x);

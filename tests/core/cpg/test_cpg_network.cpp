@@ -6,6 +6,7 @@
 #include "core/cpg/neuron.h"
 #include "core/cpg/phase_oscillator.h"
 #include "core/model/config_xml.h"
+#include "core/model/parameters.h"
 #include "core/util/error.h"
 #include "cpg_test_util.h"
 
@@ -345,8 +346,8 @@ private Q_SLOTS:
                  roombots::model::openParameters(read.config->design))
                 for (double v : {p.min, p.max}) {
                     NetworkSpec s = spec;
-                    for (const QString& key : p.targets)
-                        roombots::model::applyParameter(s, key, v);
+                    for (const roombots::model::ParamRef& ref : p.targets)
+                        roombots::model::applyParameter(s, ref, v);
                     variants.push_back(s);
                 }
             for (const NetworkSpec& s : variants) {

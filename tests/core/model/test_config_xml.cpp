@@ -1,5 +1,6 @@
 // Reading and writing configuration files: round trips, the DTD, located errors, atomic saves.
 #include "core/model/config_xml.h"
+#include "core/model/parameters.h"
 
 #include <sys/resource.h>
 #include <QDir>
@@ -314,14 +315,30 @@ private Q_SLOTS:
             QVERIFY(!n.params.at(QStringLiteral("frequency")).open);
         }
         QCOMPARE(r.config->design.network().neurons.size(), size_t(7));
-        // setting a shared parameter through its keys
+        // setting a shared parameter through its references
         roombots::cpg::NetworkSpec net = r.config->design.network();
         for (const OpenParameter& p : open)
-            for (const QString& key : p.targets)
-                applyParameter(net, key, 12.5);
+            for (const ParamRef& ref : p.targets)
+                applyParameter(net, ref, 12.5);
         QCOMPARE(net.neurons[0].params.at(QStringLiteral("amplitude")).value, 12.5);
-        QVERIFY_EXCEPTION_THROWN(applyParameter(net, QStringLiteral("neuron:nobody:amplitude"), 1),
-                                 roombots::Error);
+        const ParamRef nobody{ParamRef::Kind::Neuron, QStringLiteral("nobody"), QString(),
+                              QStringLiteral("amplitude")};
+        QVERIFY_EXCEPTION_THROWN(applyParameter(net, nobody, 1), roombots::Error);
+        // a reference as the text a search space keeps, and back
+        for (const OpenParameter& p : open)
+            for (const ParamRef& ref : p.targets) {
+                const std::optional<ParamRef> back = ParamRef::fromKey(ref.key());
+                QVERIFY(back);
+                QVERIFY(*back == ref);
+            }
+        QCOMPARE(nobody.key(), QStringLiteral("neuron:nobody:amplitude"));
+        QVERIFY(!ParamRef::fromKey(QStringLiteral("neuron:nobody")));
+        QVERIFY(!ParamRef::fromKey(QStringLiteral("joint:m0:1")));
+        // the space: one dimension per open parameter, its targets the references' keys
+        const roombots::optim::ParameterSpace space = parameterSpace(*r.config);
+        QCOMPARE(space.size(), 5);
+        QCOMPARE(space.dimension(0).targets.size(), int(open[0].targets.size()));
+        QCOMPARE(space.dimension(0).targets.first(), open[0].targets.front().key());
     }
 };
 

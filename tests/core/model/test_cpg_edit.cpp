@@ -5,6 +5,7 @@
 #include "core/model/config.h"
 #include "core/model/config_xml.h"
 #include "core/model/cpg_edit.h"
+#include "core/model/parameters.h"
 
 #include <QTemporaryDir>
 #include <QtTest>

@@ -3,6 +3,7 @@
 #include "core/cpg/network.h"
 #include "core/model/config_xml.h"
 #include "core/model/cpg_edit.h"
+#include "core/model/parameters.h"
 #include "core/symmetry/cpg_design.h"
 #include "symmetry_test_util.h"
 

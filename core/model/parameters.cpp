@@ -1,0 +1,129 @@
+#include "core/model/parameters.h"
+
+#include "core/util/error.h"
+
+namespace roombots::model {
+
+QString ParamRef::key() const {
+    switch (kind) {
+        case Kind::Global:
+            return QStringLiteral("global:%1").arg(param);
+        case Kind::Neuron:
+            return QStringLiteral("neuron:%1:%2").arg(neuron, param);
+        case Kind::Link:
+            return QStringLiteral("link:%1:%2:%3").arg(neuron, from, param);
+    }
+    return QString();
+}
+
+std::optional<ParamRef> ParamRef::fromKey(const QString& key) {
+    const QStringList parts = key.split(QLatin1Char(':'));
+    ParamRef r;
+    if (parts.size() == 2 && parts[0] == QLatin1String("global")) {
+        r.kind = Kind::Global;
+        r.param = parts[1];
+    } else if (parts.size() == 3 && parts[0] == QLatin1String("neuron")) {
+        r.kind = Kind::Neuron;
+        r.neuron = parts[1];
+        r.param = parts[2];
+    } else if (parts.size() == 4 && parts[0] == QLatin1String("link")) {
+        r.kind = Kind::Link;
+        r.neuron = parts[1];
+        r.from = parts[2];
+        r.param = parts[3];
+    } else {
+        return std::nullopt;
+    }
+    return r;
+}
+
+namespace {
+
+// one open parameter found in the network, with where it goes
+void collect(std::vector<OpenParameter>& out, const cpg::ParamSpec& p, const QString& ownName,
+             const ParamRef& ref) {
+    if (!p.open)
+        return;
+    if (!p.share.isEmpty())
+        for (OpenParameter& o : out)
+            if (o.share == p.share) {
+                o.targets.push_back(ref);
+                return;
+            }
+    OpenParameter o;
+    o.name = p.share.isEmpty() ? ownName : p.share;
+    o.min = p.min;
+    o.max = p.max;
+    o.share = p.share;
+    o.targets.push_back(ref);
+    out.push_back(o);
+}
+
+}  // namespace
+
+std::vector<OpenParameter> openParameters(const RobotDesign& design) {
+    std::vector<OpenParameter> out;
+    const cpg::NetworkSpec& net = design.network();
+    for (const auto& [name, p] : net.globals)
+        collect(out, p, name, {ParamRef::Kind::Global, QString(), QString(), name});
+    for (const cpg::NeuronSpec& n : net.neurons) {
+        for (const auto& [name, p] : n.params)
+            collect(out, p, n.id + QLatin1Char('.') + name,
+                    {ParamRef::Kind::Neuron, n.id, QString(), name});
+        for (const cpg::LinkSpec& l : n.links)
+            for (const auto& [name, p] : l.params)
+                collect(out, p, QStringLiteral("%1.%2.%3").arg(n.id, l.from, name),
+                        {ParamRef::Kind::Link, n.id, l.from, name});
+    }
+    return out;
+}
+
+void applyParameter(cpg::NetworkSpec& network, const ParamRef& ref, double value) {
+    auto set = [&](cpg::ParamMap& params) {
+        const auto it = params.find(ref.param);
+        if (it == params.end())
+            throw Error(QStringLiteral("parameter '%1' does not exist").arg(ref.key()));
+        it->second.value = value;
+    };
+    if (ref.kind == ParamRef::Kind::Global)
+        return set(network.globals);
+    for (cpg::NeuronSpec& n : network.neurons) {
+        if (n.id != ref.neuron)
+            continue;
+        if (ref.kind == ParamRef::Kind::Neuron)
+            return set(n.params);
+        for (cpg::LinkSpec& l : n.links)
+            if (l.from == ref.from)
+                return set(l.params);
+    }
+    throw Error(QStringLiteral("parameter '%1' does not exist").arg(ref.key()));
+}
+
+optim::ParameterSpace parameterSpace(const RobotConfig& config) {
+    std::vector<optim::Dimension> dims;
+    for (const OpenParameter& p : openParameters(config.design)) {
+        QStringList keys;
+        for (const ParamRef& r : p.targets)
+            keys << r.key();
+        dims.push_back({p.name, p.min, p.max, keys});
+    }
+    return optim::ParameterSpace(dims);
+}
+
+RobotConfig withParameters(const RobotConfig& config, const Eigen::VectorXd& x) {
+    const std::vector<OpenParameter> open = openParameters(config.design);
+    if (x.size() != static_cast<Eigen::Index>(open.size()))
+        throw Error(
+            QStringLiteral("expected %1 parameter values, got %2").arg(open.size()).arg(x.size()));
+    RobotConfig c = config;
+    cpg::NetworkSpec net = c.design.network();
+    for (size_t i = 0; i < open.size(); ++i)
+        for (const ParamRef& ref : open[i].targets)
+            applyParameter(net, ref, x[static_cast<Eigen::Index>(i)]);
+    const EditResult r = c.design.setNetwork(net);
+    if (!r.ok())
+        throw Error(r.reason());
+    return c;
+}
+
+}  // namespace roombots::model
