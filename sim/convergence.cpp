@@ -28,7 +28,7 @@ std::optional<QString> settingProblem(const SolverSetting& setting,
 
 void applySetting(const SolverSetting& setting, model::SimulationSettings* s) {
     s->timeStep = setting.timeStep;
-    s->solver = setting.iterations ? QStringLiteral("quickstep") : QStringLiteral("exact");
+    s->solver = setting.iterations ? model::Solver::QuickStep : model::Solver::Exact;
     s->solverIterations = std::max(1, setting.iterations);
 }
 
@@ -54,7 +54,7 @@ std::optional<SolverSetting> parseSolverSetting(const QString& text, QString* er
 }
 
 SolverSetting settingOf(const model::SimulationSettings& s) {
-    return {s.timeStep, s.solver == QLatin1String("exact") ? 0 : s.solverIterations};
+    return {s.timeStep, s.solver == model::Solver::Exact ? 0 : s.solverIterations};
 }
 
 std::vector<SolverSetting> defaultStudySettings(const model::SimulationSettings& s) {

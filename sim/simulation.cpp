@@ -31,7 +31,7 @@ constexpr double kMinHeight = -0.5;  // [m]
 std::vector<bool> rigidJoints(const model::RobotConfig& config) {
     const model::RobotDesign& d = config.design;
     std::vector<bool> rigid(static_cast<size_t>(d.moduleCount() * model::kJointCount), false);
-    if (config.simulation.idleJoints != QLatin1String("rigid"))
+    if (config.simulation.idleJoints != model::IdleJoints::Rigid)
         return rigid;
     rigid.assign(rigid.size(), true);
     for (const cpg::NeuronSpec& n : d.network().neurons) {
@@ -180,7 +180,7 @@ Simulation::Simulation(const model::RobotConfig& config)
     odeRandomSeed = 0;
     const model::SimulationSettings& s = config_.simulation;
     timeStep_ = s.timeStep;
-    exactSolver_ = s.solver == QLatin1String("exact");
+    exactSolver_ = s.solver == model::Solver::Exact;
     physicsSteps_ = std::max(1, static_cast<int>(std::lround(s.controlStep / s.timeStep)));
 
     // the CPG, and which neuron drives which joint
@@ -250,7 +250,7 @@ void Simulation::readJointAngles() {
 
 void Simulation::updateServos(double dt) {
     const model::ServoSettings& s = config_.servo;
-    const bool pid = s.controller == QLatin1String("pid");
+    const bool pid = s.controller == model::ServoController::Pid;
     for (size_t j = 0; j < servos_.size(); ++j) {
         if (!ode_->hinges[j])
             continue;

@@ -32,9 +32,9 @@ SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& set
               tr("Period of the CPG and of the servo commands"));
 
     solver_ = new QComboBox(this);
-    solver_->addItem(tr("QuickStep (iterative)"), QStringLiteral("quickstep"));
-    solver_->addItem(tr("Exact (ODE's LCP, slow)"), QStringLiteral("exact"));
-    solver_->setCurrentIndex(std::max(0, solver_->findData(settings.solver)));
+    solver_->addItem(tr("QuickStep (iterative)"), static_cast<int>(model::Solver::QuickStep));
+    solver_->addItem(tr("Exact (ODE's LCP, slow)"), static_cast<int>(model::Solver::Exact));
+    solver_->setCurrentIndex(std::max(0, solver_->findData(static_cast<int>(settings.solver))));
     form_->addRow(tr("Solver"), solver_);
     iterations_ = new QSpinBox(this);
     iterations_->setRange(1, 10000);
@@ -43,9 +43,10 @@ SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& set
     form_->addRow(tr("Solver iterations"), iterations_);
 
     idleJoints_ = new QComboBox(this);
-    idleJoints_->addItem(tr("Held by their servos"), QStringLiteral("servo"));
-    idleJoints_->addItem(tr("Rigid (no hinge)"), QStringLiteral("rigid"));
-    idleJoints_->setCurrentIndex(std::max(0, idleJoints_->findData(settings.idleJoints)));
+    idleJoints_->addItem(tr("Held by their servos"), static_cast<int>(model::IdleJoints::Servo));
+    idleJoints_->addItem(tr("Rigid (no hinge)"), static_cast<int>(model::IdleJoints::Rigid));
+    idleJoints_->setCurrentIndex(
+        std::max(0, idleJoints_->findData(static_cast<int>(settings.idleJoints))));
     idleJoints_->setToolTip(tr("Joints no neuron drives"));
     form_->addRow(tr("Idle joints"), idleJoints_);
     trials_ = new QSpinBox(this);
@@ -105,9 +106,9 @@ SimulationSettings SimulationSettingsDialog::settings() const {
         if (f.box->value() != f.shown)
             s.*f.member = f.box->value() / f.scale;
     }
-    s.solver = solver_->currentData().toString();
+    s.solver = static_cast<model::Solver>(solver_->currentData().toInt());
     s.solverIterations = iterations_->value();
-    s.idleJoints = idleJoints_->currentData().toString();
+    s.idleJoints = static_cast<model::IdleJoints>(idleJoints_->currentData().toInt());
     s.trials = trials_->value();
     return s;
 }
@@ -117,7 +118,8 @@ QStringList SimulationSettingsDialog::problems() const {
 }
 
 void SimulationSettingsDialog::check() {
-    iterations_->setEnabled(solver_->currentData().toString() == QLatin1String("quickstep"));
+    iterations_->setEnabled(solver_->currentData().toInt() ==
+                            static_cast<int>(model::Solver::QuickStep));
     const QStringList p = problems();
     problem_->setText(p.join(QLatin1Char('\n')));
     problem_->setVisible(!p.isEmpty());

@@ -8,8 +8,62 @@
 #include <QStringList>
 #include <cmath>
 #include <map>
+#include <optional>
+#include <utility>
 
 namespace roombots::model {
+
+/// ODE's solver: QuickStep (iterative) or the exact LCP of dWorldStep (slow, for validation).
+enum class Solver { QuickStep, Exact };
+/// Joints no neuron drives: a hinge whose servo holds the design angle, or no hinge (rigid).
+enum class IdleJoints { Servo, Rigid };
+/// The servo's controller: P (like Webots) or PID.
+enum class ServoController { P, Pid };
+
+/// The names of a closed choice in the configuration file and on the command line; the enums
+/// are converted to and from text there only.
+template <class E>
+struct Choices;
+template <>
+struct Choices<Solver> {
+    static constexpr std::pair<Solver, const char*> table[] = {{Solver::QuickStep, "quickstep"},
+                                                               {Solver::Exact, "exact"}};
+};
+template <>
+struct Choices<IdleJoints> {
+    static constexpr std::pair<IdleJoints, const char*> table[] = {{IdleJoints::Servo, "servo"},
+                                                                   {IdleJoints::Rigid, "rigid"}};
+};
+template <>
+struct Choices<ServoController> {
+    static constexpr std::pair<ServoController, const char*> table[] = {
+        {ServoController::P, "p"}, {ServoController::Pid, "pid"}};
+};
+
+/// The file's name of a choice ("quickstep").
+template <class E>
+QString choiceName(E value) {
+    for (const auto& [v, name] : Choices<E>::table)
+        if (v == value)
+            return QLatin1String(name);
+    return QString();
+}
+/// The choice called name, or nothing.
+template <class E>
+std::optional<E> choiceFromName(const QString& name) {
+    for (const auto& [v, n] : Choices<E>::table)
+        if (name == QLatin1String(n))
+            return v;
+    return std::nullopt;
+}
+/// Every name of a choice, in declaration order.
+template <class E>
+QStringList choiceNames() {
+    QStringList names;
+    for (const auto& entry : Choices<E>::table)
+        names << QLatin1String(entry.second);
+    return names;
+}
 
 /// Simulation settings. SI units: seconds, metres per second squared.
 struct SimulationSettings {
@@ -19,12 +73,10 @@ struct SimulationSettings {
     double settleTime = 0.0;    ///< time before the distance is measured [s]
     double gravity = 9.81;      ///< magnitude of gravity, pointing down [m/s^2]
     double friction = 1.0;      ///< Coulomb friction coefficient with the ground and between parts
-    QString solver = QStringLiteral("quickstep");  ///< "quickstep" (iterative) or "exact" (ODE's
-                                                   ///< dWorldStep LCP: slow, for validation)
-    int solverIterations = 40;                     ///< iterations of ODE's QuickStep solver
-    /// Joints no neuron drives: "servo" (a hinge whose servo holds the design angle) or
-    /// "rigid" (no hinge: its two sides are one body).
-    QString idleJoints = QStringLiteral("servo");
+    Solver solver = Solver::QuickStep;  ///< file: "quickstep" or "exact"
+    int solverIterations = 40;          ///< iterations of ODE's QuickStep solver
+    /// Joints no neuron drives (file: "servo" or "rigid": its two sides one body).
+    IdleJoints idleJoints = IdleJoints::Servo;
     double contactStiffness = 1e5;  ///< ground and part contacts as springs [N/m]
     double contactDamping = 750;    ///< and dampers [N s/m]
     /// Runs per gait evaluation, from starts turned 360/trials degrees apart about the
@@ -62,7 +114,7 @@ inline QStringList simulationSettingsProblems(const SimulationSettings& s) {
 
 /// Servo settings, the same for every joint.
 struct ServoSettings {
-    QString controller = QStringLiteral("p");  ///< "p" (like Webots) or "pid"
+    ServoController controller = ServoController::P;  ///< file: "p" (like Webots) or "pid"
     double kp = 10.0;                  ///< proportional gain [1/s]: velocity command = kp * error
     double ki = 0.0;                   ///< integral gain [1/s^2] (pid only)
     double kd = 0.0;                   ///< derivative gain [1] (pid only)

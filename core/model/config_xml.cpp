@@ -223,6 +223,12 @@ public:
         return *v;
     }
 
+    /// A closed choice of the file (model::Choices<E>); absent gives fallback.
+    template <class E>
+    E choice(const char* name, E fallback) const {
+        return *choiceFromName<E>(choice(name, choiceName(fallback), choiceNames<E>()));
+    }
+
 private:
     const QString* find(const char* name) const {
         for (const auto& [n, v] : node_.attributes)
@@ -586,11 +592,10 @@ void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     s.settleTime = a.number("settle_time", s.settleTime, 0, 1e5);
     s.gravity = a.number("gravity", s.gravity, 0, 100);
     s.friction = a.number("friction", s.friction, 0, 100);
-    s.solver = a.choice("solver", s.solver, {QStringLiteral("quickstep"), QStringLiteral("exact")});
+    s.solver = a.choice("solver", s.solver);
     s.solverIterations =
         static_cast<int>(a.integer("solver_iterations", s.solverIterations, 1, 10000));
-    s.idleJoints =
-        a.choice("idle_joints", s.idleJoints, {QStringLiteral("servo"), QStringLiteral("rigid")});
+    s.idleJoints = a.choice("idle_joints", s.idleJoints);
     s.contactStiffness = a.number("contact_stiffness", s.contactStiffness, 1, 1e9);
     s.contactDamping = a.number("contact_damping", s.contactDamping, 0, 1e7);
     s.trials = static_cast<int>(a.integer("trials", s.trials, 1, 1000));
@@ -601,8 +606,7 @@ void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
 void readServo(Context& ctx, const Node& n, ServoSettings& s) {
     checkChildren(ctx, n, {});
     Attributes a(ctx, n, {"controller", "kp", "ki", "kd", "max_speed", "max_torque"});
-    s.controller =
-        a.choice("controller", s.controller, {QStringLiteral("p"), QStringLiteral("pid")});
+    s.controller = a.choice("controller", s.controller);
     s.kp = a.number("kp", s.kp, 0, 1e6);
     s.ki = a.number("ki", s.ki, 0, 1e6);
     s.kd = a.number("kd", s.kd, 0, 1e6);
@@ -886,15 +890,15 @@ QByteArray writeConfig(const RobotConfig& config) {
     w.writeAttribute(QStringLiteral("settle_time"), num(s.settleTime));
     w.writeAttribute(QStringLiteral("gravity"), num(s.gravity));
     w.writeAttribute(QStringLiteral("friction"), num(s.friction));
-    w.writeAttribute(QStringLiteral("solver"), s.solver);
+    w.writeAttribute(QStringLiteral("solver"), choiceName(s.solver));
     w.writeAttribute(QStringLiteral("solver_iterations"), QString::number(s.solverIterations));
-    w.writeAttribute(QStringLiteral("idle_joints"), s.idleJoints);
+    w.writeAttribute(QStringLiteral("idle_joints"), choiceName(s.idleJoints));
     w.writeAttribute(QStringLiteral("contact_stiffness"), num(s.contactStiffness));
     w.writeAttribute(QStringLiteral("contact_damping"), num(s.contactDamping));
     w.writeAttribute(QStringLiteral("trials"), QString::number(s.trials));
     const ServoSettings& v = config.servo;
     w.writeEmptyElement(QStringLiteral("servo"));
-    w.writeAttribute(QStringLiteral("controller"), v.controller);
+    w.writeAttribute(QStringLiteral("controller"), choiceName(v.controller));
     w.writeAttribute(QStringLiteral("kp"), num(v.kp));
     w.writeAttribute(QStringLiteral("ki"), num(v.ki));
     w.writeAttribute(QStringLiteral("kd"), num(v.kd));

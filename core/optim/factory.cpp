@@ -8,11 +8,6 @@
 
 namespace roombots::optim {
 
-QStringList algorithmNames() {
-    return {QStringLiteral("pso"), QStringLiteral("cmaes"), QStringLiteral("powell"),
-            QStringLiteral("random")};
-}
-
 namespace {
 
 // reads the algorithm's struct and the common one, rejecting anything else
@@ -28,47 +23,59 @@ std::pair<Settings, OptimizerSettings> readSettings(const QString& algorithm,
     return {s, common};
 }
 
-[[noreturn]] void unknownAlgorithm(const QString& algorithm) {
+// one algorithm of the registry: its name, how to make it, its settings' defaults
+struct Algorithm {
+    const char* name;
+    std::unique_ptr<Optimizer> (*make)(const QString& name, const ParameterSpace& space,
+                                       const SettingsMap& settings, quint64 seed);
+    SettingsMap (*defaults)();
+};
+
+template <typename Settings, typename Kind>
+std::unique_ptr<Optimizer> make(const QString& name, const ParameterSpace& space,
+                                const SettingsMap& settings, quint64 seed) {
+    const auto [s, common] = readSettings<Settings>(name, settings);
+    return std::make_unique<Kind>(space, seed, s, common);
+}
+
+template <typename Settings>
+SettingsMap defaults() {
+    return Settings().toMap();
+}
+
+// the algorithms, in the order the command line and the studio offer them
+const Algorithm kAlgorithms[] = {
+    {"pso", &make<PsoSettings, Pso>, &defaults<PsoSettings>},
+    {"cmaes", &make<CmaesSettings, Cmaes>, &defaults<CmaesSettings>},
+    {"powell", &make<PowellSettings, Powell>, &defaults<PowellSettings>},
+    {"random", &make<RandomSearchSettings, RandomSearch>, &defaults<RandomSearchSettings>},
+};
+
+const Algorithm& find(const QString& algorithm) {
+    for (const Algorithm& a : kAlgorithms)
+        if (algorithm == QLatin1String(a.name))
+            return a;
     throw Error(QStringLiteral("unknown optimization algorithm '%1'; known: %2")
                     .arg(algorithm, algorithmNames().join(QStringLiteral(", "))));
 }
 
 }  // namespace
 
+QStringList algorithmNames() {
+    QStringList names;
+    for (const Algorithm& a : kAlgorithms)
+        names << QLatin1String(a.name);
+    return names;
+}
+
 std::unique_ptr<Optimizer> makeOptimizer(const QString& algorithm, const ParameterSpace& space,
                                          const SettingsMap& settings, quint64 seed) {
-    if (algorithm == QLatin1String("pso")) {
-        const auto [s, common] = readSettings<PsoSettings>(algorithm, settings);
-        return std::make_unique<Pso>(space, seed, s, common);
-    }
-    if (algorithm == QLatin1String("cmaes")) {
-        const auto [s, common] = readSettings<CmaesSettings>(algorithm, settings);
-        return std::make_unique<Cmaes>(space, seed, s, common);
-    }
-    if (algorithm == QLatin1String("powell")) {
-        const auto [s, common] = readSettings<PowellSettings>(algorithm, settings);
-        return std::make_unique<Powell>(space, seed, s, common);
-    }
-    if (algorithm == QLatin1String("random")) {
-        const auto [s, common] = readSettings<RandomSearchSettings>(algorithm, settings);
-        return std::make_unique<RandomSearch>(space, seed, s, common);
-    }
-    unknownAlgorithm(algorithm);
+    return find(algorithm).make(algorithm, space, settings, seed);
 }
 
 SettingsMap defaultSettings(const QString& algorithm) {
     SettingsMap map = OptimizerSettings().toMap();
-    SettingsMap own;
-    if (algorithm == QLatin1String("pso"))
-        own = PsoSettings().toMap();
-    else if (algorithm == QLatin1String("cmaes"))
-        own = CmaesSettings().toMap();
-    else if (algorithm == QLatin1String("powell"))
-        own = PowellSettings().toMap();
-    else if (algorithm == QLatin1String("random"))
-        own = RandomSearchSettings().toMap();
-    else
-        unknownAlgorithm(algorithm);
+    const SettingsMap own = find(algorithm).defaults();
     for (auto it = own.constBegin(); it != own.constEnd(); ++it)
         map[it.key()] = it.value();
     return map;

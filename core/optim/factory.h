@@ -1,5 +1,6 @@
 #pragma once
-// Builds an optimizer from text, as a config file or the command line gives it.
+// Builds an optimizer from text, as a config file or the command line gives it: a registry of
+// the algorithms (name, how to make one, its settings' defaults), like the CPG models'.
 
 #include "core/optim/optimizer.h"
 #include "core/optim/settings.h"

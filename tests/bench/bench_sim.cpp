@@ -203,8 +203,9 @@ int main(int argc, char** argv) {
     std::printf(
         "quadruped: %d bodies, %d hinges (idle joints %s), time step %g s, %d solver "
         "iterations, %g s simulated\n\n",
-        int(pm.bodies.size()), pm.hingeCount(), qPrintable(config.simulation.idleJoints),
-        config.simulation.timeStep, config.simulation.solverIterations, duration);
+        int(pm.bodies.size()), pm.hingeCount(),
+        qPrintable(model::choiceName(config.simulation.idleJoints)), config.simulation.timeStep,
+        config.simulation.solverIterations, duration);
 
     // the same robot and gait at a new robot's defaults: 1 ms, 40 iterations, idle joints held
     // by their servos

@@ -38,20 +38,20 @@ private Q_SLOTS:
         // the walking robot's weight (0.022 rad in 5 s); held rigid they cannot, and ODE has
         // one hinge per driven joint only
         model::RobotConfig c = loadConfig("quadruped-optimized.xml");
-        c.simulation.idleJoints = QStringLiteral("servo");
+        c.simulation.idleJoints = model::IdleJoints::Servo;
         const sim::GaitResult servo = sim::evaluateGait(c, 5.0);
         QVERIFY2(servo.ok, qPrintable(servo.error));
         QCOMPARE(servo.joints, 15);
         QVERIFY2(servo.idleDeflectionMax > 1e-3 && servo.idleDeflectionMax < 0.1,
                  qPrintable(QString::number(servo.idleDeflectionMax)));
-        c.simulation.idleJoints = QStringLiteral("rigid");
+        c.simulation.idleJoints = model::IdleJoints::Rigid;
         const sim::GaitResult rigid = sim::evaluateGait(c, 5.0);
         QVERIFY2(rigid.ok, qPrintable(rigid.error));
         QCOMPARE(rigid.joints, 7);
         QCOMPARE(rigid.bodies, 8);
         QCOMPARE(rigid.idleDeflectionMax, 0.0);
         // over trials: the largest of any trial
-        c.simulation.idleJoints = QStringLiteral("servo");
+        c.simulation.idleJoints = model::IdleJoints::Servo;
         c.simulation.trials = 2;
         const sim::GaitResult two = sim::evaluateGait(c, 5.0);
         QVERIFY(two.ok);
@@ -192,7 +192,7 @@ private Q_SLOTS:
         QVERIFY((d[1] == sim::SolverSetting{0.002, 120}));
         QVERIFY((d[2] == sim::SolverSetting{0.001, 30}));
         QVERIFY((d[3] == sim::SolverSetting{0.0005, 120}));
-        file.solver = QStringLiteral("exact");
+        file.solver = model::Solver::Exact;
         const std::vector<sim::SolverSetting> e = sim::defaultStudySettings(file);
         QCOMPARE(static_cast<int>(e.size()), 3);
         QVERIFY((e[1] == sim::SolverSetting{0.001, 0}));

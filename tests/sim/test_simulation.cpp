@@ -102,11 +102,12 @@ double run(sim::Simulation& s, double seconds) {
 
 // the distance the gait of the config file walks in 10 s from its start at a time step [s]
 // and QuickStep iterations, its idle joints held by servos or rigid [m]
-double walk10s(const char* file, double step, int iterations, const char* idleJoints = "servo") {
+double walk10s(const char* file, double step, int iterations,
+               model::IdleJoints idleJoints = model::IdleJoints::Servo) {
     model::RobotConfig c = loadConfig(file);
     c.simulation.timeStep = step;
     c.simulation.solverIterations = iterations;
-    c.simulation.idleJoints = QLatin1String(idleJoints);
+    c.simulation.idleJoints = idleJoints;
     sim::Simulation s(c);
     const Eigen::Vector3d start = s.centerOfMass();
     run(s, 10.0);
@@ -121,7 +122,7 @@ private Q_SLOTS:
     void bodiesAndJoints() {
         // the quadruped: each module's 4 parts, fused where modules connect
         model::RobotConfig c = loadConfig("quadruped.xml");
-        c.simulation.idleJoints = QStringLiteral("servo");  // a hinge per joint
+        c.simulation.idleJoints = model::IdleJoints::Servo;  // a hinge per joint
         sim::Simulation s(c);
         const sim::PhysicsModel& m = s.physicsModel();
         QCOMPARE(int(m.joints.size()), 15);
@@ -140,9 +141,9 @@ private Q_SLOTS:
     void idleJointsHeldRigidAreNoHinges() {
         // the 0.25-Hz quadruped: 7 joints driven, 8 idle (legs' J0 and J2, the spine's J1)
         model::RobotConfig servo = loadConfig("quadruped-optimized.xml");
-        servo.simulation.idleJoints = QStringLiteral("servo");
+        servo.simulation.idleJoints = model::IdleJoints::Servo;
         model::RobotConfig rigid = servo;
-        rigid.simulation.idleJoints = QStringLiteral("rigid");
+        rigid.simulation.idleJoints = model::IdleJoints::Rigid;
         sim::Simulation s(rigid);
         const sim::PhysicsModel& m = s.physicsModel();
         const std::vector<bool> fused = sim::rigidJoints(rigid);
@@ -368,7 +369,7 @@ private Q_SLOTS:
         // gait walked 0.76 m at 10 iterations, 1.8 m at 640.
         model::RobotConfig c = loadConfig("quadruped-optimized.xml");
         c.simulation.solverIterations = 10;
-        c.simulation.idleJoints = QStringLiteral("servo");  // all 15 hinges
+        c.simulation.idleJoints = model::IdleJoints::Servo;  // all 15 hinges
         sim::Simulation s(c);
         const sim::PhysicsModel& pm = s.physicsModel();
         // each hinge's anchor in the frames of its two bodies
@@ -427,9 +428,11 @@ private Q_SLOTS:
         const model::SimulationSettings file = loadConfig("quadruped-optimized.xml").simulation;
         QCOMPARE(file.timeStep, 0.001);
         QCOMPARE(file.solverIterations, 40);
-        QCOMPARE(file.idleJoints, QStringLiteral("rigid"));
-        const double coarse = walk10s("quadruped-optimized.xml", 0.001, 40, "rigid"),
-                     fine = walk10s("quadruped-optimized.xml", 0.00025, 160, "rigid");
+        QCOMPARE(file.idleJoints, model::IdleJoints::Rigid);
+        const double coarse =
+                         walk10s("quadruped-optimized.xml", 0.001, 40, model::IdleJoints::Rigid),
+                     fine =
+                         walk10s("quadruped-optimized.xml", 0.00025, 160, model::IdleJoints::Rigid);
         qInfo("10 s: %.4f m at 1 ms / 40, %.4f m at 0.25 ms / 160", coarse, fine);
         QVERIFY(fine > 0.3);
         QVERIFY2(std::abs(coarse / fine - 1) < 0.03, qPrintable(QString::number(coarse / fine)));
@@ -552,7 +555,7 @@ private Q_SLOTS:
         // with kp = 0 only the integral term can move the joint: a PID servo reaches its target
         // (and swings about it: with a velocity command, ki alone makes an undamped loop), a P
         // servo with the same kp does not move at all
-        auto largestAngle = [](const QString& controller) {
+        auto largestAngle = [](model::ServoController controller) {
             model::RootPose pose;
             pose.z = 1;
             model::RobotConfig c = loneModule(pose);
@@ -579,8 +582,8 @@ private Q_SLOTS:
             }
             return largest;
         };
-        QVERIFY(largestAngle(QStringLiteral("pid")) > 30 * M_PI / 180);
-        QVERIFY(largestAngle(QStringLiteral("p")) < 1e-6);
+        QVERIFY(largestAngle(model::ServoController::Pid) > 30 * M_PI / 180);
+        QVERIFY(largestAngle(model::ServoController::P) < 1e-6);
     }
 
     void deterministic() {

@@ -60,7 +60,7 @@ private Q_SLOTS:
         QVERIFY(step && iterations && idle);
         QCOMPARE(step->value(), 1.0);
         QCOMPARE(iterations->value(), 40);
-        QCOMPARE(idle->currentData().toString(), QStringLiteral("rigid"));
+        QCOMPARE(idle->currentData().toInt(), int(model::IdleJoints::Rigid));
         // untouched, the settings are the file's, exactly
         QVERIFY(dialog.settings() == file);
         QVERIFY(okButton(&dialog)->isEnabled());
@@ -76,11 +76,11 @@ private Q_SLOTS:
         QVERIFY(dialog.problems().isEmpty());
         QVERIFY(okButton(&dialog)->isEnabled());
         iterations->setValue(80);
-        idle->setCurrentIndex(idle->findData(QStringLiteral("servo")));
+        idle->setCurrentIndex(idle->findData(int(model::IdleJoints::Servo)));
         const model::SimulationSettings s = dialog.settings();
         QCOMPARE(s.timeStep, 0.0025);
         QCOMPARE(s.solverIterations, 80);
-        QCOMPARE(s.idleJoints, QStringLiteral("servo"));
+        QCOMPARE(s.idleJoints, model::IdleJoints::Servo);
         QCOMPARE(s.duration, file.duration);
 
         // a settle time as long as the run
@@ -88,7 +88,7 @@ private Q_SLOTS:
         QVERIFY(!okButton(&dialog)->isEnabled());
         // the exact solver has no iterations
         auto* solver = field<QComboBox>(&dialog, QStringLiteral("Solver"));
-        solver->setCurrentIndex(solver->findData(QStringLiteral("exact")));
+        solver->setCurrentIndex(solver->findData(int(model::Solver::Exact)));
         QVERIFY(!iterations->isEnabled());
     }
 

@@ -134,9 +134,27 @@ private Q_SLOTS:
         QCOMPARE(r.config->simulation.contactDamping, 300.0);
         QCOMPARE(r.config->simulation.trials, 4);
         QCOMPARE(r.config->simulation.solverIterations, 30);
-        QCOMPARE(r.config->simulation.idleJoints, QStringLiteral("rigid"));
+        QCOMPARE(r.config->simulation.idleJoints, IdleJoints::Rigid);
         const ConfigReadResult back = parseConfig(writeConfig(*r.config), QStringLiteral("t.xml"));
         QVERIFY(back.config && back.config->simulation == r.config->simulation);
+    }
+
+    // the closed choices: the file's names, the enums, back; nothing else is one
+    void choicesHaveTheirFileNames() {
+        QCOMPARE(choiceName(Solver::Exact), QStringLiteral("exact"));
+        QCOMPARE(choiceNames<Solver>(),
+                 (QStringList{QStringLiteral("quickstep"), QStringLiteral("exact")}));
+        QCOMPARE(choiceFromName<IdleJoints>(QStringLiteral("rigid")), IdleJoints::Rigid);
+        QCOMPARE(choiceFromName<ServoController>(QStringLiteral("pid")), ServoController::Pid);
+        QVERIFY(!choiceFromName<ServoController>(QStringLiteral("PID")));
+        for (const QString& name : choiceNames<ServoController>())
+            QCOMPARE(choiceName(*choiceFromName<ServoController>(name)), name);
+        const ConfigReadResult r =
+            parseConfig(minimal("", "<parameter><servo controller=\"pd\"/></parameter>\n"),
+                        QStringLiteral("t.xml"));
+        QVERIFY(!r.config);
+        QVERIFY2(r.errorText().contains(QStringLiteral("must be one of p, pid, got 'pd'")),
+                 qPrintable(r.errorText()));
     }
 
     void errorsAreLocated_data() {
