@@ -38,123 +38,50 @@ const std::vector<ParamInfo>& HopfOscillatorModel::neuronParams() const {
     static const std::vector<ParamInfo> params = [] {
         const double inf = std::numeric_limits<double>::infinity();
         std::vector<ParamInfo> p(kNeuronParamCount);
-        p[kAlpha] = {QStringLiteral("alpha"),
-                     50.0,
-                     ParamUnit::None,
-                     0.0,
-                     inf,
-                     true,
-                     false,
-                     false,
-                     QStringLiteral("radial convergence rate of x [1/s]")};
-        p[kBeta] = {QStringLiteral("beta"),
-                    50.0,
-                    ParamUnit::None,
-                    0.0,
-                    inf,
-                    true,
-                    false,
-                    false,
-                    QStringLiteral("radial convergence rate of y [1/s]")};
-        p[kMu] = {QStringLiteral("mu"),
-                  1.0,
-                  ParamUnit::None,
-                  0.0,
-                  inf,
-                  true,
-                  false,
-                  false,
-                  QStringLiteral("squared radius of the limit cycle")};
-        p[kB] = {QStringLiteral("b"),
-                 50.0,
-                 ParamUnit::None,
-                 0.0,
-                 inf,
-                 false,
-                 false,
-                 false,
-                 QStringLiteral("sharpness of the stance/swing frequency switch")};
-        p[kStanceFrequency] = {QStringLiteral("stance_frequency"),
-                               1.0,
-                               ParamUnit::Hertz,
-                               0.0,
-                               inf,
-                               false,
-                               false,
-                               false,
-                               QStringLiteral("stance frequency: stance lasts 1/(2 f) [Hz]")};
-        p[kSwingFrequency] = {QStringLiteral("swing_frequency"),
-                              1.0,
-                              ParamUnit::Hertz,
-                              0.0,
-                              inf,
-                              false,
-                              false,
-                              false,
-                              QStringLiteral("swing frequency: swing lasts 1/(2 f) [Hz]")};
-        p[kAmplitude] = {QStringLiteral("amplitude"),
-                         0.0,
-                         ParamUnit::Degree,
-                         0.0,
-                         inf,
-                         false,
-                         false,
-                         false,
-                         QStringLiteral("joint amplitude R [deg]")};
-        p[kOffset] = {QStringLiteral("offset"),
-                      0.0,
-                      ParamUnit::Degree,
-                      -inf,
-                      inf,
-                      false,
-                      false,
-                      false,
-                      QStringLiteral("joint offset X [deg]")};
-        p[kAr] = {QStringLiteral("a_r"),
-                  20.0,
-                  ParamUnit::None,
-                  0.0,
-                  inf,
-                  true,
-                  false,
-                  false,
-                  QStringLiteral("amplitude filter gain a_r [1/s]")};
-        p[kAx] = {QStringLiteral("a_x"),
-                  20.0,
-                  ParamUnit::None,
-                  0.0,
-                  inf,
-                  true,
-                  false,
-                  false,
-                  QStringLiteral("offset filter gain a_x [1/s]")};
-        p[kFeedbackGain] = {QStringLiteral("feedback_gain"),
-                            0.0,
-                            ParamUnit::None,
-                            0.0,
-                            inf,
-                            false,
-                            false,
-                            false,
-                            QStringLiteral("servo feedback gain K [1/s], 0 = off")};
-        p[kGaitCoupling] = {QStringLiteral("gait_coupling"),
-                            1.0,
-                            ParamUnit::None,
-                            0.0,
-                            inf,
-                            false,
-                            false,
-                            false,
-                            QStringLiteral("scale of the gait matrix entries k_ij [1/s]")};
-        p[kLeg] = {QStringLiteral("leg"),
-                   -1.0,
-                   ParamUnit::None,
-                   -1.0,
-                   3.0,
-                   false,
-                   true,
-                   true,
-                   QStringLiteral("leg for gait templates: 0 LF, 1 RF, 2 LH, 3 RH, -1 none")};
+        p[kAlpha] = ParamInfo::make(QStringLiteral("alpha"), 50.0, ParamUnit::None,
+                                    QStringLiteral("radial convergence rate of x [1/s]"))
+                        .above(0.0);
+        p[kBeta] = ParamInfo::make(QStringLiteral("beta"), 50.0, ParamUnit::None,
+                                   QStringLiteral("radial convergence rate of y [1/s]"))
+                       .above(0.0);
+        p[kMu] = ParamInfo::make(QStringLiteral("mu"), 1.0, ParamUnit::None,
+                                 QStringLiteral("squared radius of the limit cycle"))
+                     .above(0.0);
+        p[kB] = ParamInfo::make(QStringLiteral("b"), 50.0, ParamUnit::None,
+                                QStringLiteral("sharpness of the stance/swing frequency switch"))
+                    .range(0.0, inf);
+        p[kStanceFrequency] =
+            ParamInfo::make(QStringLiteral("stance_frequency"), 1.0, ParamUnit::Hertz,
+                            QStringLiteral("stance frequency: stance lasts 1/(2 f) [Hz]"))
+                .range(0.0, inf);
+        p[kSwingFrequency] =
+            ParamInfo::make(QStringLiteral("swing_frequency"), 1.0, ParamUnit::Hertz,
+                            QStringLiteral("swing frequency: swing lasts 1/(2 f) [Hz]"))
+                .range(0.0, inf);
+        p[kAmplitude] = ParamInfo::make(QStringLiteral("amplitude"), 0.0, ParamUnit::Degree,
+                                        QStringLiteral("joint amplitude R [deg]"))
+                            .range(0.0, inf);
+        p[kOffset] = ParamInfo::make(QStringLiteral("offset"), 0.0, ParamUnit::Degree,
+                                     QStringLiteral("joint offset X [deg]"));
+        p[kAr] = ParamInfo::make(QStringLiteral("a_r"), 20.0, ParamUnit::None,
+                                 QStringLiteral("amplitude filter gain a_r [1/s]"))
+                     .above(0.0);
+        p[kAx] = ParamInfo::make(QStringLiteral("a_x"), 20.0, ParamUnit::None,
+                                 QStringLiteral("offset filter gain a_x [1/s]"))
+                     .above(0.0);
+        p[kFeedbackGain] = ParamInfo::make(QStringLiteral("feedback_gain"), 0.0, ParamUnit::None,
+                                           QStringLiteral("servo feedback gain K [1/s], 0 = off"))
+                               .range(0.0, inf);
+        p[kGaitCoupling] =
+            ParamInfo::make(QStringLiteral("gait_coupling"), 1.0, ParamUnit::None,
+                            QStringLiteral("scale of the gait matrix entries k_ij [1/s]"))
+                .range(0.0, inf);
+        p[kLeg] = ParamInfo::make(
+                      QStringLiteral("leg"), -1.0, ParamUnit::None,
+                      QStringLiteral("leg for gait templates: 0 LF, 1 RF, 2 LH, 3 RH, -1 none"))
+                      .range(-1.0, 3.0)
+                      .whole()
+                      .perNeuron();
         return p;
     }();
     return params;
@@ -163,17 +90,10 @@ const std::vector<ParamInfo>& HopfOscillatorModel::neuronParams() const {
 const std::vector<ParamInfo>& HopfOscillatorModel::linkParams() const {
     // the table is in LinkParam order
     static const std::vector<ParamInfo> params = [] {
-        const double inf = std::numeric_limits<double>::infinity();
         std::vector<ParamInfo> p(kLinkParamCount);
-        p[kK] = {QStringLiteral("k"),
-                 1.0,
-                 ParamUnit::None,
-                 -inf,
-                 inf,
-                 false,
-                 false,
-                 false,
-                 QStringLiteral("coupling k_ij of the parent's y into the child's y [1/s]")};
+        p[kK] = ParamInfo::make(
+            QStringLiteral("k"), 1.0, ParamUnit::None,
+            QStringLiteral("coupling k_ij of the parent's y into the child's y [1/s]"));
         return p;
     }();
     return params;

@@ -6,6 +6,7 @@
 #include <QString>
 #include <QStringList>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace roombots::cpg {
@@ -39,6 +40,45 @@ struct ParamInfo {
     bool integer = false;        ///< the value must be a whole number
     bool perNeuronOnly = false;  ///< may not be given in NetworkSpec::globals
     QString description;         ///< one line with the unit, for tooltips and messages
+
+    /// A parameter by name, default (configuration units), unit and description, any value
+    /// allowed; the builders below narrow it, e.g.
+    /// ParamInfo::make("leg", -1, ParamUnit::None, "...").range(-1, 3).whole().perNeuron().
+    static ParamInfo make(QString name, double defaultValue, ParamUnit unit, QString description) {
+        ParamInfo p;
+        p.name = std::move(name);
+        p.defaultValue = defaultValue;
+        p.unit = unit;
+        p.description = std::move(description);
+        return p;
+    }
+    /// Values in [lo, hi].
+    ParamInfo range(double lo, double hi) const {
+        ParamInfo p = *this;
+        p.min = lo;
+        p.max = hi;
+        p.minExclusive = false;
+        return p;
+    }
+    /// Values above lo (lo itself excluded).
+    ParamInfo above(double lo) const {
+        ParamInfo p = *this;
+        p.min = lo;
+        p.minExclusive = true;
+        return p;
+    }
+    /// Whole numbers only.
+    ParamInfo whole() const {
+        ParamInfo p = *this;
+        p.integer = true;
+        return p;
+    }
+    /// Only on neurons, never in NetworkSpec::globals.
+    ParamInfo perNeuron() const {
+        ParamInfo p = *this;
+        p.perNeuronOnly = true;
+        return p;
+    }
 };
 
 /// What a neuron's derivative reads besides its own state.

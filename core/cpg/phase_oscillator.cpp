@@ -30,78 +30,33 @@ const std::vector<ParamInfo>& PhaseOscillatorModel::neuronParams() const {
     static const std::vector<ParamInfo> params = [] {
         const double inf = std::numeric_limits<double>::infinity();
         std::vector<ParamInfo> p(kNeuronParamCount);
-        p[kFrequency] = {QStringLiteral("frequency"),
-                         1.0,
-                         ParamUnit::Hertz,
-                         0.0,
-                         inf,
-                         false,
-                         false,
-                         false,
-                         QStringLiteral("intrinsic frequency [Hz]")};
-        p[kAmplitude] = {QStringLiteral("amplitude"),
-                         0.0,
-                         ParamUnit::Degree,
-                         0.0,
-                         inf,
-                         false,
-                         false,
-                         false,
-                         QStringLiteral("amplitude R of the output [deg]")};
-        p[kOffset] = {QStringLiteral("offset"),
-                      0.0,
-                      ParamUnit::Degree,
-                      -inf,
-                      inf,
-                      false,
-                      false,
-                      false,
-                      QStringLiteral("offset X of the output [deg]")};
-        p[kAr] = {QStringLiteral("a_r"),
-                  20.0,
-                  ParamUnit::None,
-                  0.0,
-                  inf,
-                  true,
-                  false,
-                  false,
-                  QStringLiteral("amplitude convergence gain a_r [1/s]")};
-        p[kAx] = {QStringLiteral("a_x"),
-                  20.0,
-                  ParamUnit::None,
-                  0.0,
-                  inf,
-                  true,
-                  false,
-                  false,
-                  QStringLiteral("offset convergence gain a_x [1/s]")};
-        p[kFeedbackGain] = {QStringLiteral("feedback_gain"),
-                            0.0,
-                            ParamUnit::None,
-                            0.0,
-                            inf,
-                            false,
-                            false,
-                            false,
-                            QStringLiteral("servo feedback gain K [1/s], 0 = off")};
-        p[kGaitCoupling] = {QStringLiteral("gait_coupling"),
-                            1.0,
-                            ParamUnit::None,
-                            0.0,
-                            inf,
-                            false,
-                            false,
-                            false,
-                            QStringLiteral("weight of gait template links into it [1/(s rad)]")};
-        p[kLeg] = {QStringLiteral("leg"),
-                   -1.0,
-                   ParamUnit::None,
-                   -1.0,
-                   3.0,
-                   false,
-                   true,
-                   true,
-                   QStringLiteral("leg for gait templates: 0 LF, 1 RF, 2 LH, 3 RH, -1 none")};
+        p[kFrequency] = ParamInfo::make(QStringLiteral("frequency"), 1.0, ParamUnit::Hertz,
+                                        QStringLiteral("intrinsic frequency [Hz]"))
+                            .range(0.0, inf);
+        p[kAmplitude] = ParamInfo::make(QStringLiteral("amplitude"), 0.0, ParamUnit::Degree,
+                                        QStringLiteral("amplitude R of the output [deg]"))
+                            .range(0.0, inf);
+        p[kOffset] = ParamInfo::make(QStringLiteral("offset"), 0.0, ParamUnit::Degree,
+                                     QStringLiteral("offset X of the output [deg]"));
+        p[kAr] = ParamInfo::make(QStringLiteral("a_r"), 20.0, ParamUnit::None,
+                                 QStringLiteral("amplitude convergence gain a_r [1/s]"))
+                     .above(0.0);
+        p[kAx] = ParamInfo::make(QStringLiteral("a_x"), 20.0, ParamUnit::None,
+                                 QStringLiteral("offset convergence gain a_x [1/s]"))
+                     .above(0.0);
+        p[kFeedbackGain] = ParamInfo::make(QStringLiteral("feedback_gain"), 0.0, ParamUnit::None,
+                                           QStringLiteral("servo feedback gain K [1/s], 0 = off"))
+                               .range(0.0, inf);
+        p[kGaitCoupling] =
+            ParamInfo::make(QStringLiteral("gait_coupling"), 1.0, ParamUnit::None,
+                            QStringLiteral("weight of gait template links into it [1/(s rad)]"))
+                .range(0.0, inf);
+        p[kLeg] = ParamInfo::make(
+                      QStringLiteral("leg"), -1.0, ParamUnit::None,
+                      QStringLiteral("leg for gait templates: 0 LF, 1 RF, 2 LH, 3 RH, -1 none"))
+                      .range(-1.0, 3.0)
+                      .whole()
+                      .perNeuron();
         return p;
     }();
     return params;
@@ -110,26 +65,12 @@ const std::vector<ParamInfo>& PhaseOscillatorModel::neuronParams() const {
 const std::vector<ParamInfo>& PhaseOscillatorModel::linkParams() const {
     // the table is in LinkParam order
     static const std::vector<ParamInfo> params = [] {
-        const double inf = std::numeric_limits<double>::infinity();
         std::vector<ParamInfo> p(kLinkParamCount);
-        p[kWeight] = {QStringLiteral("weight"),
-                      1.0,
-                      ParamUnit::None,
-                      -inf,
-                      inf,
-                      false,
-                      false,
-                      false,
-                      QStringLiteral("coupling weight w [1/(s rad)]")};
-        p[kPhaseBias] = {QStringLiteral("phase_bias"),
-                         0.0,
-                         ParamUnit::Degree,
-                         -inf,
-                         inf,
-                         false,
-                         false,
-                         false,
-                         QStringLiteral("phase bias psi: the child lags its parent by psi [deg]")};
+        p[kWeight] = ParamInfo::make(QStringLiteral("weight"), 1.0, ParamUnit::None,
+                                     QStringLiteral("coupling weight w [1/(s rad)]"));
+        p[kPhaseBias] = ParamInfo::make(
+            QStringLiteral("phase_bias"), 0.0, ParamUnit::Degree,
+            QStringLiteral("phase bias psi: the child lags its parent by psi [deg]"));
         return p;
     }();
     return params;
