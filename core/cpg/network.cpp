@@ -37,7 +37,8 @@ double specValue(const ParamInfo& info, const ParamMap& own, const ParamMap* glo
 
 // rejects unknown names and bad values of one parameter map; `where` prefixes the message
 void checkParamMap(const ParamMap& map, const std::vector<ParamInfo>& infos, const Model& model,
-                   const QString& where, const QString& kind, const QString& known) {
+                   const QString& where, const QString& kind, const QString& known,
+                   const QString& subject = QString()) {
     for (const auto& [name, spec] : map) {
         const ParamInfo* info = nullptr;
         for (const ParamInfo& p : infos)
@@ -45,10 +46,11 @@ void checkParamMap(const ParamMap& map, const std::vector<ParamInfo>& infos, con
                 info = &p;
         if (!info)
             throw Error(QStringLiteral("%1unknown %2 parameter '%3' for model '%4' (known: %5)")
-                            .arg(where, kind, name, model.name(), known));
+                            .arg(where, kind, name, model.name(), known),
+                        subject);
         const QString problem = checkParamValue(*info, spec.value);
         if (!problem.isEmpty())
-            throw Error(QStringLiteral("%1%2 %3").arg(where, name, problem));
+            throw Error(QStringLiteral("%1%2 %3").arg(where, name, problem), subject);
     }
 }
 
@@ -78,7 +80,8 @@ Network::Network(const NetworkSpec& spec, const NetworkSettings& settings)
         if (id.isEmpty())
             throw Error(QStringLiteral("neuron #%1 has an empty id").arg(i + 1));
         if (index_.contains(id))
-            throw Error(QStringLiteral("%1the id is used by two neurons").arg(neuronPrefix(id)));
+            throw Error(QStringLiteral("%1the id is used by two neurons").arg(neuronPrefix(id)),
+                        id);
         index_.insert(id, i);
     }
 
@@ -92,19 +95,22 @@ Network::Network(const NetworkSpec& spec, const NetworkSettings& settings)
         neuron.id = ns.id;
         neuron.module = ns.module;
         if (ns.joint < 0 || ns.joint > 2)
-            throw Error(where + QStringLiteral("joint must be 0, 1 or 2, got %1").arg(ns.joint));
+            throw Error(where + QStringLiteral("joint must be 0, 1 or 2, got %1").arg(ns.joint),
+                        ns.id);
         neuron.joint = ns.joint;
         if (!std::isfinite(ns.sign) || ns.sign == 0.0)
             throw Error(
                 where +
-                QStringLiteral("sign must be a non-zero number (1 or -1), got %1").arg(ns.sign));
+                    QStringLiteral("sign must be a non-zero number (1 or -1), got %1").arg(ns.sign),
+                ns.id);
         neuron.sign = ns.sign;
         if (!std::isfinite(ns.servoOffset))
-            throw Error(
-                where +
-                QStringLiteral("servo offset must be a finite number, got %1").arg(ns.servoOffset));
+            throw Error(where + QStringLiteral("servo offset must be a finite number, got %1")
+                                    .arg(ns.servoOffset),
+                        ns.id);
         neuron.servoOffset = ns.servoOffset * toSiFactor(ParamUnit::Degree);
-        checkParamMap(ns.params, neuronInfos, m, where, QStringLiteral("neuron"), neuronKnown);
+        checkParamMap(ns.params, neuronInfos, m, where, QStringLiteral("neuron"), neuronKnown,
+                      ns.id);
         neuron.param.neuron = i;
         neuron.param.values.resize(neuronInfos.size());
         for (size_t k = 0; k < neuronInfos.size(); ++k)
@@ -115,10 +121,11 @@ Network::Network(const NetworkSpec& spec, const NetworkSettings& settings)
             const int leg = int(neuron.param.values[size_t(legIndex)]);
             if (leg >= 0) {
                 if (legs_[size_t(leg)] >= 0)
-                    throw Error(where + QStringLiteral("leg %1 (%2) is already neuron '%3'")
-                                            .arg(leg)
-                                            .arg(legName(leg),
-                                                 spec.neurons[size_t(legs_[size_t(leg)])].id));
+                    throw Error(
+                        where + QStringLiteral("leg %1 (%2) is already neuron '%3'")
+                                    .arg(leg)
+                                    .arg(legName(leg), spec.neurons[size_t(legs_[size_t(leg)])].id),
+                        ns.id);
                 legs_[size_t(leg)] = i;
             }
             neuron.leg = leg;
@@ -134,19 +141,22 @@ Network::Network(const NetworkSpec& spec, const NetworkSettings& settings)
             const int from = indexOf(ls.from);
             if (from < 0)
                 throw Error(neuronPrefix(ns.id) +
-                            QStringLiteral("link from unknown neuron '%1'").arg(ls.from));
+                                QStringLiteral("link from unknown neuron '%1'").arg(ls.from),
+                            ns.id);
             const QString where =
                 neuronPrefix(ns.id) + QStringLiteral("link from '%1': ").arg(ls.from);
             if (from == i)
-                throw Error(where + QStringLiteral("a neuron cannot be linked to itself"));
+                throw Error(where + QStringLiteral("a neuron cannot be linked to itself"), ns.id);
             for (const Link& other : neuron.links)
                 if (other.from == from)
-                    throw Error(where + QStringLiteral("there are two links from that neuron"));
+                    throw Error(where + QStringLiteral("there are two links from that neuron"),
+                                ns.id);
             if (!spec.gait.isEmpty() && neuron.leg >= 0 && neurons_[size_t(from)].leg >= 0)
                 throw Error(where + QStringLiteral("links between legs come from the gait '%1'; "
                                                    "remove this link or the gait")
-                                        .arg(spec.gait));
-            checkParamMap(ls.params, linkInfos, m, where, QStringLiteral("link"), linkKnown);
+                                        .arg(spec.gait),
+                            ns.id);
+            checkParamMap(ls.params, linkInfos, m, where, QStringLiteral("link"), linkKnown, ns.id);
             Link link;
             link.from = from;
             link.to = i;

@@ -424,8 +424,8 @@ struct Reader {
                 n, QStringLiteral("module id '%1' must start with a letter and hold only letters, "
                                   "digits, '_', '-' and '.'")
                        .arg(m.id.left(40)));
-        else if (where.modules.count(m.id))
-            ctx.error(n, QStringLiteral("module id '%1' is already used").arg(m.id));
+        else if (where.modules.count(m.id) || where.neurons.count(m.id))
+            ctx.error(n, QStringLiteral("id '%1' is already used").arg(m.id));
         where.modules[m.id] = &n;
         if (static_cast<int>(modules.size()) >= kMaxModules) {
             ctx.error(n, QStringLiteral("a robot may have at most %1 modules").arg(kMaxModules));
@@ -711,27 +711,28 @@ ConfigReadResult parseConfig(const QByteArray& data, const QString& fileName) {
         reader.checkShares();
     }
     if (!ctx.failed()) {
+        // a problem is reported at the element of the module or neuron it is about
+        const auto locate = [&](const QString& subject, const Node* fallback) {
+            if (const auto n = reader.where.neurons.find(subject); n != reader.where.neurons.end())
+                return n->second;
+            if (const auto m = reader.where.modules.find(subject); m != reader.where.modules.end())
+                return m->second;
+            return fallback;
+        };
         QString why;
-        auto built =
-            RobotDesign::fromModules(reader.modules, reader.rootPose, reader.network, &why);
+        QString subject;
+        auto built = RobotDesign::fromModules(reader.modules, reader.rootPose, reader.network, &why,
+                                              &subject);
         if (!built) {
-            // locate the problem: overlapping modules at the later one, anything else at the tree
-            const Node* at = tree;
-            for (const auto& [id, node] : reader.where.modules)
-                if (why.contains(QStringLiteral("'%1'").arg(id)) && node->line >= at->line)
-                    at = node;
-            ctx.error(*at, why);
+            ctx.error(*locate(subject, tree), why);
         } else {
             config.design = *built;
             // the CPG must build: parameter names and values for its model, at the neuron
             try {
                 cpg::Network network(config.design.network());
             } catch (const Error& e) {
-                const Node* at = reader.cpgNode ? reader.cpgNode : tree;
-                for (const auto& [id, node] : reader.where.neurons)
-                    if (e.message().contains(QStringLiteral("'%1'").arg(id)))
-                        at = node;
-                ctx.error(*at, e.message());
+                ctx.error(*locate(e.subject(), reader.cpgNode ? reader.cpgNode : tree),
+                          e.message());
             }
         }
     }

@@ -242,7 +242,8 @@ EditResult RobotDesign::checkOverlap() const {
         return EditResult::refused(
             QStringLiteral("modules '%1' and '%2' would occupy the same space")
                 .arg(modules_[static_cast<size_t>(pair->first)].id,
-                     modules_[static_cast<size_t>(pair->second)].id));
+                     modules_[static_cast<size_t>(pair->second)].id),
+            modules_[static_cast<size_t>(pair->second)].id);
     return EditResult::done();
 }
 
@@ -252,21 +253,23 @@ EditResult RobotDesign::checkNetwork(const cpg::NetworkSpec& network) const {
     for (const cpg::NeuronSpec& n : network.neurons) {
         if (n.id.isEmpty() || ids.contains(n.id))
             return EditResult::refused(
-                QStringLiteral("neuron id '%1' is empty or used twice").arg(n.id));
+                QStringLiteral("neuron id '%1' is empty or used twice").arg(n.id), n.id);
         ids.insert(n.id);
         if (indexOf(n.module) < 0)
             return EditResult::refused(
                 QStringLiteral("neuron '%1' drives a joint of unknown module '%2'")
-                    .arg(n.id, n.module));
+                    .arg(n.id, n.module),
+                n.id);
         if (n.joint < 0 || n.joint >= kJointCount)
             return EditResult::refused(
-                QStringLiteral("neuron '%1': joint must be 0, 1 or 2").arg(n.id));
+                QStringLiteral("neuron '%1': joint must be 0, 1 or 2").arg(n.id), n.id);
         if (joints.contains({n.module, n.joint}))
             return EditResult::refused(
                 QStringLiteral("neuron '%1': joint %2 of module '%3' already has a neuron")
                     .arg(n.id)
                     .arg(n.joint)
-                    .arg(n.module));
+                    .arg(n.module),
+                n.id);
         joints.insert({n.module, n.joint});
     }
     for (const cpg::NeuronSpec& n : network.neurons)
@@ -274,7 +277,8 @@ EditResult RobotDesign::checkNetwork(const cpg::NetworkSpec& network) const {
             if (!ids.contains(l.from))
                 return EditResult::refused(
                     QStringLiteral("neuron '%1' has a link from unknown neuron '%2'")
-                        .arg(n.id, l.from));
+                        .arg(n.id, l.from),
+                    n.id);
     return EditResult::done();
 }
 
@@ -285,31 +289,33 @@ EditResult RobotDesign::check() const {
         const Module& m = modules_[i];
         if (m.id.isEmpty() || seen.contains(m.id))
             return EditResult::refused(
-                QStringLiteral("module id '%1' is empty or used twice").arg(m.id));
+                QStringLiteral("module id '%1' is empty or used twice").arg(m.id), m.id);
         for (double d : m.joints)
             if (!std::isfinite(d) || std::abs(d) > 1e6)
-                return EditResult::refused(describe(m) +
-                                           QStringLiteral(": joint positions must be finite"));
+                return EditResult::refused(
+                    describe(m) + QStringLiteral(": joint positions must be finite"), m.id);
         if (i == 0 && m.connection)
-            return EditResult::refused(describe(m) +
-                                       QStringLiteral(": the first module must be the root"));
+            return EditResult::refused(
+                describe(m) + QStringLiteral(": the first module must be the root"), m.id);
         if (i > 0) {
             if (!m.connection)
-                return EditResult::refused(describe(m) +
-                                           QStringLiteral(": only the root has no connection"));
+                return EditResult::refused(
+                    describe(m) + QStringLiteral(": only the root has no connection"), m.id);
             const Connection& c = *m.connection;
             if (!seen.contains(c.parent))
                 return EditResult::refused(
                     describe(m) +
-                    QStringLiteral(": parent '%1' is unknown or comes later").arg(c.parent));
+                        QStringLiteral(": parent '%1' is unknown or comes later").arg(c.parent),
+                    m.id);
             if (c.rotation < 0 || c.rotation > 3)
-                return EditResult::refused(describe(m) +
-                                           QStringLiteral(": rotation must be 0, 90, 180 or 270"));
+                return EditResult::refused(
+                    describe(m) + QStringLiteral(": rotation must be 0, 90, 180 or 270"), m.id);
             const QPair<QString, int> parentFace{c.parent, static_cast<int>(c.parentFace)};
             if (usedFaces.contains(parentFace))
                 return EditResult::refused(
                     describe(m) + QStringLiteral(": face %1 of module '%2' is already used")
-                                      .arg(faceName(c.parentFace), c.parent));
+                                      .arg(faceName(c.parentFace), c.parent),
+                    m.id);
             usedFaces.insert(parentFace);
             usedFaces.insert({m.id, static_cast<int>(c.childFace)});
         }
@@ -323,8 +329,8 @@ EditResult RobotDesign::check() const {
 
 std::optional<RobotDesign> RobotDesign::fromModules(std::vector<Module> modules,
                                                     const RootPose& pose,
-                                                    const cpg::NetworkSpec& network,
-                                                    QString* error) {
+                                                    const cpg::NetworkSpec& network, QString* error,
+                                                    QString* subject) {
     RobotDesign d;
     d.modules_ = std::move(modules);
     d.rootPose_ = pose;
@@ -338,6 +344,8 @@ std::optional<RobotDesign> RobotDesign::fromModules(std::vector<Module> modules,
     if (!r.ok()) {
         if (error)
             *error = r.reason();
+        if (subject)
+            *subject = r.subject();
         return std::nullopt;
     }
     return d;

@@ -56,14 +56,20 @@ struct RootPose {
 /// The outcome of an edit: done, or refused with a reason a user can read.
 class EditResult {
 public:
-    static EditResult done() { return EditResult(QString()); }
-    static EditResult refused(const QString& reason) { return EditResult(reason); }
+    static EditResult done() { return EditResult(QString(), QString()); }
+    /// subject: the id of the module or neuron the refusal is about, when there is one.
+    static EditResult refused(const QString& reason, const QString& subject = QString()) {
+        return EditResult(reason, subject);
+    }
     bool ok() const { return reason_.isEmpty(); }
     const QString& reason() const { return reason_; }
+    const QString& subject() const { return subject_; }
 
 private:
-    explicit EditResult(const QString& reason) : reason_(reason) {}
+    EditResult(const QString& reason, const QString& subject)
+        : reason_(reason), subject_(subject) {}
     QString reason_;
+    QString subject_;
 };
 
 /// A robot: a tree of modules. Robots are trees: every edit keeps them so, and the nesting
@@ -123,9 +129,11 @@ public:
     /// The first pair of modules (by index, first < second) whose cubes share space, if any.
     std::optional<std::pair<int, int>> findOverlap() const;
 
-    /// Builds a design from a complete module list (parents first); checks it.
+    /// Builds a design from a complete module list (parents first); checks it. On failure
+    /// *error is the reason and *subject the id of the module or neuron it is about.
     static std::optional<RobotDesign> fromModules(std::vector<Module> modules, const RootPose& pose,
-                                                  const cpg::NetworkSpec& network, QString* error);
+                                                  const cpg::NetworkSpec& network, QString* error,
+                                                  QString* subject = nullptr);
 
     friend bool operator==(const RobotDesign& a, const RobotDesign& b) {
         return a.modules_ == b.modules_ && a.rootPose_ == b.rootPose_ && a.network_ == b.network_;

@@ -10,12 +10,16 @@ namespace roombots {
 /// An error caused by user input. what() is UTF-8; message() is the same text as QString.
 class Error : public std::runtime_error {
 public:
-    explicit Error(const QString& message)
-        : std::runtime_error(message.toStdString()), message_(message) {}
+    /// subject: the id of what the message is about (a neuron, a module), so a reader can
+    /// point at it in the file without parsing the message; empty when there is none.
+    explicit Error(const QString& message, const QString& subject = QString())
+        : std::runtime_error(message.toStdString()), message_(message), subject_(subject) {}
     const QString& message() const { return message_; }
+    const QString& subject() const { return subject_; }
 
 private:
     QString message_;
+    QString subject_;
 };
 
 /// One problem found in an input file, located as file:line:column.

@@ -187,7 +187,24 @@ private Q_SLOTS:
                                       << "t.xml:4:|'rotation' must be one of 0, 90, 180, 270";
         QTest::newRow("duplicate id")
             << minimal("<module id=\"m\"><connection parent_face=\"A-x\" face=\"A-x\"/></module>")
-            << "t.xml:4:|module id 'm' is already used";
+            << "t.xml:4:|id 'm' is already used";
+        // modules and neurons share one id space (the format declares both as XML IDs)
+        QTest::newRow("module id equal to a neuron id")
+            << minimal(
+                   "<neuron_list><neuron id=\"n\" joint=\"0\"/></neuron_list>"
+                   "<module id=\"n\"><connection parent_face=\"A-x\" face=\"A-x\"/></module>")
+            << "t.xml:4:|id 'n' is already used";
+        // problems found once the design is built are reported at the neuron they are about
+        QTest::newRow("joint driven twice") << minimal(
+                                                   "<neuron_list><neuron id=\"n\" joint=\"0\"/>\n"
+                                                   "<neuron id=\"k\" joint=\"0\"/></neuron_list>")
+                                            << "t.xml:5:|already has a neuron";
+        QTest::newRow("leg taken twice")
+            << minimal(
+                   "<neuron_list><neuron id=\"n\" joint=\"0\"><param name=\"leg\" "
+                   "value=\"0\"/></neuron>\n<neuron id=\"k\" joint=\"1\"><param "
+                   "name=\"leg\" value=\"0\"/></neuron></neuron_list>")
+            << "t.xml:5:|leg 0";
         QTest::newRow("face used twice")
             << minimal(
                    "<module id=\"a\"><connection parent_face=\"A-y\" face=\"A-x\"/></module>"
