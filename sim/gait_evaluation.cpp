@@ -128,6 +128,30 @@ GaitResult evaluateGait(const model::RobotConfig& config, double duration,
     return total;
 }
 
+std::optional<PreflightProblem> preflight(const model::RobotConfig& config, double seconds) {
+    try {
+        Simulation sim(config);
+        const int steps = std::max(1, static_cast<int>(std::lround(seconds / sim.controlStep())));
+        for (int i = 0; i < steps; ++i) {
+            sim.step();
+            if (!sim.instability())
+                continue;
+            PreflightProblem p{*sim.instability(), QString()};
+            const int body = sim.unstableBody();
+            const auto& bodies = sim.physicsModel().bodies;
+            if (body >= 0 && body < static_cast<int>(bodies.size()) &&
+                !bodies[static_cast<size_t>(body)].parts.empty()) {
+                const int module = bodies[static_cast<size_t>(body)].parts.front().module;
+                p.module = config.design.modules()[static_cast<size_t>(module)].id;
+            }
+            return p;
+        }
+    } catch (const Error& e) {
+        return PreflightProblem{e.message(), e.subject()};
+    }
+    return std::nullopt;
+}
+
 GaitCalculator::GaitCalculator(model::RobotConfig config) : config_(std::move(config)) {}
 
 optim::Evaluation GaitCalculator::evaluate(const Eigen::VectorXd& x) {

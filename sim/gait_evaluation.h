@@ -10,6 +10,7 @@
 #include "core/optim/of_calculator.h"
 
 #include <functional>
+#include <optional>
 #include <vector>
 
 namespace roombots::sim {
@@ -51,6 +52,18 @@ model::RobotConfig turnedStart(const model::RobotConfig& config, double degrees)
 /// become a failed result (naming the trial).
 GaitResult evaluateGait(const model::RobotConfig& config, double duration = 0,
                         const StepObserver& observer = {});
+
+/// A problem the simulation meets at once: what, and the id of the module where it shows
+/// (empty when no module is to blame).
+struct PreflightProblem {
+    QString message;
+    QString module;
+};
+
+/// Runs config's simulation for its first `seconds` (the same world and CPG as an
+/// evaluation) and returns the first instability: a design that starts interpenetrating or
+/// explodes (what every evaluation would fail at). Nothing when it runs. Never throws.
+std::optional<PreflightProblem> preflight(const model::RobotConfig& config, double seconds = 0.1);
 
 /// Objective 1 / (1 + D) of a configuration's open parameters. Thread-safe: every call builds
 /// its own world.

@@ -1,6 +1,7 @@
 #include "sim/optimization_session.h"
 
 #include "core/model/config_xml.h"
+#include "core/model/parameters.h"
 #include "core/optim/checkpoint.h"
 #include "core/optim/factory.h"
 #include "core/optim/optimization_log.h"
@@ -64,12 +65,25 @@ OptimizationSession::OptimizationSession(OptimizationProblem problem, SessionSet
                             .arg(settings_.resumePath)
                             .arg(optimizer_->space().size())
                             .arg(optimizer_->space().names().join(QStringLiteral(", "))));
+        if (problem_.config) {
+            const QStringList differences = optim::bindingDifferences(
+                optimizer_->binding(), model::objectiveBinding(*problem_.config));
+            if (!differences.isEmpty())
+                throw Error(QStringLiteral("%1: the checkpoint's run optimized another objective; "
+                                           "it differs in %2 (start a new run, or resume with "
+                                           "the configuration it was made with)")
+                                .arg(settings_.resumePath, differences.join(QStringLiteral("; "))));
+        }
+        if (settings_.resumeIterations > 0 || settings_.resumeBudget > 0)
+            optimizer_->extendLimits(settings_.resumeBudget, settings_.resumeIterations);
     } else {
         optim::SettingsMap all = settings_.settings;
         if (settings_.iterations > 0)
             all[QStringLiteral("max_iterations")] = QString::number(settings_.iterations);
         all[QStringLiteral("max_evaluations")] = QString::number(settings_.budget);
         optimizer_ = optim::makeOptimizer(settings_.algorithm, problem_.space, all, settings_.seed);
+        if (problem_.config)
+            optimizer_->setBinding(model::objectiveBinding(*problem_.config));
     }
 }
 
@@ -205,6 +219,14 @@ SessionResult OptimizationSession::run() {
                              : optim::runOptimization(*optimizer_, *evaluator, callbacks, options);
         result.wallTime = activeSeconds();
         evaluator.reset();
+        // a run without one successful evaluation has no best to report
+        if (!result.hasBest() && !result.run.cancelled && !stopRequested_) {
+            const QString& why = optimizer_->lastFailure();
+            throw Error(QStringLiteral("every evaluation failed (%1 evaluations)%2; there is no "
+                                       "best gait")
+                            .arg(result.run.evaluations)
+                            .arg(why.isEmpty() ? QString() : QStringLiteral(", the last: ") + why));
+        }
 
         // the best gait: as a configuration file, and from K starts
         const bool gait = problem_.config && result.hasBest() &&

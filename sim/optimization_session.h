@@ -61,8 +61,13 @@ struct SessionSettings {
     /// Threads of the default evaluator and of the final check; 0: one per core.
     int threads = 0;
     /// Go on with the run saved in this checkpoint instead of starting one (algorithm,
-    /// settings, seed, iterations and budget then come from the checkpoint).
+    /// settings, seed, iterations and budget then come from the checkpoint). A robot's gait
+    /// is resumed only on the objective it was started on (model::objectiveBinding()).
     QString resumePath;
+    /// On resume: raise the checkpoint's iteration limit / budget to these (0: keep them); a
+    /// run that had stopped at its limit goes on to the new one.
+    int resumeIterations = 0;
+    qint64 resumeBudget = 0;
     /// Write a checkpoint here after every completed iteration (empty: none).
     QString checkpointPath;
     /// Write one line per iteration here: CSV, or JSON lines for .jsonl (empty: none).

@@ -349,6 +349,7 @@ void Simulation::checkStability() {
             instability_ =
                 QStringLiteral("the simulation became unstable at t = %1 s (not a number)")
                     .arg(time_);
+            unstableBody_ = static_cast<int>(i);
             return;
         }
         const double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -357,6 +358,7 @@ void Simulation::checkStability() {
                 QStringLiteral("the simulation exploded at t = %1 s (a body moved at %2 m/s)")
                     .arg(time_)
                     .arg(speed, 0, 'g', 3);
+            unstableBody_ = static_cast<int>(i);
             return;
         }
         if (p[2] > kMaxHeight || p[2] < kMinHeight) {
@@ -364,6 +366,7 @@ void Simulation::checkStability() {
                 QStringLiteral("a part flew off or fell through the ground at t = %1 s (z = %2 m)")
                     .arg(time_)
                     .arg(p[2], 0, 'g', 3);
+            unstableBody_ = static_cast<int>(i);
             return;
         }
     }

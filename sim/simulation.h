@@ -74,6 +74,8 @@ public:
     /// Why the simulation is no longer physical (NaN, exploding speeds, parts flying off or
     /// falling through the ground), or nothing while it is fine. Checked after every step.
     const std::optional<QString>& instability() const { return instability_; }
+    /// The body found unstable (an index of physicsModel().bodies), -1 when none or unknown.
+    int unstableBody() const { return unstableBody_; }
 
     /// Largest linear speed of any body [m/s].
     double maxBodySpeed() const;
@@ -105,6 +107,7 @@ private:
     long long contactSum_ = 0;
     long long physicsStepCount_ = 0;
     std::optional<QString> instability_;
+    int unstableBody_ = -1;
 };
 
 }  // namespace roombots::sim

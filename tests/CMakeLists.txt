@@ -28,7 +28,7 @@ function(roombots_add_test name)
     ROOMBOTS_CLI="$<TARGET_FILE:roombots>")
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
-    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XML_CATALOG_FILES=${ROOMBOTS_RESOURCES_DIR}/catalog.xml")
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XML_CATALOG_FILES=${ROOMBOTS_RESOURCES_DIR}/catalog.xml;ROOMBOTS_TOKEN_FILE=${CMAKE_BINARY_DIR}/tests/user-token")
   if(T_LABELS MATCHES "core|sim")
     add_dependencies(roombots_sanitized_tests ${name})
   endif()

@@ -4,9 +4,9 @@
 #include "core/model/cpg_edit.h"
 #include "core/symmetry/cpg_design.h"
 #include "core/symmetry/structural_graph.h"
-#include "core/util/atomic_file.h"
 #include "core/util/data_files.h"
 #include "core/util/error.h"
+#include "core/util/files.h"
 #include "sim/export/exporters.h"
 #include "sim/gait_evaluation.h"
 #include "widgets/assembly_view.h"
@@ -707,7 +707,7 @@ bool MainWindow::exportFile(const QString& format, const QString& path) {
     QString error;
     try {
         const QByteArray bytes = sim::exportRobot(document_->config(), format);
-        if (writeFileAtomically(path, bytes, &error)) {
+        if (writeFileSafely(path, bytes, &error)) {
             statusBar()->showMessage(tr("Exported %1").arg(path));
             return true;
         }

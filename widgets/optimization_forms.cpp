@@ -8,6 +8,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QGridLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -184,7 +185,8 @@ ServerForm::ServerForm(QWidget* parent) : QWidget(parent) {
         // a token typed in is not shown
         token_->setEchoMode(i == 1 ? QLineEdit::Password : QLineEdit::Normal);
         token_->setPlaceholderText(i == 1 ? tr("the shared secret (empty: none)")
-                                          : tr("file holding the shared secret (empty: none)"));
+                                          : tr("file holding the shared secret (empty: "
+                                               "this user's, ~/.config/roombots/token)"));
         browseToken_->setVisible(i == 0);
     });
     tokenKind_->setCurrentIndex(1);
@@ -212,10 +214,12 @@ bool ServerForm::target(QString* host, quint16* port, QByteArray* secret, QStrin
         *secret = token.toUtf8();
         return true;
     }
-    if (token.isEmpty())
+    // no file named: this user's token file, when there is one
+    const QString path = token.isEmpty() ? net::defaultTokenPath() : token;
+    if (token.isEmpty() && !QFileInfo::exists(path))
         return true;
     try {
-        *secret = net::readTokenFile(token);
+        *secret = net::readTokenFile(path);
     } catch (const Error& e) {
         *error = e.message();
         return false;

@@ -2,8 +2,8 @@
 #include "app/cli/cli_util.h"
 #include "app/cli/commands.h"
 #include "core/model/config_xml.h"
-#include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/files.h"
 #include "sim/export/exporters.h"
 
 #include <cstdio>
@@ -59,7 +59,7 @@ int runExport(const QStringList& args) {
     }
     if (parser.isSet(output)) {
         QString error;
-        if (!writeFileAtomically(parser.value(output), bytes, &error)) {
+        if (!writeFileSafely(parser.value(output), bytes, &error)) {
             err() << error << "\n";
             return 1;
         }

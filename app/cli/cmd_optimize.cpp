@@ -11,7 +11,9 @@
 // evaluate.
 #include "app/cli/commands.h"
 #include "app/cli/optimize_common.h"
+#include "core/model/config_xml.h"
 #include "core/optim/test_functions.h"
+#include "core/util/files.h"
 
 #include <QCryptographicHash>
 #include <QFile>
@@ -64,15 +66,18 @@ Request prepare(const QString& command, const QCommandLineParser& parser,
             return q;
         }
         // under MPI the ranks compare what they read
-        QFile file(path);
-        if (parser.isSet(QStringLiteral("mpi")) && !file.open(QIODevice::ReadOnly)) {
-            err() << path << ": " << file.errorString() << "\n";
-            q.problem.reset();
-            q.exitCode = 1;
-            return q;
+        if (parser.isSet(QStringLiteral("mpi"))) {
+            QString readError;
+            const std::optional<QByteArray> bytes =
+                readRegularFile(path, model::kMaxConfigFileBytes, &readError);
+            if (!bytes) {
+                err() << readError << "\n";
+                q.problem.reset();
+                q.exitCode = 1;
+                return q;
+            }
+            q.problemHash = QCryptographicHash::hash(*bytes, QCryptographicHash::Sha256);
         }
-        if (file.isOpen())
-            q.problemHash = QCryptographicHash::hash(file.readAll(), QCryptographicHash::Sha256);
         q.outputPath = parser.value(QStringLiteral("output"));
         return q;
     }

@@ -4,9 +4,11 @@
 // same config and seed give the same result, whatever the workers and their failures.
 #include "app/cli/commands.h"
 #include "app/cli/optimize_common.h"
+#include "core/model/config_xml.h"
 #include "core/net/optimizer_server.h"
 #include "core/optim/thread_pool_evaluator.h"
 #include "core/util/error.h"
+#include "core/util/files.h"
 
 #include <QFile>
 #include <cmath>
@@ -41,11 +43,13 @@ int runServe(const QStringList& args) {
     const QCommandLineOption bind(
         QStringLiteral("bind"),
         QStringLiteral("Address to listen on (default 127.0.0.1: this machine only; 0.0.0.0 "
-                       "for every interface, which needs --token-file)."),
+                       "for every interface)."),
         QStringLiteral("ADDR"), QStringLiteral("127.0.0.1"));
     const QCommandLineOption tokenFile(
         QStringLiteral("token-file"),
-        QStringLiteral("File holding the shared secret workers must prove (never sent)."),
+        QStringLiteral("File holding the shared secret workers must prove (never sent). "
+                       "Default: this user's token file (ROOMBOTS_TOKEN_FILE, or "
+                       "~/.config/roombots/token), made with a random token on first use."),
         QStringLiteral("F"));
     const QCommandLineOption localThreads(
         QStringLiteral("local-threads"),
@@ -73,8 +77,15 @@ int runServe(const QStringList& args) {
         QStringLiteral("Drop a client that does not authenticate within S seconds (default "
                        "10)."),
         QStringLiteral("S"), QStringLiteral("10"));
+    const QCommandLineOption verify(
+        QStringLiteral("verify"),
+        QStringLiteral("Check workers: every result of a new worker until 8 have matched, then "
+                       "this share of its results (default 0.1), is run again on a thread of "
+                       "this process and must match to the bit; a worker that differs is "
+                       "banned for the run and the checked value is used. 0: believe workers."),
+        QStringLiteral("FRACTION"), QStringLiteral("0.1"));
     parser.addOptions({port, bind, tokenFile, localThreads, iterations, output, jobTimeout,
-                       peerTimeout, handshakeTimeout});
+                       peerTimeout, handshakeTimeout, verify});
     OptimizeParser common;
     common.withThreads = false;
     common.addTo(parser);
@@ -113,14 +124,22 @@ int runServe(const QStringList& args) {
     settings.handshakeTimeoutMs =
         millis(numberOption(parser, QStringLiteral("handshake-timeout"), 0.01, 1e6, &ok));
     const int local = intOption(parser, QStringLiteral("local-threads"), 0, 1024, &ok);
+    settings.verifyFraction = numberOption(parser, QStringLiteral("verify"), 0, 1, &ok);
     OptimizeOptions options;
     if (!common.read(parser, &options) || !ok) {
         err() << "Run '" << command << " --help' for usage.\n";
         return 2;
     }
+    // the token given, else this user's, made on first use (never the empty key)
+    QString tokenPath = parser.isSet(tokenFile) ? parser.value(tokenFile) : net::defaultTokenPath();
+    bool tokenCreated = false;
     try {
-        if (parser.isSet(tokenFile))
-            settings.secret = net::readTokenFile(parser.value(tokenFile));
+        QStringList warnings;
+        settings.secret = parser.isSet(tokenFile)
+                              ? net::readTokenFile(tokenPath, &warnings)
+                              : net::loadOrCreateToken(tokenPath, &tokenCreated, &warnings);
+        for (const QString& w : warnings)
+            err() << command << ": warning: " << w << "\n";
     } catch (const Error& e) {
         err() << command << ": " << e.message() << "\n";
         return 2;
@@ -131,12 +150,14 @@ int runServe(const QStringList& args) {
     std::optional<Problem> problem = configProblem(path, parser, &options);
     if (!problem)
         return 1;
-    QFile file(path);
-    if (!file.open(QIODevice::ReadOnly)) {
-        err() << path << ": " << file.errorString() << "\n";
+    QString readError;
+    const std::optional<QByteArray> configBytes =
+        readRegularFile(path, model::kMaxConfigFileBytes, &readError);
+    if (!configBytes) {
+        err() << readError << "\n";
         return 1;
     }
-    const QByteArray config = file.readAll();
+    const QByteArray config = *configBytes;
 
     // the server as the evaluator, with its messages on stderr
     Backend backend;
@@ -145,6 +166,10 @@ int runServe(const QStringList& args) {
         if (local > 0)
             server->setLocalEvaluator(
                 std::make_unique<optim::ThreadPoolEvaluator>(*p.objective, local), local);
+        else if (settings.verifyFraction > 0)
+            // a thread of this process for the checks only
+            server->setLocalEvaluator(std::make_unique<optim::ThreadPoolEvaluator>(*p.objective, 1),
+                                      1, false);
         QObject::connect(server.get(), &net::OptimizerServer::clientJoined,
                          [command](const QString& name, net::Role role, int threads) {
                              if (role == net::Role::Worker)
@@ -170,6 +195,13 @@ int runServe(const QStringList& args) {
                              err() << command << ": dropped " << address << ": " << reason << "\n";
                              err().flush();
                          });
+        QObject::connect(server.get(), &net::OptimizerServer::workerBanned,
+                         [command](const QString& name, const QString& address, quint64 id) {
+                             err() << command << ": banned worker " << name << " (" << address
+                                   << "): its result for job " << id
+                                   << " differs from the check; the checked value is used\n";
+                             err().flush();
+                         });
         QObject::connect(server.get(), &net::OptimizerServer::jobTimedOut,
                          [command](quint64 id, const QString& worker) {
                              err() << command << ": job " << id << " timed out on " << worker
@@ -178,7 +210,8 @@ int runServe(const QStringList& args) {
                          });
         server->listen();
         err() << command << ": listening on " << settings.bindAddress.toString() << ":"
-              << server->port() << (settings.secret.isEmpty() ? " (no --token-file)" : "") << "\n";
+              << server->port() << " (token " << tokenPath
+              << (tokenCreated ? ", made now: copy it to the workers' machines" : "") << ")\n";
         err().flush();
         return server;
     };

@@ -3,7 +3,7 @@
 #include "app/cli/commands.h"
 #include "core/cpg/network.h"
 #include "core/model/config_xml.h"
-#include "core/util/atomic_file.h"
+#include "core/util/files.h"
 #include "sim/convergence.h"
 #include "sim/gait_evaluation.h"
 #include "sim/simulation.h"
@@ -146,7 +146,7 @@ int runSimulate(const QStringList& args) {
     const sim::GaitResult r = sim::evaluateGait(*cfg.config, seconds, observer);
     if (parser.isSet(trace)) {
         QString error;
-        if (!writeFileAtomically(parser.value(trace), writer.bytes(), &error)) {
+        if (!writeFileSafely(parser.value(trace), writer.bytes(), &error)) {
             err() << error << "\n";
             return 1;
         }

@@ -8,6 +8,7 @@
 #include "sim/gait_evaluation.h"
 
 #include <QCoreApplication>
+#include <QFileInfo>
 
 namespace roombots::cli {
 
@@ -19,7 +20,9 @@ int runWork(const QStringList& args) {
                                  QStringLiteral("HOST:PORT"));
     const QCommandLineOption tokenFile(
         QStringLiteral("token-file"),
-        QStringLiteral("File holding the shared secret of the server (never sent)."),
+        QStringLiteral("File holding the shared secret of the server (never sent). Default: "
+                       "this user's token file (ROOMBOTS_TOKEN_FILE, or "
+                       "~/.config/roombots/token) when it exists."),
         QStringLiteral("F"));
     const QCommandLineOption threads(QStringLiteral("threads"),
                                      QStringLiteral("Evaluation threads (default: one per core)."),
@@ -63,8 +66,14 @@ int runWork(const QStringList& args) {
         return 2;
     }
     try {
-        if (parser.isSet(tokenFile))
-            settings.secret = net::readTokenFile(parser.value(tokenFile));
+        // the token given, else this user's (the one 'roombots serve' makes) when there is one
+        QStringList warnings;
+        const QString path =
+            parser.isSet(tokenFile) ? parser.value(tokenFile) : net::defaultTokenPath();
+        if (parser.isSet(tokenFile) || QFileInfo::exists(path))
+            settings.secret = net::readTokenFile(path, &warnings);
+        for (const QString& w : warnings)
+            err() << command << ": warning: " << w << "\n";
     } catch (const Error& e) {
         err() << command << ": " << e.message() << "\n";
         return 2;

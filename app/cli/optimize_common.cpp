@@ -89,7 +89,8 @@ std::optional<Problem> configProblem(const QString& path, const QCommandLinePars
         o->settings = merged;
     }
     bool ok = true;
-    p.iterations = parser.isSet(QStringLiteral("iterations"))
+    p.iterationsGiven = parser.isSet(QStringLiteral("iterations"));
+    p.iterations = p.iterationsGiven
                        ? intOption(parser, QStringLiteral("iterations"), 1, 1000000, &ok)
                        : spec.iterations;
     if (!ok)
@@ -139,6 +140,10 @@ sim::SessionSettings sessionSettings(const OptimizeOptions& o, const Problem& pr
     s.budget = o.budget;
     s.threads = o.threads;
     s.resumePath = o.resumePath;
+    if (!o.resumePath.isEmpty()) {
+        s.resumeIterations = problem.iterationsGiven ? problem.iterations : 0;
+        s.resumeBudget = o.budgetGiven ? o.budget : 0;
+    }
     s.checkpointPath = o.checkpointPath;
     s.logPath = o.logPath;
     s.outputPath = outputPath;
@@ -245,6 +250,29 @@ void printResult(const OptimizeOptions& o, const Problem& problem, const Optimiz
     out().flush();
 }
 
+// what the command line asks that differs from the resumed run's algorithm, seed or settings
+static QStringList resumeConflicts(const OptimizeOptions& o, const Optimizer& resumed) {
+    QStringList out;
+    if (o.algorithmGiven && o.algorithm != resumed.algorithm())
+        out << QStringLiteral("its algorithm is %1, not %2").arg(resumed.algorithm(), o.algorithm);
+    if (o.seedGiven && o.seed != resumed.seed())
+        out << QStringLiteral("its seed is %1, not %2").arg(resumed.seed()).arg(o.seed);
+    SettingsMap effective = resumed.settings().toMap();
+    const SettingsMap own = resumed.algorithmSettings();
+    for (auto it = own.constBegin(); it != own.constEnd(); ++it)
+        effective[it.key()] = it.value();
+    for (auto it = o.givenSettings.constBegin(); it != o.givenSettings.constEnd(); ++it) {
+        const QString was = effective.value(it.key());
+        bool a = false, b = false;
+        const double x = was.toDouble(&a), y = it.value().toDouble(&b);
+        if (was != it.value() && !(a && b && x == y))
+            out << QStringLiteral("its %1 is %2, not %3")
+                       .arg(it.key(), was.isEmpty() ? QStringLiteral("(not a setting)") : was,
+                            it.value());
+    }
+    return out;
+}
+
 // runs the optimizer on the problem; returns the exit code
 int runProblem(const QString& command, const OptimizeOptions& o, Problem& problem,
                const QString& outputPath, const Backend& backend) {
@@ -256,6 +284,15 @@ int runProblem(const QString& command, const OptimizeOptions& o, Problem& proble
     } catch (const Error& e) {
         err() << command << ": " << e.message() << "\n";
         return 2;
+    }
+    if (!o.resumePath.isEmpty()) {
+        const QStringList conflicts = resumeConflicts(o, session->optimizer());
+        if (!conflicts.isEmpty()) {
+            err() << command << ": --resume continues the run saved in " << o.resumePath
+                  << " as it was started: " << conflicts.join(QStringLiteral("; "))
+                  << " (leave these options out, or start a new run)\n";
+            return 2;
+        }
     }
     session->setEvaluatorFactory(backend.makeEvaluator);
     session->setDriver(backend.run);

@@ -38,6 +38,12 @@ struct OptimizeOptions {
     QString resumePath;
     SettingsMap settings;  // --set NAME=VALUE
     int checkStarts = 8;   // CONFIG.xml: starts the best gait is checked from, 0 for none
+    // what the command line gave (with --resume: the budget extends the run; the algorithm,
+    // seed and settings must be the checkpoint's)
+    bool budgetGiven = false;
+    bool algorithmGiven = false;
+    bool seedGiven = false;
+    SettingsMap givenSettings;
 };
 
 /// The command-line options of OptimizeOptions, with their help.
@@ -73,8 +79,11 @@ struct OptimizeParser {
     QCommandLineOption resume{
         QStringLiteral("resume"),
         QStringLiteral("Continue the run saved in FILE (by --checkpoint) on the same "
-                       "objective; --algorithm, --budget, --seed and --set are then taken from "
-                       "FILE."),
+                       "objective (a different robot, CPG, simulation or servo setting is "
+                       "refused, naming what differs). The algorithm, its settings and the seed "
+                       "come from FILE (--algorithm, --seed and --set must agree with it); "
+                       "--budget and --iterations raise its limits (a run that stopped at its "
+                       "limit goes on)."),
         QStringLiteral("FILE")};
 
     QCommandLineOption checkStarts{
@@ -108,6 +117,7 @@ struct OptimizeParser {
         }
         o->budget =
             intOption(parser, QStringLiteral("budget"), 1, std::numeric_limits<int>::max(), &ok);
+        o->budgetGiven = parser.isSet(budget);
         bool seedOk = false;
         o->seed = parser.value(seed).toULongLong(&seedOk);
         if (!seedOk) {
@@ -122,6 +132,8 @@ struct OptimizeParser {
         o->logPath = parser.value(log);
         o->checkpointPath = parser.value(checkpoint);
         o->resumePath = parser.value(resume);
+        o->algorithmGiven = parser.isSet(algorithm);
+        o->seedGiven = parser.isSet(seed);
         for (const QString& s : parser.values(set)) {
             const int eq = s.indexOf(QLatin1Char('='));
             if (eq <= 0) {
@@ -130,6 +142,7 @@ struct OptimizeParser {
                 continue;
             }
             o->settings[s.left(eq).trimmed()] = s.mid(eq + 1).trimmed();
+            o->givenSettings[s.left(eq).trimmed()] = s.mid(eq + 1).trimmed();
         }
         if (o->settings.contains(QStringLiteral("max_evaluations"))) {
             err() << "--set: use --budget instead of max_evaluations\n";
@@ -144,8 +157,9 @@ QString settingsHelp();
 /// What gets optimized (the space, the objective, the robot in CONFIG.xml mode), and how to
 /// describe it in the output.
 struct Problem : sim::OptimizationProblem {
-    QJsonObject description;  // merged into the JSON result
-    int iterations = 0;       // the iteration budget, 0 for none
+    QJsonObject description;       // merged into the JSON result
+    int iterations = 0;            // the iteration budget, 0 for none
+    bool iterationsGiven = false;  // --iterations on the command line
 };
 
 /// CONFIG.xml mode: the gait of a robot; the file's <optimizer> gives the defaults of o (and

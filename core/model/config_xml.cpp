@@ -1,7 +1,9 @@
 #include "core/model/config_xml.h"
 
+#include "core/optim/factory.h"
+
 #include "core/cpg/network.h"
-#include "core/util/atomic_file.h"
+#include "core/util/files.h"
 
 #include <QFile>
 #include <QFileInfo>
@@ -10,6 +12,7 @@
 #include <QXmlStreamReader>
 #include <QXmlStreamWriter>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <set>
@@ -23,8 +26,8 @@ namespace {
 // limits that keep hostile files from exhausting the machine
 constexpr int kMaxDepth = 256;     // element nesting
 constexpr int kMaxModules = 1000;  // modules in one robot
-constexpr qint64 kMaxFileSize = 64 << 20;
 constexpr int kMaxErrors = 50;
+constexpr int kMaxAttributes = 100;  // per element (the format's have at most a dozen)
 
 // a parsed element: name, attributes in file order, children, where it starts
 struct Node {
@@ -48,14 +51,110 @@ struct Context {
     bool failed() const { return !errors.empty(); }
 };
 
+// A linear pass over the raw text before QXmlStreamReader sees it: no element may carry more
+// than kMaxAttributes attributes (the reader checks duplicate names pairwise, so 50,000
+// attributes took 10 s), and attribute values hold no entity references but the five XML
+// predefines and character references (the reader keeps an undeclared one as text). Counts
+// the '=' outside quotes in each start tag, skipping comments, processing instructions, CDATA
+// and the DOCTYPE. Malformed text is left to the reader.
+bool scanTags(const QByteArray& data, Context& ctx) {
+    const char* p = data.constData();
+    const char* const end = p + data.size();
+    int line = 1;
+    const char* lineStart = p;
+    auto skipPast = [&](const char* terminator) {
+        const size_t n = std::strlen(terminator);
+        for (; p + n <= end; ++p) {
+            if (*p == '\n') {
+                ++line;
+                lineStart = p + 1;
+            }
+            if (std::memcmp(p, terminator, n) == 0) {
+                p += n;
+                return;
+            }
+        }
+        p = end;
+    };
+    auto startsWith = [&](const char* s) {
+        const size_t n = std::strlen(s);
+        return static_cast<size_t>(end - p) >= n && std::memcmp(p, s, n) == 0;
+    };
+    while (p < end) {
+        if (*p == '\n') {
+            ++line;
+            lineStart = ++p;
+            continue;
+        }
+        if (*p != '<') {
+            ++p;
+            continue;
+        }
+        if (startsWith("<!--")) {
+            skipPast("-->");
+        } else if (startsWith("<![CDATA[")) {
+            skipPast("]]>");
+        } else if (startsWith("<?")) {
+            skipPast("?>");
+        } else if (startsWith("<!")) {
+            skipPast(">");
+        } else {
+            // a tag: its attributes are its '=' outside quotes
+            const int tagLine = line;
+            const int tagColumn = static_cast<int>(p - lineStart) + 1;
+            int count = 0;
+            char quote = 0;
+            for (++p; p < end; ++p) {
+                const char c = *p;
+                if (c == '\n') {
+                    ++line;
+                    lineStart = p + 1;
+                }
+                if (quote) {
+                    if (c == quote) {
+                        quote = 0;
+                    } else if (c == '&' && p + 1 < end && p[1] != '#') {
+                        const char* semicolon = static_cast<const char*>(std::memchr(
+                            p, ';', static_cast<size_t>(std::min<qint64>(end - p, 64))));
+                        const QByteArray name =
+                            semicolon ? QByteArray(p + 1, static_cast<int>(semicolon - p - 1))
+                                      : QByteArray();
+                        if (name != "amp" && name != "lt" && name != "gt" && name != "quot" &&
+                            name != "apos") {
+                            ctx.error(line, static_cast<int>(p - lineStart) + 1,
+                                      QStringLiteral("entity references are not allowed ('&%1;')")
+                                          .arg(QString::fromUtf8(name.left(40))));
+                            return false;
+                        }
+                    }
+                } else if (c == '"' || c == '\'') {
+                    quote = c;
+                } else if (c == '=') {
+                    if (++count > kMaxAttributes) {
+                        ctx.error(tagLine, tagColumn,
+                                  QStringLiteral("an element with more than %1 attributes")
+                                      .arg(kMaxAttributes));
+                        return false;
+                    }
+                } else if (c == '>') {
+                    ++p;
+                    break;
+                }
+            }
+        }
+    }
+    return true;
+}
+
 // builds the element tree with QXmlStreamReader; refuses entity declarations and deep nesting
 bool buildTree(const QByteArray& data, Context& ctx, Node& root, QString& description) {
     QXmlStreamReader xml(data);
     std::vector<Node*> stack;
     bool haveRoot = false;
     auto where = [&xml] {
+        // (QXmlStreamReader counts columns from 0, diagnostics from 1)
         return std::make_pair(static_cast<int>(xml.lineNumber()),
-                              static_cast<int>(xml.columnNumber()));
+                              static_cast<int>(xml.columnNumber()) + 1);
     };
     while (!xml.atEnd()) {
         const QXmlStreamReader::TokenType token = xml.readNext();
@@ -94,7 +193,14 @@ bool buildTree(const QByteArray& data, Context& ctx, Node& root, QString& descri
                     stack.back()->children.emplace_back();
                     node = &stack.back()->children.back();
                 }
-                node->name = xml.name().toString();
+                // (no namespaces: a prefixed or namespaced element is not the format's)
+                if (!xml.namespaceUri().isEmpty() || !xml.namespaceDeclarations().isEmpty()) {
+                    ctx.error(line, column,
+                              QStringLiteral("XML namespaces are not part of the format (<%1>)")
+                                  .arg(xml.qualifiedName().toString()));
+                    return false;
+                }
+                node->name = xml.qualifiedName().toString();
                 node->line = line;
                 node->column = column;
                 for (const QXmlStreamAttribute& a : xml.attributes())
@@ -623,6 +729,7 @@ void readOptimizer(Context& ctx, const Node& n, OptimizerSpec& o) {
     o.seed = static_cast<quint64>(
         a.integer("seed", static_cast<qint64>(o.seed), 0, std::numeric_limits<qint64>::max()));
     o.iterations = static_cast<int>(a.integer("iterations", o.iterations, 1, 1000000));
+    std::map<QString, const Node*> where;
     for (const Node& c : n.children) {
         if (c.name != QLatin1String("setting"))
             continue;
@@ -633,6 +740,21 @@ void readOptimizer(Context& ctx, const Node& n, OptimizerSpec& o) {
         if (o.settings.count(name))
             ctx.error(c, QStringLiteral("optimizer setting '%1' is given twice").arg(name));
         o.settings[name] = value;
+        where[name] = &c;
+    }
+    if (ctx.failed())
+        return;
+    // the settings as the optimizer will read them: names known, values in their ranges
+    optim::SettingsMap map;
+    for (const auto& [name, value] : o.settings)
+        map[name] = value;
+    if (!map.contains(QStringLiteral("max_iterations")))
+        map[QStringLiteral("max_iterations")] = QString::number(o.iterations);
+    try {
+        optim::checkSettings(o.algorithm, map);
+    } catch (const Error& e) {
+        const auto at = where.find(e.subject());
+        ctx.error(at != where.end() ? *at->second : n, e.message());
     }
 }
 
@@ -650,12 +772,13 @@ ConfigReadResult parseConfig(const QByteArray& data, const QString& fileName) {
     ConfigReadResult result;
     Node root;
     QString description;
-    if (data.size() > kMaxFileSize) {
-        ctx.error(1, 1, QStringLiteral("the file is larger than %1 MiB").arg(kMaxFileSize >> 20));
+    if (data.size() > kMaxConfigFileBytes) {
+        ctx.error(1, 1,
+                  QStringLiteral("the file is larger than %1 MiB").arg(kMaxConfigFileBytes >> 20));
         result.errors = ctx.errors;
         return result;
     }
-    if (!buildTree(data, ctx, root, description)) {
+    if (!scanTags(data, ctx) || !buildTree(data, ctx, root, description)) {
         result.errors = ctx.errors;
         return result;
     }
@@ -740,24 +863,34 @@ ConfigReadResult parseConfig(const QByteArray& data, const QString& fileName) {
         result.errors = ctx.errors;
         return result;
     }
+    for (const auto& [id, node] : reader.where.modules)
+        result.places[id] = {fileName, node->line, node->column, QString()};
+    for (const auto& [id, node] : reader.where.neurons)
+        result.places[id] = {fileName, node->line, node->column, QString()};
+    if (const Node* rootModule = tree ? firstChild(*tree, "module") : nullptr)
+        result.places[QString()] = {fileName, rootModule->line, rootModule->column, QString()};
     result.config = std::move(config);
     return result;
 }
 
+Diagnostic ConfigReadResult::at(const QString& subject, const QString& message) const {
+    auto place = places.find(subject);
+    if (place == places.end())
+        place = places.find(QString());
+    Diagnostic d = place != places.end() ? place->second : Diagnostic{};
+    d.message = message;
+    return d;
+}
+
 ConfigReadResult readConfigFile(const QString& path) {
-    QFile file(path);
     ConfigReadResult result;
-    if (!file.open(QIODevice::ReadOnly)) {
-        result.errors.push_back(
-            {path, 0, 0, QStringLiteral("cannot open: %1").arg(file.errorString())});
+    QString error;
+    const std::optional<QByteArray> bytes = readRegularFile(path, kMaxConfigFileBytes, &error);
+    if (!bytes) {
+        result.errors.push_back({QString(), 0, 0, error});
         return result;
     }
-    if (file.size() > kMaxFileSize) {
-        result.errors.push_back(
-            {path, 1, 1, QStringLiteral("the file is larger than %1 MiB").arg(kMaxFileSize >> 20)});
-        return result;
-    }
-    return parseConfig(file.readAll(), path);
+    return parseConfig(*bytes, path);
 }
 
 namespace {
@@ -925,7 +1058,7 @@ QByteArray writeConfig(const RobotConfig& config) {
 }
 
 bool saveConfigFile(const RobotConfig& config, const QString& path, QString* error) {
-    return writeFileAtomically(path, writeConfig(config), error);
+    return writeFileSafely(path, writeConfig(config), error);
 }
 
 }  // namespace roombots::model

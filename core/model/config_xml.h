@@ -8,6 +8,7 @@
 #include "core/util/error.h"
 
 #include <QByteArray>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -17,13 +18,21 @@ namespace roombots::model {
 extern const char* const kConfigPublicId;
 /// The file format version this program reads and writes.
 constexpr int kConfigVersion = 1;
+/// The largest configuration file read [bytes].
+constexpr qint64 kMaxConfigFileBytes = 64 << 20;
 
 /// The outcome of reading a configuration: a config, or the problems found (never both).
 struct ConfigReadResult {
     std::optional<RobotConfig> config;
     std::vector<Diagnostic> errors;
+    /// Where each module and neuron of a config read is in the file (by id; "" for the root
+    /// module), so a later check can point at it.
+    std::map<QString, Diagnostic> places;
     /// All errors, one "file:line:column: message" per line.
     QString errorText() const;
+    /// message at the element of the module or neuron subject (the root module when subject
+    /// is unknown).
+    Diagnostic at(const QString& subject, const QString& message) const;
 };
 
 /// Reads and checks a configuration from bytes; fileName is used in messages only.

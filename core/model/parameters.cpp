@@ -1,6 +1,9 @@
 #include "core/model/parameters.h"
 
+#include "core/model/config_xml.h"
 #include "core/util/error.h"
+
+#include <QCryptographicHash>
 
 namespace roombots::model {
 
@@ -124,6 +127,44 @@ RobotConfig withParameters(const RobotConfig& config, const Eigen::VectorXd& x) 
     if (!r.ok())
         throw Error(r.reason());
     return c;
+}
+
+optim::SettingsMap objectiveBinding(const RobotConfig& config) {
+    using optim::formatSetting;
+    // the file as the objective sees it: open parameters at their lower bounds, no name, no
+    // optimizer
+    RobotConfig canonical = config;
+    canonical.name.clear();
+    canonical.description.clear();
+    canonical.optimizer = OptimizerSpec();
+    const optim::ParameterSpace space = parameterSpace(config);
+    canonical = withParameters(canonical, space.lower());
+    const QByteArray hash =
+        QCryptographicHash::hash(writeConfig(canonical), QCryptographicHash::Sha256).toHex();
+
+    const SimulationSettings& sim = config.simulation;
+    const ServoSettings& servo = config.servo;
+    optim::SettingsMap b;
+    b[QStringLiteral("objective")] = QString::fromLatin1(hash.left(32));
+    b[QStringLiteral("duration")] = formatSetting(sim.duration);
+    b[QStringLiteral("time_step")] = formatSetting(sim.timeStep);
+    b[QStringLiteral("control_step")] = formatSetting(sim.controlStep);
+    b[QStringLiteral("settle_time")] = formatSetting(sim.settleTime);
+    b[QStringLiteral("gravity")] = formatSetting(sim.gravity);
+    b[QStringLiteral("friction")] = formatSetting(sim.friction);
+    b[QStringLiteral("solver")] = choiceName(sim.solver);
+    b[QStringLiteral("solver_iterations")] = QString::number(sim.solverIterations);
+    b[QStringLiteral("idle_joints")] = choiceName(sim.idleJoints);
+    b[QStringLiteral("contact_stiffness")] = formatSetting(sim.contactStiffness);
+    b[QStringLiteral("contact_damping")] = formatSetting(sim.contactDamping);
+    b[QStringLiteral("trials")] = QString::number(sim.trials);
+    b[QStringLiteral("servo_controller")] = choiceName(servo.controller);
+    b[QStringLiteral("servo_kp")] = formatSetting(servo.kp);
+    b[QStringLiteral("servo_ki")] = formatSetting(servo.ki);
+    b[QStringLiteral("servo_kd")] = formatSetting(servo.kd);
+    b[QStringLiteral("servo_max_speed")] = formatSetting(servo.maxSpeed);
+    b[QStringLiteral("servo_max_torque")] = formatSetting(servo.maxTorque);
+    return b;
 }
 
 }  // namespace roombots::model

@@ -7,6 +7,7 @@
 
 #include "core/model/config.h"
 #include "core/optim/parameter_space.h"
+#include "core/optim/settings.h"
 
 #include <Eigen/Core>
 #include <optional>
@@ -59,5 +60,12 @@ optim::ParameterSpace parameterSpace(const RobotConfig& config);
 /// The configuration with its open parameters set to x (in parameterSpace() order). Throws
 /// roombots::Error when x has another size or the values make the network invalid.
 RobotConfig withParameters(const RobotConfig& config, const Eigen::VectorXd& x);
+
+/// What an optimization of config's gait is bound to, so that a checkpoint is resumed only on
+/// the same objective: "objective", a hash of everything the objective depends on (the robot,
+/// its CPG, the ranges of the open parameters, the simulation and servo settings; not the
+/// open parameters' current values, the name or the <optimizer>), and the simulation and
+/// servo settings by name, readable, to say what differs.
+optim::SettingsMap objectiveBinding(const RobotConfig& config);
 
 }  // namespace roombots::model

@@ -36,7 +36,12 @@ Connection::~Connection() {
 
 void Connection::send(const Message& message) {
     if (open_ && socket_->state() != QAbstractSocket::UnconnectedState)
-        socket_->write(encodeFrame(message));
+        socket_->write(encodeFrame(message, cipher_.get()));
+}
+
+void Connection::startSealing(const SessionKeys& keys) {
+    cipher_ = std::make_unique<FrameCipher>(keys);
+    reader_.setCipher(cipher_.get());
 }
 
 void Connection::close(const QString& reason) {

@@ -2,12 +2,14 @@
 // A framed connection: a TCP socket that sends and receives protocol messages (protocol.h).
 // Used by the server for each peer and by the worker and observer clients.
 
+#include "core/net/frame_cipher.h"
 #include "core/net/protocol.h"
 
 #include <QElapsedTimer>
 #include <QHostAddress>
 #include <QObject>
 #include <QTcpSocket>
+#include <memory>
 
 namespace roombots::net {
 
@@ -29,6 +31,12 @@ public:
     /// Aborts at once (no flush) with reason; closed() follows.
     void abort(const QString& reason);
 
+    /// From now on every frame sent is sealed, and every frame received must open, with keys
+    /// (frame_cipher.h); call once, right after the handshake's proof.
+    void startSealing(const SessionKeys& keys);
+    /// Whether frames are sealed.
+    bool isSealed() const { return cipher_ != nullptr; }
+
     /// Changes the largest frame accepted from now on.
     void setMaxFrameBytes(qint64 maxFrameBytes) { reader_.setMaxFrameBytes(maxFrameBytes); }
 
@@ -40,6 +48,8 @@ public:
     qint64 ageMs() const { return age_.elapsed(); }
     /// "address:port" of the other end.
     QString peerText() const { return peer_; }
+    /// The address of the other end, without the port.
+    QString peerAddress() const { return socket_->peerAddress().toString(); }
     /// The socket (for flushing or inspection).
     QTcpSocket* socket() const { return socket_; }
 
@@ -55,6 +65,7 @@ private:
 
     QTcpSocket* socket_;
     FrameReader reader_;
+    std::unique_ptr<FrameCipher> cipher_;
     QElapsedTimer lastReceived_;
     QElapsedTimer age_;
     QString peer_;

@@ -59,6 +59,9 @@ void ObserverClient::onMessage(const Message& m) {
                     hello(Role::Observer, clientNonce_,
                           clientProof(settings_.secret, Role::Observer, serverNonce_, clientNonce_),
                           0, settings_.name, QByteArray()));
+                // the server's answers are sealed from its Welcome on
+                connection_->startSealing(
+                    sessionKeys(settings_.secret, serverNonce_, clientNonce_, /*forServer=*/false));
                 return;
             }
             break;

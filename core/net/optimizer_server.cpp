@@ -4,8 +4,10 @@
 
 #include <QCoreApplication>
 #include <QEventLoop>
+#include <QRandomGenerator>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace roombots::net {
 
@@ -18,13 +20,30 @@ struct OptimizerServer::Peer {
     int threads = 0;
     QString name;
     std::set<quint64> jobs;  // ids running on it
+    int allowance = 1;       // jobs it may hold: one more per result returned, up to threads
+    int confirmed = 0;       // results of it that matched their check
 };
+
+namespace {
+
+// the ids of the checks run on the local evaluator (candidate ids stay far below)
+constexpr quint64 kCheckBit = quint64(1) << 63;
+
+// the same evaluation to the bit: both failed, or the same value
+bool sameEvaluation(const optim::Evaluation& a, const optim::Evaluation& b) {
+    if (a.ok != b.ok)
+        return false;
+    return !a.ok || std::memcmp(&a.value, &b.value, sizeof(double)) == 0;
+}
+
+}  // namespace
 
 OptimizerServer::OptimizerServer(QByteArray config, ServerSettings settings, QObject* parent)
     : QObject(parent),
       config_(std::move(config)),
       configHash_(configHash(config_)),
-      settings_(std::move(settings)) {
+      settings_(std::move(settings)),
+      verifyDraw_(QRandomGenerator::system()->generate64()) {
     registerMetaTypes();
     clock_.start();
     connect(&listener_, &QTcpServer::newConnection, this, &OptimizerServer::onNewConnection);
@@ -46,6 +65,8 @@ void OptimizerServer::listen() {
         throw Error(QStringLiteral("refusing to listen on %1 without a shared secret (give a "
                                    "token file)")
                         .arg(settings_.bindAddress.toString()));
+    if (settings_.verifyFraction > 0 && !local_)
+        throw Error(QStringLiteral("verification needs a local evaluator to run its checks"));
     if (!listener_.listen(settings_.bindAddress, settings_.port))
         throw Error(QStringLiteral("cannot listen on %1:%2: %3")
                         .arg(settings_.bindAddress.toString())
@@ -58,9 +79,11 @@ quint16 OptimizerServer::port() const {
     return listener_.serverPort();
 }
 
-void OptimizerServer::setLocalEvaluator(std::unique_ptr<optim::Evaluator> local, int maxJobs) {
+void OptimizerServer::setLocalEvaluator(std::unique_ptr<optim::Evaluator> local, int maxJobs,
+                                        bool runsJobs) {
     local_ = std::move(local);
     localSlots_ = local_ ? std::max(1, maxJobs) : 0;
+    localRunsJobs_ = runsJobs;
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -246,6 +269,13 @@ void OptimizerServer::authenticate(Peer* peer, const Message& m) {
         refuse(QStringLiteral("invalid number of threads %1").arg(m.threads));
         return;
     }
+    if (banned_.count(m.name.left(200) + QLatin1Char('@') + peer->connection->peerAddress())) {
+        refuse(QStringLiteral("banned from this run: a result differed from its check"));
+        return;
+    }
+    // from here on every frame is sealed, the Welcome (with the config) first
+    peer->connection->startSealing(
+        sessionKeys(settings_.secret, peer->serverNonce, m.nonce, /*forServer=*/true));
     peer->authenticated = true;
     peer->connection->setMaxFrameBytes(settings_.maxFrameBytes);
     peer->role = m.role;
@@ -268,6 +298,9 @@ void OptimizerServer::authenticate(Peer* peer, const Message& m) {
 void OptimizerServer::onClosed(Peer* peer, const QString& reason) {
     // its jobs go back to the front of the queue, in id order
     const std::vector<quint64> jobs(peer->jobs.rbegin(), peer->jobs.rend());
+    for (auto& [id, held] : held_)
+        if (held.peer == peer)
+            held.peer = nullptr;
     int requeued = 0;
     for (quint64 id : jobs)
         if (requeue(id, peer))
@@ -292,25 +325,121 @@ void OptimizerServer::onClosed(Peer* peer, const QString& reason) {
 // jobs
 
 void OptimizerServer::onResult(const optim::EvaluationResult& r, Peer* from) {
-    // the sender has a thread free again
-    if (from)
-        from->jobs.erase(r.id);
-    // the first result of a job wins; later ones are ignored
-    if (unanswered_.erase(r.id) == 0) {
+    if (from) {
+        // only for a job it holds
+        if (from->jobs.erase(r.id) == 0) {
+            ++stats_.resultsRejected;
+            from->connection->abort(
+                QStringLiteral("result for job %1, which it was not given").arg(r.id));
+            return;
+        }
+        // it has shown it answers: one job more, up to its threads
+        from->allowance = std::min(from->threads, from->allowance + 1);
+    }
+    // the first result of a job wins (one held for its check counts); later ones are ignored
+    if (unanswered_.count(r.id) == 0 || held_.count(r.id) != 0) {
         ++stats_.resultsIgnored;
+        dispatch();
         return;
     }
+    optim::EvaluationResult checked = r;
+    if (checked.evaluation.ok && !std::isfinite(checked.evaluation.value))
+        checked.evaluation = optim::Evaluation::failure(QStringLiteral("non-finite value"));
+    const auto job = running_.find(r.id);
+    if (job != running_.end())
+        noteDuration(clock_.elapsed() - job->second.sentMs);
+    if (from && needsCheck(from)) {
+        // held until the same job has run here; nobody else runs it meanwhile
+        optim::Candidate candidate;
+        if (job != running_.end()) {
+            candidate = job->second.candidate;
+        } else {
+            const auto queued =
+                std::find_if(queue_.begin(), queue_.end(),
+                             [&r](const optim::Candidate& c) { return c.id == r.id; });
+            if (queued == queue_.end()) {
+                deliver(checked);  // (cannot happen: an unanswered job is running or queued)
+                return;
+            }
+            candidate = *queued;
+        }
+        running_.erase(r.id);
+        queue_.erase(std::remove_if(queue_.begin(), queue_.end(),
+                                    [&r](const optim::Candidate& c) { return c.id == r.id; }),
+                     queue_.end());
+        held_[r.id] = {checked.evaluation, from};
+        candidate.id = r.id | kCheckBit;
+        checks_.push_back(std::move(candidate));
+        dispatch();
+        return;
+    }
+    deliver(checked);
+}
+
+void OptimizerServer::onCheck(const optim::EvaluationResult& check) {
+    ++stats_.resultsChecked;
+    const quint64 id = check.id & ~kCheckBit;
+    optim::EvaluationResult trusted{id, check.evaluation};
+    if (trusted.evaluation.ok && !std::isfinite(trusted.evaluation.value))
+        trusted.evaluation = optim::Evaluation::failure(QStringLiteral("non-finite value"));
+    const auto held = held_.find(id);
+    if (held != held_.end()) {
+        Peer* peer = held->second.peer;
+        const bool same = sameEvaluation(held->second.evaluation, trusted.evaluation);
+        held_.erase(held);
+        if (peer && same)
+            ++peer->confirmed;
+        else if (peer)
+            ban(peer, id);
+    }
+    // the checked value is the job's result
+    if (unanswered_.count(id) != 0)
+        deliver(trusted);
+    else
+        dispatch();
+}
+
+void OptimizerServer::deliver(const optim::EvaluationResult& r) {
+    unanswered_.erase(r.id);
     // (a worker that still runs it keeps it on its count until it answers too)
     running_.erase(r.id);
     queue_.erase(std::remove_if(queue_.begin(), queue_.end(),
                                 [&r](const optim::Candidate& c) { return c.id == r.id; }),
                  queue_.end());
-    optim::EvaluationResult checked = r;
-    if (checked.evaluation.ok && !std::isfinite(checked.evaluation.value))
-        checked.evaluation = optim::Evaluation::failure(QStringLiteral("non-finite value"));
-    results_.push_back(std::move(checked));
+    results_.push_back(r);
     wake();
     dispatch();
+}
+
+bool OptimizerServer::needsCheck(const Peer* peer) {
+    if (settings_.verifyFraction <= 0 || !local_)
+        return false;
+    if (peer->confirmed < settings_.probationResults)
+        return true;
+    // a share the worker cannot predict (splitmix64 from a system-random start)
+    verifyDraw_ += 0x9e3779b97f4a7c15ULL;
+    quint64 z = verifyDraw_;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    z ^= z >> 31;
+    return static_cast<double>(z >> 11) * 0x1.0p-53 < settings_.verifyFraction;
+}
+
+void OptimizerServer::ban(Peer* peer, quint64 id) {
+    ++stats_.workersBanned;
+    banned_.insert(peer->name + QLatin1Char('@') + peer->connection->peerAddress());
+    // its other results waiting for their checks are not believed either: the checks decide
+    for (auto& [heldId, held] : held_)
+        if (held.peer == peer)
+            held.peer = nullptr;
+    Q_EMIT workerBanned(peer->name, peer->connection->peerText(), id);
+    peer->connection->abort(
+        QStringLiteral("banned: its result for job %1 differs from the check").arg(id));
+}
+
+void OptimizerServer::noteDuration(qint64 ms) {
+    const double d = static_cast<double>(std::max<qint64>(0, ms));
+    typicalJobMs_ = typicalJobMs_ > 0 ? 0.8 * typicalJobMs_ + 0.2 * d : std::max(1.0, d);
 }
 
 bool OptimizerServer::requeue(quint64 id, const Peer* from) {
@@ -318,6 +447,8 @@ bool OptimizerServer::requeue(quint64 id, const Peer* from) {
     if (running == running_.end() || (from && running->second.peer != from))
         return false;
     queue_.push_front(running->second.candidate);
+    if (Peer* late = running->second.peer)
+        late->allowance = 1;  // it did not answer in time: one job at a time again
     running_.erase(running);
     ++stats_.jobsRequeued;
     return true;
@@ -329,7 +460,7 @@ OptimizerServer::Peer* OptimizerServer::freestWorker() const {
     for (const auto& p : peers_) {
         if (!p->authenticated || p->role != Role::Worker || !p->connection->isOpen())
             continue;
-        const int free = p->threads - static_cast<int>(p->jobs.size());
+        const int free = std::min(p->threads, p->allowance) - static_cast<int>(p->jobs.size());
         if (free > bestFree) {
             best = p.get();
             bestFree = free;
@@ -338,13 +469,27 @@ OptimizerServer::Peer* OptimizerServer::freestWorker() const {
     return best;
 }
 
+bool OptimizerServer::spareCapacity(const Peer* except) const {
+    if (local_ && localRunsJobs_ && localBusy_ < localSlots_)
+        return true;
+    const Peer* p = freestWorker();
+    return p && p != except;
+}
+
 void OptimizerServer::dispatch() {
+    // the checks first: results wait for them
+    while (!checks_.empty() && local_ && localBusy_ < localSlots_) {
+        ++localBusy_;
+        local_->submit({checks_.front()});
+        checks_.pop_front();
+        wake();
+    }
     while (!queue_.empty()) {
         const optim::Candidate c = queue_.front();
         // local threads first, then the worker with the most free threads
-        if (local_ && localBusy_ < localSlots_) {
+        if (local_ && localRunsJobs_ && localBusy_ < localSlots_) {
             queue_.pop_front();
-            running_[c.id] = {c, nullptr, 0};
+            running_[c.id] = {c, nullptr, clock_.elapsed(), 0, false};
             ++localBusy_;
             ++stats_.jobsLocal;
             local_->submit({c});
@@ -355,7 +500,8 @@ void OptimizerServer::dispatch() {
         if (!peer)
             return;
         queue_.pop_front();
-        running_[c.id] = {c, peer, clock_.elapsed() + settings_.jobTimeoutMs};
+        const qint64 now = clock_.elapsed();
+        running_[c.id] = {c, peer, now, now + settings_.jobTimeoutMs, false};
         peer->jobs.insert(c.id);
         ++stats_.jobsSent;
         peer->connection->send(job(c));
@@ -367,7 +513,10 @@ void OptimizerServer::pollLocal(int timeoutMs) {
         return;
     for (const optim::EvaluationResult& r : local_->collect(timeoutMs)) {
         --localBusy_;
-        onResult(r, nullptr);
+        if (r.id & kCheckBit)
+            onCheck(r);
+        else
+            onResult(r, nullptr);
     }
 }
 
@@ -409,6 +558,27 @@ void OptimizerServer::housekeeping() {
     for (auto it = late.rbegin(); it != late.rend(); ++it) {
         requeue(it->first, nullptr);
         Q_EMIT jobTimedOut(it->first, it->second);
+    }
+    // nothing else to do: a job that runs far longer than usual runs again elsewhere
+    if (queue_.empty() && typicalJobMs_ > 0) {
+        const qint64 slow =
+            std::max<qint64>(settings_.minSpeculationMs,
+                             static_cast<qint64>(settings_.speculationFactor * typicalJobMs_));
+        std::vector<quint64> stalled;
+        for (const auto& [id, j] : running_)
+            if (j.peer && !j.speculated && now - j.sentMs > slow)
+                stalled.push_back(id);
+        for (quint64 id : stalled) {
+            if (!spareCapacity(running_[id].peer))
+                break;
+            const optim::Candidate c = running_[id].candidate;
+            requeue(id, nullptr);
+            ++stats_.jobsSpeculated;
+            dispatch();
+            // (marked so that it is not run a third time)
+            if (auto again = running_.find(c.id); again != running_.end())
+                again->second.speculated = true;
+        }
     }
     dispatch();
 }

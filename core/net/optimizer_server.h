@@ -5,8 +5,16 @@
 //
 // Nothing is lost or counted twice: a job lives in the server until its first result comes
 // back; a lost worker's jobs, and jobs past their time-out, go back to the front of the queue;
-// later or repeated results of a job are ignored. The server's network work happens inside
-// collect() (and finish()), in the thread that drives the optimization.
+// later results of a job are ignored. The server's network work happens inside collect()
+// (and finish()), in the thread that drives the optimization.
+//
+// Workers are verified, not believed: a result is accepted only for a job given to that
+// connection (anything else ends it); with verification on (ServerSettings::verifyFraction),
+// every result of a new worker, then a random share, is held until the same job has run on
+// the local evaluator, and its value must be the same to the bit (evaluations are
+// deterministic). A mismatch bans the worker for the run; the checked value is the one used.
+// A worker gets one job at first and one more for each result it returns, up to its threads;
+// a job that a worker sits on is run again elsewhere once everything else is done.
 
 #include "core/net/connection.h"
 #include "core/optim/evaluator.h"
@@ -45,6 +53,17 @@ struct ServerSettings {
     /// A job not answered within this time is handed out again to another worker (the first
     /// result wins; the late worker's thread counts as busy until it answers).
     int jobTimeoutMs = 600000;
+    /// A remote job running this many times longer than a typical job (and at least
+    /// minSpeculationMs) is run again on a free worker or local thread when nothing else is
+    /// waiting (the first result wins): a stuck or hoarding worker cannot stall the run.
+    double speculationFactor = 4.0;
+    int minSpeculationMs = 1000;
+    /// Verification: the share of a proven worker's results that are checked by running the
+    /// same job on the local evaluator (0: none, every result believed). Needs a local
+    /// evaluator (setLocalEvaluator).
+    double verifyFraction = 0.0;
+    /// A worker's first results that are all checked before it counts as proven.
+    int probationResults = 8;
     /// How often time-outs are checked.
     int housekeepingMs = 100;
     /// While local threads are busy, how often collect() looks at them.
@@ -56,7 +75,11 @@ struct ServerStats {
     qint64 jobsSent = 0;         ///< jobs handed to remote workers (re-sends included)
     qint64 jobsLocal = 0;        ///< jobs run on the local threads
     qint64 jobsRequeued = 0;     ///< jobs put back in the queue (lost worker or time-out)
-    qint64 resultsIgnored = 0;   ///< results for jobs already answered or unknown
+    qint64 jobsSpeculated = 0;   ///< slow remote jobs run again elsewhere (first result wins)
+    qint64 resultsIgnored = 0;   ///< results for jobs already answered
+    qint64 resultsRejected = 0;  ///< results for jobs not given to that connection (it is ended)
+    qint64 resultsChecked = 0;   ///< remote results checked on the local evaluator
+    qint64 workersBanned = 0;    ///< workers whose result differed from its check
     qint64 clientsRejected = 0;  ///< connections dropped before or at authentication
     qint64 workersLost = 0;      ///< authenticated workers that went away mid-run
     qint64 observersJoined = 0;  ///< observers that were welcomed
@@ -82,8 +105,10 @@ public:
     const ServerSettings& settings() const { return settings_; }
 
     /// Also evaluates on local, at most maxJobs jobs at a time (e.g. a ThreadPoolEvaluator of
-    /// maxJobs threads). Call before the run.
-    void setLocalEvaluator(std::unique_ptr<optim::Evaluator> local, int maxJobs);
+    /// maxJobs threads): the checks of verification first, then jobs unless runsJobs is false
+    /// (a local evaluator for checks only). Call before the run.
+    void setLocalEvaluator(std::unique_ptr<optim::Evaluator> local, int maxJobs,
+                           bool runsJobs = true);
 
     // optim::Evaluator
     void submit(const std::vector<optim::Candidate>& candidates) override;
@@ -119,13 +144,23 @@ Q_SIGNALS:
     void clientRejected(const QString& address, const QString& reason);
     /// A job passed its time-out and was handed out again.
     void jobTimedOut(quint64 id, const QString& worker);
+    /// A worker's result differed from the local check of the same job: it is banned for the
+    /// run (name, address, the job).
+    void workerBanned(const QString& name, const QString& address, quint64 id);
 
 private:
     struct Peer;
     struct Job {
         optim::Candidate candidate;
         Peer* peer = nullptr;  // nullptr: local
+        qint64 sentMs = 0;
         qint64 deadlineMs = 0;
+        bool speculated = false;  // already run again elsewhere once
+    };
+    // a remote result waiting for its check
+    struct Held {
+        optim::Evaluation evaluation;
+        Peer* peer = nullptr;  // nullptr once the worker is gone
     };
 
     void onNewConnection();
@@ -133,12 +168,18 @@ private:
     void onClosed(Peer* peer, const QString& reason);
     void authenticate(Peer* peer, const Message& m);
     void onResult(const optim::EvaluationResult& r, Peer* from);
+    void onCheck(const optim::EvaluationResult& r);
+    void deliver(const optim::EvaluationResult& r);
+    bool needsCheck(const Peer* peer);
+    void ban(Peer* peer, quint64 id);
+    void noteDuration(qint64 ms);
     void housekeeping();
     void dispatch();
     bool requeue(quint64 id, const Peer* from);
     void pollLocal(int timeoutMs);
     void wake();
     Peer* freestWorker() const;
+    bool spareCapacity(const Peer* except) const;
 
     QByteArray config_;
     QByteArray configHash_;
@@ -154,11 +195,19 @@ private:
     std::deque<optim::Candidate> queue_;
     std::map<quint64, Job> running_;
     std::vector<optim::EvaluationResult> results_;
+    double typicalJobMs_ = 0;  // running mean of job durations, 0 until one is known
+
+    // verification: results held for their check, the checks to run, who is banned
+    std::map<quint64, Held> held_;
+    std::deque<optim::Candidate> checks_;
+    std::set<QString> banned_;  // "name@address"
+    quint64 verifyDraw_ = 0;    // state of the share's unpredictable draw
 
     // local evaluation
     std::unique_ptr<optim::Evaluator> local_;
     int localSlots_ = 0;
     int localBusy_ = 0;
+    bool localRunsJobs_ = true;
 
     std::vector<optim::LogRow> history_;
     ServerStats stats_;

@@ -1,15 +1,26 @@
 #include "core/net/protocol.h"
 
-#include "core/util/error.h"
+#include "core/net/frame_cipher.h"
 
+#include "core/util/error.h"
+#include "core/util/files.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <QCoreApplication>
 #include <QCryptographicHash>
 #include <QDataStream>
+#include <QDir>
 #include <QFile>
+#include <QFileInfo>
 #include <QHostInfo>
 #include <QMessageAuthenticationCode>
 #include <QRandomGenerator>
 #include <QtEndian>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 
 namespace roombots::net {
 
@@ -144,7 +155,7 @@ Message refused(const QString& reason) {
 // ------------------------------------------------------------------------------------------------
 // encoding
 
-QByteArray encodeFrame(const Message& m) {
+QByteArray encodeFrame(const Message& m, FrameCipher* cipher) {
     QByteArray payload;
     {
         QDataStream out(&payload, QIODevice::WriteOnly);
@@ -194,10 +205,11 @@ QByteArray encodeFrame(const Message& m) {
                 break;
         }
     }
-    // length prefix
+    // length prefix, then the payload, sealed or clear
     QByteArray frame(4, Qt::Uninitialized);
-    qToBigEndian<quint32>(static_cast<quint32>(payload.size()), frame.data());
-    return frame + payload;
+    const int sealedSize = payload.size() + (cipher ? kSealTagBytes : 0);
+    qToBigEndian<quint32>(static_cast<quint32>(sealedSize), frame.data());
+    return frame + (cipher ? cipher->seal(frame, payload) : payload);
 }
 
 std::optional<Message> decodePayload(const QByteArray& payload, QString* why) {
@@ -293,9 +305,29 @@ FrameReader::Status FrameReader::next(Message* message, QString* why) {
     }
     if (buffer_.size() - 4 < static_cast<qint64>(length))
         return Status::NeedMore;
-    // the payload
-    const QByteArray payload = buffer_.mid(4, static_cast<int>(length));
+    // the payload, opened when sealed
+    const QByteArray header = buffer_.left(4);
+    QByteArray payload = buffer_.mid(4, static_cast<int>(length));
     buffer_.remove(0, 4 + static_cast<int>(length));
+    if (cipher_) {
+        QString sealError;
+        std::optional<QByteArray> opened = cipher_->open(header, payload, &sealError);
+        if (!opened) {
+            // before the first sealed frame, the server may still refuse in clear
+            if (cipher_->received() == 0) {
+                std::optional<Message> clear = decodePayload(payload, nullptr);
+                if (clear && clear->type == MessageType::Refused) {
+                    *message = std::move(*clear);
+                    return Status::Frame;
+                }
+            }
+            failed_ = true;
+            if (why)
+                *why = sealError;
+            return Status::Error;
+        }
+        payload = std::move(*opened);
+    }
     std::optional<Message> m = decodePayload(payload, why);
     if (!m) {
         failed_ = true;
@@ -351,14 +383,85 @@ bool sameProof(const QByteArray& a, const QByteArray& b) {
     return diff == 0;
 }
 
-QByteArray readTokenFile(const QString& path) {
-    QFile f(path);
-    if (!f.open(QIODevice::ReadOnly))
-        throw Error(
-            QStringLiteral("%1: cannot read the token file (%2)").arg(path, f.errorString()));
-    const QByteArray token = f.read(64 * 1024).trimmed();
+QByteArray readTokenFile(const QString& path, QStringList* warnings) {
+    QString error;
+    const std::optional<QByteArray> bytes = readRegularFile(path, 64 * 1024, &error);
+    if (!bytes)
+        throw Error(QStringLiteral("cannot read the token file: %1").arg(error));
+    const QByteArray token = bytes->trimmed();
     if (token.isEmpty())
         throw Error(QStringLiteral("%1: the token file is empty").arg(path));
+    if (warnings) {
+        struct stat st {};
+        if (::stat(QFile::encodeName(path).constData(), &st) == 0 && (st.st_mode & 077) != 0)
+            *warnings << QStringLiteral(
+                             "%1: the token file may be read by other users (mode "
+                             "%2); make it private: chmod 600 %1")
+                             .arg(path)
+                             .arg(st.st_mode & 0777, 3, 8, QLatin1Char('0'));
+        if (token.size() < kMinTokenBytes)
+            *warnings << QStringLiteral(
+                             "%1: the token has %2 bytes, under %3: it can be guessed; "
+                             "use a long random one (e.g. openssl rand -hex 32)")
+                             .arg(path)
+                             .arg(token.size())
+                             .arg(kMinTokenBytes);
+    }
+    return token;
+}
+
+QString defaultTokenPath() {
+    const QByteArray env = qgetenv("ROOMBOTS_TOKEN_FILE");
+    if (!env.isEmpty())
+        return QFile::decodeName(env);
+    // (the XDG rule itself, not QStandardPaths: every process of the user must agree on it,
+    // whatever mode Qt runs in)
+    const QByteArray xdg = qgetenv("XDG_CONFIG_HOME");
+    const QString base = !xdg.isEmpty() && QDir::isAbsolutePath(QFile::decodeName(xdg))
+                             ? QFile::decodeName(xdg)
+                             : QDir::homePath() + QStringLiteral("/.config");
+    return base + QStringLiteral("/roombots/token");
+}
+
+QByteArray loadOrCreateToken(const QString& path, bool* created, QStringList* warnings) {
+    if (created)
+        *created = false;
+    if (QFileInfo::exists(path))
+        return readTokenFile(path, warnings);
+    // a private folder, then a private file
+    const QString dir = QFileInfo(path).absolutePath();
+    const bool dirExisted = QFileInfo::exists(dir);
+    if (!QDir().mkpath(dir))
+        throw Error(QStringLiteral("cannot make the folder %1 for the token").arg(dir));
+    if (!dirExisted)
+        ::chmod(QFile::encodeName(dir).constData(), 0700);
+    QByteArray random(32, Qt::Uninitialized);
+    QRandomGenerator::system()->generate(reinterpret_cast<quint32*>(random.data()),
+                                         reinterpret_cast<quint32*>(random.data() + random.size()));
+    const QByteArray token = random.toHex();
+    // written in full under a temporary name, then linked in: another process making the
+    // same file at the same time finds either no file or a whole one
+    QByteArray temporary = QFile::encodeName(path) + ".XXXXXX";
+    const int fd = ::mkstemp(temporary.data());  // (mode 0600)
+    if (fd < 0)
+        throw Error(QStringLiteral("cannot make the token file %1: %2")
+                        .arg(path, QString::fromLocal8Bit(std::strerror(errno))));
+    const QByteArray text = token + '\n';
+    const bool written =
+        ::write(fd, text.constData(), static_cast<size_t>(text.size())) == text.size();
+    const bool closed = ::close(fd) == 0;
+    const int linked =
+        written && closed ? ::link(temporary.constData(), QFile::encodeName(path).constData()) : -1;
+    const int linkError = errno;
+    ::unlink(temporary.constData());
+    if (linked != 0) {
+        if (written && closed && linkError == EEXIST)
+            return readTokenFile(path, warnings);  // made by another process meanwhile
+        throw Error(QStringLiteral("cannot write the token file %1: %2")
+                        .arg(path, QString::fromLocal8Bit(std::strerror(linkError))));
+    }
+    if (created)
+        *created = true;
     return token;
 }
 

@@ -11,6 +11,7 @@
 #include <QByteArray>
 #include <QMetaType>
 #include <QString>
+#include <QStringList>
 #include <optional>
 
 namespace roombots::net {
@@ -90,9 +91,12 @@ Message progress(const optim::LogRow& row);
 Message finished(const RunSummary& summary);
 Message refused(const QString& reason);
 
+class FrameCipher;
+
 /// The complete frame of message: 4-byte big-endian payload length, then the payload
-/// (QDataStream Qt_5_15: magic, version, type, fields).
-QByteArray encodeFrame(const Message& message);
+/// (QDataStream Qt_5_15: magic, version, type, fields), sealed by cipher when given (the
+/// length then counts the tag; frame_cipher.h).
+QByteArray encodeFrame(const Message& message, FrameCipher* cipher = nullptr);
 
 /// Decodes one payload (the bytes after the length). Returns nothing, with why set, when the
 /// payload is not a well-formed frame of this version (bad magic, other version, unknown type,
@@ -120,6 +124,11 @@ public:
     /// Changes the largest accepted payload (e.g. raised after authentication).
     void setMaxFrameBytes(qint64 maxFrameBytes) { maxFrameBytes_ = maxFrameBytes; }
 
+    /// From now on every frame must open with cipher (not owned), except that a clear
+    /// Refused is still accepted before the first sealed frame (the server refuses a client
+    /// before it has the keys).
+    void setCipher(FrameCipher* cipher) { cipher_ = cipher; }
+
     /// Bytes buffered and not yet consumed.
     qint64 buffered() const { return buffer_.size(); }
 
@@ -127,6 +136,7 @@ private:
     qint64 maxFrameBytes_;
     QByteArray buffer_;
     bool failed_ = false;
+    FrameCipher* cipher_ = nullptr;
 };
 
 /// A fresh random challenge of kNonceBytes bytes (system generator).
@@ -142,9 +152,24 @@ QByteArray serverProof(const QByteArray& secret, const QByteArray& serverNonce,
 /// Constant-time comparison of two proofs.
 bool sameProof(const QByteArray& a, const QByteArray& b);
 
+/// Tokens shorter than this draw a warning [bytes].
+constexpr int kMinTokenBytes = 16;
+
 /// Reads a shared secret from a token file: its content without surrounding white space.
-/// Throws roombots::Error when the file cannot be read or holds no token.
-QByteArray readTokenFile(const QString& path);
+/// Throws roombots::Error when the file cannot be read or holds no token. When warnings is
+/// given, appends what is weak about it: a file others may read (group or world permissions),
+/// a token shorter than kMinTokenBytes.
+QByteArray readTokenFile(const QString& path, QStringList* warnings = nullptr);
+
+/// This user's token file, used when no token is given: $ROOMBOTS_TOKEN_FILE, or
+/// <config dir>/roombots/token (e.g. ~/.config/roombots/token).
+QString defaultTokenPath();
+
+/// The token of path, made first when there is no such file: 32 random bytes, hex-encoded, in
+/// a file only its owner may read (0600; a folder made for it 0700). created says whether it was
+/// made. Throws roombots::Error when it can neither be read nor made.
+QByteArray loadOrCreateToken(const QString& path, bool* created = nullptr,
+                             QStringList* warnings = nullptr);
 
 /// A name for this client in the server's logs: "host:pid".
 QString defaultClientName();

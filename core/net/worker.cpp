@@ -81,6 +81,9 @@ void Worker::onMessage(const Message& m) {
                 hello(Role::Worker, clientNonce_,
                       clientProof(settings_.secret, Role::Worker, serverNonce_, clientNonce_),
                       threads(), settings_.name, cachedHash_));
+            // the server's answers are sealed from its Welcome on
+            connection_->startSealing(
+                sessionKeys(settings_.secret, serverNonce_, clientNonce_, /*forServer=*/false));
             state_ = State::AwaitWelcome;
             return;
         case MessageType::Welcome:

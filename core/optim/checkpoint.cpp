@@ -1,6 +1,6 @@
 #include "core/optim/checkpoint.h"
 
-#include "core/util/atomic_file.h"
+#include "core/util/files.h"
 
 #include "core/optim/factory.h"
 #include "core/util/error.h"
@@ -14,6 +14,8 @@ namespace roombots::optim {
 namespace {
 
 constexpr quint32 kMagic = 0x52424f43;  // "RBOC"
+// far above what any bounded setting needs (core/optim/settings.h)
+constexpr qint64 kMaxCheckpointBytes = 256 * 1024 * 1024;
 
 // the identity block that save() writes first, read ahead to build the right optimizer
 struct Identity {
@@ -88,20 +90,44 @@ std::unique_ptr<Optimizer> deserializeOptimizer(const QByteArray& bytes) {
 
 void saveCheckpoint(const Optimizer& optimizer, const QString& path) {
     QString error;
-    if (!writeFileAtomically(path, serializeOptimizer(optimizer), &error))
+    if (!writeFileSafely(path, serializeOptimizer(optimizer), &error))
         throw Error(QStringLiteral("checkpoint not saved: %1").arg(error));
 }
 
 std::unique_ptr<Optimizer> loadCheckpoint(const QString& path) {
-    QFile file(path);
-    if (!file.open(QIODevice::ReadOnly))
-        throw Error(
-            QStringLiteral("%1: cannot read the checkpoint: %2").arg(path, file.errorString()));
+    QString error;
+    const std::optional<QByteArray> bytes = readRegularFile(path, kMaxCheckpointBytes, &error);
+    if (!bytes)
+        throw Error(error);  // (it names the file)
     try {
-        return deserializeOptimizer(file.readAll());
+        return deserializeOptimizer(*bytes);
     } catch (const Error& e) {
         throw Error(QStringLiteral("%1: %2").arg(path, e.message()));
     }
+}
+
+QStringList bindingDifferences(const SettingsMap& saved, const SettingsMap& now) {
+    QStringList out;
+    const auto describe = [](const QString& name, const QString& was, const QString& is) {
+        if (name == QLatin1String("objective"))
+            return QStringLiteral("the design (robot, CPG or parameter ranges)");
+        return QStringLiteral("%1 %2 -> %3")
+            .arg(name, was.isEmpty() ? QStringLiteral("(none)") : was,
+                 is.isEmpty() ? QStringLiteral("(none)") : is);
+    };
+    QStringList names = saved.keys() + now.keys();
+    names.removeDuplicates();
+    names.sort();
+    // the readable settings first, the design hash last
+    const QString objective = QStringLiteral("objective");
+    if (names.removeAll(objective) > 0)
+        names << objective;
+    for (const QString& name : names) {
+        const QString was = saved.value(name), is = now.value(name);
+        if (was != is)
+            out << describe(name, was, is);
+    }
+    return out;
 }
 
 }  // namespace roombots::optim

@@ -11,12 +11,13 @@
 
 #include <QByteArray>
 #include <QString>
+#include <QStringList>
 #include <memory>
 
 namespace roombots::optim {
 
 /// The checkpoint format version written by this build.
-constexpr quint32 kCheckpointVersion = 1;
+constexpr quint32 kCheckpointVersion = 2;
 
 /// The checkpoint of optimizer as bytes (for files, or for sending over a network).
 QByteArray serializeOptimizer(const Optimizer& optimizer);
@@ -25,11 +26,16 @@ QByteArray serializeOptimizer(const Optimizer& optimizer);
 /// for data that is not a checkpoint, truncated, corrupt, or of another format version.
 std::unique_ptr<Optimizer> deserializeOptimizer(const QByteArray& bytes);
 
-/// Writes the checkpoint of optimizer to path atomically (core/util/atomic_file.h: a crash leaves
+/// Writes the checkpoint of optimizer to path atomically (core/util/files.h: a crash leaves
 /// the old file). Throws roombots::Error when the file cannot be written.
 void saveCheckpoint(const Optimizer& optimizer, const QString& path);
 
 /// Reads the checkpoint at path. Throws roombots::Error naming the file on any problem.
 std::unique_ptr<Optimizer> loadCheckpoint(const QString& path);
+
+/// What differs between the binding a run was saved with (Optimizer::binding()) and the one
+/// of the run asked for now, one phrase per setting ("duration 30 -> 10"; "objective" as "the
+/// design or the parameter ranges"); empty when they agree.
+QStringList bindingDifferences(const SettingsMap& saved, const SettingsMap& now);
 
 }  // namespace roombots::optim

@@ -24,17 +24,18 @@ double mirror(double t) {
 }  // namespace
 
 void CmaesSettings::validate() const {
-    if (populationSize != 0 && populationSize < 2)
-        settingError(
-            kContext, QStringLiteral("population_size"),
-            QStringLiteral("must be 0 (automatic) or at least 2, got %1").arg(populationSize));
+    if (populationSize != 0 && (populationSize < 2 || populationSize > kMaxPopulationSize))
+        settingError(kContext, QStringLiteral("population_size"),
+                     QStringLiteral("must be 0 (automatic) or in [2, %1], got %2")
+                         .arg(kMaxPopulationSize)
+                         .arg(populationSize));
     if (!(sigma0 > 0.0 && sigma0 <= 1.0))
         settingError(
             kContext, QStringLiteral("sigma0"),
             QStringLiteral("must be in (0, 1] (a fraction of the range), got %1").arg(sigma0));
-    if (restarts < 0)
+    if (restarts < 0 || restarts > kMaxRestarts)
         settingError(kContext, QStringLiteral("restarts"),
-                     QStringLiteral("must be 0 or more, got %1").arg(restarts));
+                     QStringLiteral("must be in [0, %1], got %2").arg(kMaxRestarts).arg(restarts));
     if (!(populationIncrease >= 1.0 && populationIncrease <= 100.0))
         settingError(kContext, QStringLiteral("population_increase"),
                      QStringLiteral("must be in [1, 100], got %1").arg(populationIncrease));
@@ -227,7 +228,9 @@ bool Cmaes::absorb(const std::vector<double>& values) {
     if (!reason.isEmpty()) {
         if (restartsDone_ < settings_.restarts) {
             ++restartsDone_;
-            start(static_cast<int>(std::lround(lambda_ * settings_.populationIncrease)));
+            // (the population grows, but never past the largest population_size)
+            start(static_cast<int>(std::min<double>(
+                kMaxPopulationSize, std::round(lambda_ * settings_.populationIncrease))));
         } else {
             stopped_ = QStringLiteral("converged (%1)").arg(reason);
         }

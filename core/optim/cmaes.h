@@ -12,13 +12,18 @@
 
 namespace roombots::optim {
 
+/// Largest population_size (restarts never grow the population past it) and restarts.
+inline constexpr int kMaxPopulationSize = 10000;
+inline constexpr int kMaxRestarts = 1000;
+
 /// Settings of Cmaes.
 struct CmaesSettings {
-    /// lambda, offspring per generation; 0 means 4 + floor(3 ln n). Otherwise >= 2.
+    /// lambda, offspring per generation; 0 means 4 + floor(3 ln n). Otherwise [2, 10000].
     int populationSize = 0;
     /// Initial step size, as a fraction of each parameter's range, in (0, 1].
     double sigma0 = 0.3;
-    /// Restarts after convergence (0: none, the run then stops with reason "converged").
+    /// Restarts after convergence, [0, 1000] (0: none, the run then stops with reason
+    /// "converged").
     int restarts = 9;
     /// Factor applied to lambda at each restart, >= 1 (2 is IPOP-CMA-ES).
     double populationIncrease = 2.0;

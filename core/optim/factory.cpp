@@ -23,11 +23,12 @@ std::pair<Settings, OptimizerSettings> readSettings(const QString& algorithm,
     return {s, common};
 }
 
-// one algorithm of the registry: its name, how to make it, its settings' defaults
+// one algorithm of the registry: its name, how to make it, check its settings, its defaults
 struct Algorithm {
     const char* name;
     std::unique_ptr<Optimizer> (*make)(const QString& name, const ParameterSpace& space,
                                        const SettingsMap& settings, quint64 seed);
+    void (*check)(const QString& name, const SettingsMap& settings);
     SettingsMap (*defaults)();
 };
 
@@ -39,16 +40,24 @@ std::unique_ptr<Optimizer> make(const QString& name, const ParameterSpace& space
 }
 
 template <typename Settings>
+void check(const QString& name, const SettingsMap& settings) {
+    const auto [s, common] = readSettings<Settings>(name, settings);
+    s.validate();
+    common.validate();
+}
+
+template <typename Settings>
 SettingsMap defaults() {
     return Settings().toMap();
 }
 
 // the algorithms, in the order the command line and the studio offer them
 const Algorithm kAlgorithms[] = {
-    {"pso", &make<PsoSettings, Pso>, &defaults<PsoSettings>},
-    {"cmaes", &make<CmaesSettings, Cmaes>, &defaults<CmaesSettings>},
-    {"powell", &make<PowellSettings, Powell>, &defaults<PowellSettings>},
-    {"random", &make<RandomSearchSettings, RandomSearch>, &defaults<RandomSearchSettings>},
+    {"pso", &make<PsoSettings, Pso>, &check<PsoSettings>, &defaults<PsoSettings>},
+    {"cmaes", &make<CmaesSettings, Cmaes>, &check<CmaesSettings>, &defaults<CmaesSettings>},
+    {"powell", &make<PowellSettings, Powell>, &check<PowellSettings>, &defaults<PowellSettings>},
+    {"random", &make<RandomSearchSettings, RandomSearch>, &check<RandomSearchSettings>,
+     &defaults<RandomSearchSettings>},
 };
 
 const Algorithm& find(const QString& algorithm) {
@@ -71,6 +80,10 @@ QStringList algorithmNames() {
 std::unique_ptr<Optimizer> makeOptimizer(const QString& algorithm, const ParameterSpace& space,
                                          const SettingsMap& settings, quint64 seed) {
     return find(algorithm).make(algorithm, space, settings, seed);
+}
+
+void checkSettings(const QString& algorithm, const SettingsMap& settings) {
+    find(algorithm).check(algorithm, settings);
 }
 
 SettingsMap defaultSettings(const QString& algorithm) {

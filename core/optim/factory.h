@@ -20,6 +20,11 @@ QStringList algorithmNames();
 std::unique_ptr<Optimizer> makeOptimizer(const QString& algorithm, const ParameterSpace& space,
                                          const SettingsMap& settings, quint64 seed);
 
+/// Checks settings as makeOptimizer() would, without making an optimizer: throws roombots::Error
+/// for an unknown algorithm, an unknown setting name or a value out of its range, with the
+/// setting's name as the error's subject.
+void checkSettings(const QString& algorithm, const SettingsMap& settings);
+
 /// Every setting of algorithm with its default value (common ones included), for help texts.
 /// Throws roombots::Error for an unknown algorithm.
 SettingsMap defaultSettings(const QString& algorithm);

@@ -1,6 +1,7 @@
 #include "core/optim/optimization_log.h"
 
 #include "core/util/error.h"
+#include "core/util/files.h"
 
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -70,9 +71,10 @@ QString jsonLine(const LogRow& row) {
 }
 
 LogWriter::LogWriter(const QString& path, LogFormat format, const ParameterSpace& space)
-    : file_(path), format_(format) {
-    if (!file_.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text))
-        throw Error(QStringLiteral("%1: cannot write the log: %2").arg(path, file_.errorString()));
+    : path_(path), format_(format) {
+    QString error;
+    if (!openForStreaming(file_, path, &error))
+        throw Error(QStringLiteral("cannot write the log: %1").arg(error));
     if (format_ == LogFormat::Csv) {
         file_.write((csvHeader(space) + QLatin1Char('\n')).toUtf8());
         file_.flush();
@@ -90,8 +92,7 @@ LogFormat LogWriter::formatForPath(const QString& path) {
 void LogWriter::write(const LogRow& row) {
     const QString line = format_ == LogFormat::Csv ? csvLine(row) : jsonLine(row);
     if (file_.write((line + QLatin1Char('\n')).toUtf8()) < 0 || !file_.flush())
-        throw Error(QStringLiteral("%1: cannot write the log: %2")
-                        .arg(file_.fileName(), file_.errorString()));
+        throw Error(QStringLiteral("%1: cannot write the log: %2").arg(path_, file_.errorString()));
 }
 
 }  // namespace roombots::optim

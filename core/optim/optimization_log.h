@@ -39,6 +39,7 @@ public:
     void write(const LogRow& row);
 
 private:
+    QString path_;
     QFile file_;
     LogFormat format_;
 };

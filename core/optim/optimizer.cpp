@@ -22,12 +22,16 @@ bool sameBits(double a, double b) {
 
 void OptimizerSettings::validate() const {
     const QString context = QStringLiteral("optimizer");
-    if (maxEvaluations <= 0)
+    if (maxEvaluations <= 0 || maxEvaluations > kMaxEvaluationsLimit)
         settingError(context, QStringLiteral("max_evaluations"),
-                     QStringLiteral("must be positive, got %1").arg(maxEvaluations));
-    if (maxIterations < 0)
+                     QStringLiteral("must be in [1, %1], got %2")
+                         .arg(kMaxEvaluationsLimit)
+                         .arg(maxEvaluations));
+    if (maxIterations < 0 || maxIterations > kMaxEvaluationsLimit)
         settingError(context, QStringLiteral("max_iterations"),
-                     QStringLiteral("must be 0 (no limit) or positive, got %1").arg(maxIterations));
+                     QStringLiteral("must be 0 (no limit) or in [1, %1], got %2")
+                         .arg(kMaxEvaluationsLimit)
+                         .arg(maxIterations));
     if (std::isnan(target))
         settingError(context, QStringLiteral("target"), QStringLiteral("must be a number"));
     if (std::isinf(penalty))
@@ -147,6 +151,7 @@ void Optimizer::processBatch() {
         } else {
             values[i] = penalty;
             ++iterationFailures_;
+            lastFailure_ = e.error;
         }
     }
     evaluations_ += static_cast<qint64>(batch_.size());
@@ -268,8 +273,8 @@ bool readFlags(QDataStream& in, std::vector<bool>* flags) {
 
 void Optimizer::save(QDataStream& out) const {
     // identity: what must match when loading
-    out << kStateMagic << algorithm() << algorithmSettings() << settings_.toMap() << space_
-        << seed_;
+    out << kStateMagic << algorithm() << algorithmSettings() << settings_.toMap() << space_ << seed_
+        << binding_;
     // common state
     random_.save(out);
     out << qint64(batch_.size());
@@ -297,7 +302,8 @@ void Optimizer::load(QDataStream& in) {
     SettingsMap algorithmMap, commonMap;
     ParameterSpace space;
     quint64 seed = 0;
-    in >> magic >> name >> algorithmMap >> commonMap >> space >> seed;
+    SettingsMap binding;
+    in >> magic >> name >> algorithmMap >> commonMap >> space >> seed >> binding;
     if (in.status() != QDataStream::Ok || magic != kStateMagic || name != algorithm() ||
         algorithmMap != algorithmSettings() || commonMap != settings_.toMap() || space != space_ ||
         seed != seed_) {
@@ -376,6 +382,33 @@ void Optimizer::load(QDataStream& in) {
     log_ = log;
     finished_ = finished;
     stopReason_ = stopReason;
+    binding_ = binding;
+}
+
+void Optimizer::extendLimits(qint64 maxEvaluations, qint64 maxIterations) {
+    OptimizerSettings s = settings_;
+    if (maxEvaluations > 0) {
+        if (maxEvaluations < evaluations_)
+            settingError(QStringLiteral("optimizer"), QStringLiteral("max_evaluations"),
+                         QStringLiteral("%1 is below the %2 evaluations the run has done")
+                             .arg(maxEvaluations)
+                             .arg(evaluations_));
+        s.maxEvaluations = maxEvaluations;
+    }
+    if (maxIterations > 0) {
+        if (maxIterations < iteration())
+            settingError(QStringLiteral("optimizer"), QStringLiteral("max_iterations"),
+                         QStringLiteral("%1 is below the %2 iterations the run has done")
+                             .arg(maxIterations)
+                             .arg(iteration()));
+        s.maxIterations = maxIterations;
+    }
+    s.validate();
+    settings_ = s;
+    // a run stopped by a limit goes on to the new one (a converged or on-target run does not)
+    if (finished_ &&
+        (stopReason_ == QLatin1String("budget") || stopReason_ == QLatin1String("iterations")))
+        checkStop();
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -28,11 +28,14 @@
 
 namespace roombots::optim {
 
+/// Largest max_evaluations and max_iterations.
+inline constexpr qint64 kMaxEvaluationsLimit = 2147483647;  // 2^31 - 1
+
 /// Settings shared by all algorithms: when to stop and what failed evaluations are worth.
 struct OptimizerSettings {
-    /// Stop after this many evaluations (> 0); the last batch is cut to fit exactly.
+    /// Stop after this many evaluations, [1, 2^31 - 1]; the last batch is cut to fit exactly.
     qint64 maxEvaluations = 10000;
-    /// Stop after this many iterations; 0 means no limit.
+    /// Stop after this many iterations, [0, 2^31 - 1]; 0 means no limit.
     qint64 maxIterations = 0;
     /// Stop as soon as the best value is <= target (default -inf: never).
     double target = -std::numeric_limits<double>::infinity();
@@ -107,6 +110,9 @@ public:
     double bestValue() const { return bestValue_; }
     /// Real parameters of the best value (the space's lower bounds while none succeeded).
     Eigen::VectorXd bestParameters() const;
+    /// Why the last failed evaluation of this process failed (empty when none failed; not
+    /// kept in checkpoints).
+    const QString& lastFailure() const { return lastFailure_; }
     /// All log rows so far, one per completed iteration.
     const std::vector<LogRow>& log() const { return log_; }
 
@@ -116,6 +122,16 @@ public:
     quint64 seed() const { return seed_; }
     /// The common settings.
     const OptimizerSettings& settings() const { return settings_; }
+
+    /// What the run is bound to (e.g. a hash of its objective and its settings by name), kept
+    /// in checkpoints so that a run is resumed only on what it was started on; empty: nothing.
+    const SettingsMap& binding() const { return binding_; }
+    void setBinding(const SettingsMap& binding) { binding_ = binding; }
+
+    /// Raises the run's limits (0 keeps one): a run that stopped at its budget or its
+    /// iteration limit goes on to the new one. Throws roombots::Error when a limit is below
+    /// what the run has done already or out of its range.
+    void extendLimits(qint64 maxEvaluations, qint64 maxIterations);
 
     /// Writes the whole state (generator, batch in progress, log, algorithm state).
     void save(QDataStream& out) const;
@@ -165,6 +181,8 @@ private:
     double worstValue_ = -std::numeric_limits<double>::infinity();
     std::vector<double> iterationValues_;
     qint64 iterationFailures_ = 0;
+    QString lastFailure_;
+    SettingsMap binding_;
     qint64 iterationEvaluations_ = 0;
     std::vector<LogRow> log_;
     bool finished_ = false;

@@ -20,9 +20,9 @@ void PowellSettings::validate() const {
     if (!(tolX > 0.0 && tolX < 1.0))
         settingError(kContext, QStringLiteral("tol_x"),
                      QStringLiteral("must be in (0, 1), got %1").arg(tolX));
-    if (maxLineEvaluations < 3)
+    if (maxLineEvaluations < 3 || maxLineEvaluations > 10000)
         settingError(kContext, QStringLiteral("max_line_evaluations"),
-                     QStringLiteral("must be at least 3, got %1").arg(maxLineEvaluations));
+                     QStringLiteral("must be in [3, 10000], got %1").arg(maxLineEvaluations));
 }
 
 void PowellSettings::read(SettingsReader& reader) {

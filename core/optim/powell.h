@@ -22,7 +22,7 @@ struct PowellSettings {
     double tolF = 1e-10;
     /// Line search absolute tolerance on the step (normalized units), > 0.
     double tolX = 1e-10;
-    /// Evaluations at most per line search, >= 3.
+    /// Evaluations at most per line search, [3, 10000].
     int maxLineEvaluations = 100;
     /// Restart from a uniform point after convergence (otherwise stop).
     bool restart = true;

@@ -56,9 +56,10 @@ void checkRange(const QString& name, double v, double low, double high, bool ope
 
 void PsoSettings::validate() const {
     const double inf = std::numeric_limits<double>::infinity();
-    if (swarmSize < 2)
-        settingError(kContext, QStringLiteral("swarm_size"),
-                     QStringLiteral("must be at least 2, got %1").arg(swarmSize));
+    if (swarmSize < 2 || swarmSize > kMaxSwarmSize)
+        settingError(
+            kContext, QStringLiteral("swarm_size"),
+            QStringLiteral("must be in [2, %1], got %2").arg(kMaxSwarmSize).arg(swarmSize));
     checkRange(QStringLiteral("chi"), chi, 0.0, 1.0, true, true);
     checkRange(QStringLiteral("c1"), c1, 0.0, inf, false, true);
     checkRange(QStringLiteral("c2"), c2, 0.0, inf, false, true);
@@ -70,9 +71,11 @@ void PsoSettings::validate() const {
         settingError(
             kContext, QStringLiteral("ring_neighbours"),
             QStringLiteral("must be in [1, (swarm_size - 1) / 2], got %1").arg(ringNeighbours));
-    if (informants < 1)
+    if (informants < 1 || informants > std::min(kMaxInformants, swarmSize))
         settingError(kContext, QStringLiteral("informants"),
-                     QStringLiteral("must be at least 1, got %1").arg(informants));
+                     QStringLiteral("must be in [1, %1] (at most swarm_size), got %2")
+                         .arg(std::min(kMaxInformants, swarmSize))
+                         .arg(informants));
     checkRange(QStringLiteral("max_velocity"), maxVelocity, 0.0, inf, true, true);
 }
 
@@ -147,7 +150,7 @@ Pso::Pso(const ParameterSpace& space, quint64 seed, const PsoSettings& settings,
     const int s = settings_.swarmSize;
     x_.resize(n, s);
     v_.resize(n, s);
-    informs_ = Eigen::MatrixXd::Zero(s, s);
+    informedBy_.assign(static_cast<size_t>(s), {});
     scatter();
 }
 
@@ -170,11 +173,12 @@ void Pso::scatter() {
 void Pso::drawInformants() {
     // every particle informs itself and K random particles
     const int s = settings_.swarmSize;
-    informs_.setZero();
+    for (std::vector<int>& list : informedBy_)
+        list.clear();
     for (int j = 0; j < s; ++j) {
-        informs_(j, j) = 1.0;
+        informedBy_[static_cast<size_t>(j)].push_back(j);
         for (int k = 0; k < settings_.informants; ++k)
-            informs_(j, static_cast<int>(random().below(static_cast<quint64>(s)))) = 1.0;
+            informedBy_[random().below(static_cast<quint64>(s))].push_back(j);
     }
 }
 
@@ -200,9 +204,8 @@ int Pso::bestInformant(int i) const {
             }
             break;
         case PsoTopology::Adaptive:
-            for (int j = 0; j < s; ++j)
-                if (informs_(j, i) != 0.0)
-                    consider(j);
+            for (int j : informedBy_[static_cast<size_t>(i)])
+                consider(j);
             break;
     }
     return best;
@@ -286,28 +289,57 @@ void Pso::move() {
 }
 
 void Pso::saveState(QDataStream& out) const {
-    out << x_ << v_ << p_ << pValue_ << informs_ << generation_ << bestKnown_;
+    out << x_ << v_ << p_ << pValue_;
+    // who informs whom: per particle, the count then the indices
+    for (const std::vector<int>& list : informedBy_) {
+        out << static_cast<qint32>(list.size());
+        for (int j : list)
+            out << static_cast<qint32>(j);
+    }
+    out << generation_ << bestKnown_;
 }
 
 void Pso::loadState(QDataStream& in) {
-    Eigen::MatrixXd x, v, p, informs;
+    Eigen::MatrixXd x, v, p;
     Eigen::VectorXd pValue;
-    qint64 generation = 0;
-    double bestKnown = 0;
-    in >> x >> v >> p >> pValue >> informs >> generation >> bestKnown;
+    in >> x >> v >> p >> pValue;
     const int n = space().size();
     const int s = settings_.swarmSize;
     if (in.status() != QDataStream::Ok || x.rows() != n || x.cols() != s || v.rows() != n ||
-        v.cols() != s || p.rows() != n || p.cols() != s || pValue.size() != s ||
-        informs.rows() != s || informs.cols() != s) {
+        v.cols() != s || p.rows() != n || p.cols() != s || pValue.size() != s) {
         in.setStatus(QDataStream::ReadCorruptData);
         return;
     }
+    // a particle informs itself and at most K others
+    std::vector<std::vector<int>> informedBy(static_cast<size_t>(s));
+    for (std::vector<int>& list : informedBy) {
+        qint32 count = 0;
+        in >> count;
+        if (in.status() != QDataStream::Ok || count < 0 || count > s * (settings_.informants + 1)) {
+            in.setStatus(QDataStream::ReadCorruptData);
+            return;
+        }
+        list.resize(static_cast<size_t>(count));
+        for (int& j : list) {
+            qint32 index = -1;
+            in >> index;
+            if (in.status() != QDataStream::Ok || index < 0 || index >= s) {
+                in.setStatus(QDataStream::ReadCorruptData);
+                return;
+            }
+            j = index;
+        }
+    }
+    qint64 generation = 0;
+    double bestKnown = 0;
+    in >> generation >> bestKnown;
+    if (in.status() != QDataStream::Ok)
+        return;
     x_ = x;
     v_ = v;
     p_ = p;
     pValue_ = pValue;
-    informs_ = informs;
+    informedBy_ = std::move(informedBy);
     generation_ = generation;
     bestKnown_ = bestKnown;
 }

@@ -15,6 +15,7 @@
 #include "core/optim/optimizer.h"
 
 #include <Eigen/Core>
+#include <vector>
 
 namespace roombots::optim {
 
@@ -28,9 +29,13 @@ enum class PsoTopology { Global, Ring, Adaptive };
 /// (absorb), mirrored with its velocity reversed (reflect), or redrawn uniformly (random).
 enum class PsoBoundary { Absorb, Reflect, Random };
 
+/// Largest swarm_size and informants (memory is O(swarm_size * (dimensions + informants))).
+inline constexpr int kMaxSwarmSize = 10000;
+inline constexpr int kMaxInformants = 100;
+
 /// Settings of Pso; the defaults are the canonical constriction PSO with an lbest-2 ring.
 struct PsoSettings {
-    int swarmSize = 40;                             ///< particles, >= 2 (setting swarm_size)
+    int swarmSize = 40;                             ///< particles, [2, 10000] (swarm_size)
     PsoVariant variant = PsoVariant::Constriction;  ///< "constriction" or "inertia"
     double chi = 0.7298;                            ///< constriction factor, in (0, 1)
     double c1 = 1.49618;                            ///< cognitive coefficient, >= 0
@@ -39,7 +44,7 @@ struct PsoSettings {
     double inertiaEnd = 0.4;                        ///< inertia weight at the end, [0, 1]
     PsoTopology topology = PsoTopology::Ring;       ///< "global", "ring" or "adaptive"
     int ringNeighbours = 2;                         ///< ring: neighbours on each side, >= 1
-    int informants = 3;                             ///< adaptive: K informants, >= 1
+    int informants = 3;                             ///< adaptive: K informants, [1, 100]
     double maxVelocity = 0.5;                       ///< per coordinate, fraction of range, > 0
     PsoBoundary boundary = PsoBoundary::Absorb;     ///< "absorb", "reflect" or "random"
 
@@ -80,8 +85,8 @@ private:
     // one column per particle, normalized coordinates
     Eigen::MatrixXd x_, v_, p_;
     Eigen::VectorXd pValue_;
-    // adaptive topology: informs_(j, i) != 0 when j informs i
-    Eigen::MatrixXd informs_;
+    // adaptive topology: informedBy_[i] lists the particles j that inform i (O(s K) memory)
+    std::vector<std::vector<int>> informedBy_;
     qint64 generation_ = 0;
     double bestKnown_ = std::numeric_limits<double>::infinity();
 };

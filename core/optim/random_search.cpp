@@ -3,9 +3,10 @@
 namespace roombots::optim {
 
 void RandomSearchSettings::validate() const {
-    if (batchSize < 1)
-        settingError(QStringLiteral("random"), QStringLiteral("batch_size"),
-                     QStringLiteral("must be at least 1, got %1").arg(batchSize));
+    if (batchSize < 1 || batchSize > kMaxBatchSize)
+        settingError(
+            QStringLiteral("random"), QStringLiteral("batch_size"),
+            QStringLiteral("must be in [1, %1], got %2").arg(kMaxBatchSize).arg(batchSize));
 }
 
 void RandomSearchSettings::read(SettingsReader& reader) {

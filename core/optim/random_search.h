@@ -5,9 +5,12 @@
 
 namespace roombots::optim {
 
+/// Largest batch_size.
+inline constexpr int kMaxBatchSize = 10000;
+
 /// Settings of RandomSearch.
 struct RandomSearchSettings {
-    /// Points per batch (= per iteration), >= 1; larger batches keep more threads busy.
+    /// Points per batch (= per iteration), [1, 10000]; larger batches keep more threads busy.
     int batchSize = 10;
 
     /// Throws roombots::Error naming the first invalid setting.

@@ -100,7 +100,8 @@ void SettingsReader::rejectUnknown() const {
     known.sort();
     throw Error(QStringLiteral("%1: unknown setting%2 '%3'; the known settings are: %4")
                     .arg(context_, unknown.size() > 1 ? QStringLiteral("s") : QString(),
-                         unknown.join(QStringLiteral("', '")), known.join(QStringLiteral(", "))));
+                         unknown.join(QStringLiteral("', '")), known.join(QStringLiteral(", "))),
+                unknown.first());
 }
 
 QString formatSetting(double value) {
@@ -116,7 +117,7 @@ QString formatSetting(bool value) {
 }
 
 void settingError(const QString& context, const QString& name, const QString& problem) {
-    throw Error(QStringLiteral("%1: setting '%2' %3").arg(context, name, problem));
+    throw Error(QStringLiteral("%1: setting '%2' %3").arg(context, name, problem), name);
 }
 
 }  // namespace roombots::optim

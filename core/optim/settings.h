@@ -47,7 +47,7 @@ QString formatSetting(double value);
 /// Formats a boolean as "true" or "false".
 QString formatSetting(bool value);
 
-/// Throws a roombots::Error "<context>: setting '<name>' <problem>".
+/// Throws a roombots::Error "<context>: setting '<name>' <problem>", with name as its subject.
 [[noreturn]] void settingError(const QString& context, const QString& name, const QString& problem);
 
 }  // namespace roombots::optim

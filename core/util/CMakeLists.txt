@@ -1,7 +1,7 @@
-# roombots_util: errors, atomic writes, where the shipped files are
+# roombots_util: errors, safe file reads and writes, where the shipped files are
 add_library(roombots_util STATIC
   error.h error.cpp
-  atomic_file.h atomic_file.cpp
+  files.h files.cpp
   data_files.h data_files.cpp
 )
 roombots_layer(roombots_util core/util)

@@ -29,7 +29,8 @@ struct Diagnostic {
     int column = 0;  ///< 1-based; 0 when unknown
     QString message;
 
-    /// "file:line:column: message", the form compilers use, so editors can jump to it.
+    /// "file:line:column: message", the form compilers use, so editors can jump to it (the
+    /// parts that are unknown left out).
     QString toString() const;
 };
 

@@ -349,7 +349,7 @@ private Q_SLOTS:
             run(kMpirun, mpirunArgs(3, {"--function", "sphere", "--resume",
                                         "/nonexistent/run.checkpoint", "--json"}));
         QCOMPARE(badCheckpoint.exitCode, 2);
-        QVERIFY2(badCheckpoint.err.contains(QStringLiteral("cannot read the checkpoint")),
+        QVERIFY2(badCheckpoint.err.contains(QStringLiteral("run.checkpoint: cannot open")),
                  qPrintable(badCheckpoint.err));
         QVERIFY(badCheckpoint.out.isEmpty());
         // a bad argument, said once rather than by every rank

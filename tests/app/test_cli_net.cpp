@@ -314,13 +314,32 @@ private Q_SLOTS:
         QVERIFY(p.readAllStandardError().contains("HOST:PORT"));
         QTemporaryDir dir;
         const QString config = shortConfig(dir);
-        // no secret on an address other machines can reach
-        p.start(QStringLiteral(ROOMBOTS_CLI),
+        // no token given: this user's is made, private, and used (never the empty key)
+        {
+            QProcess server;
+            QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+            const QString token = dir.filePath(QStringLiteral("user/token"));
+            env.insert(QStringLiteral("ROOMBOTS_TOKEN_FILE"), token);
+            server.setProcessEnvironment(env);
+            server.start(
+                QStringLiteral(ROOMBOTS_CLI),
                 {QStringLiteral("serve"), config, QStringLiteral("--bind"),
                  QStringLiteral("0.0.0.0"), QStringLiteral("--port"), QStringLiteral("0")});
-        QVERIFY(p.waitForFinished(kSafetyMs));
-        QCOMPARE(p.exitCode(), 1);
-        QVERIFY(p.readAllStandardError().contains("secret"));
+            QByteArray err;
+            QElapsedTimer t;
+            t.start();
+            while (!err.contains("listening on") && t.elapsed() < kSafetyMs &&
+                   server.state() != QProcess::NotRunning) {
+                server.waitForReadyRead(100);
+                err += server.readAllStandardError();
+            }
+            QVERIFY2(err.contains("made now"), err.constData());
+            QVERIFY2(err.contains(token.toUtf8()), err.constData());
+            server.kill();
+            server.waitForFinished(kSafetyMs);
+            QVERIFY(QFileInfo(token).size() >= 64);
+            QCOMPARE(int(QFileInfo(token).permissions() & 0x0ff), 0);
+        }
         p.start(QStringLiteral(ROOMBOTS_CLI),
                 {QStringLiteral("serve"), config, QStringLiteral("--token-file"),
                  dir.filePath(QStringLiteral("missing"))});

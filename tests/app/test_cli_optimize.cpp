@@ -120,7 +120,7 @@ private Q_SLOTS:
             << QStringList{"--function", "sphere", "--set", "chi=2"} << "setting 'chi'";
         QTest::newRow("bad checkpoint")
             << QStringList{"--function", "sphere", "--resume", "/nonexistent/run.checkpoint"}
-            << "cannot read the checkpoint";
+            << "/nonexistent/run.checkpoint: cannot open";
         QTest::newRow("unknown option") << QStringList{"--function", "sphere", "--fast"} << "fast";
     }
 

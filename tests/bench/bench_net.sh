@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Benchmark of roombots serve / work on loopback: evaluations per second with 1 and 2 workers
-# (1 thread each), against the local thread pool (roombots optimize --threads N) and the
-# server's own local threads (serve --local-threads N). Prints figures; asserts nothing.
+# (1 thread each), believed (--verify 0) and checked (the default, --verify 0.1: every result
+# of a new worker until 8 match, then a tenth, run again on a thread of the server), against
+# the local thread pool (roombots optimize --threads N) and the server's own local threads
+# (serve --local-threads N). Prints figures; asserts nothing. Every line must show the same
+# best.
 #
 #   tests/bench/bench_net.sh [BUILD_DIR] [DURATION_S] [SWARM] [ITERATIONS]
 #   e.g. tests/bench/bench_net.sh build 10 6 10
@@ -52,7 +55,9 @@ echo "single.xml, ${duration} s simulated, swarm $swarm, $iterations iterations 
 echo "optimize --threads 1          $(figures "$tmp/o1.json")"
 "$roombots" optimize "${args[@]}" --threads 2 >"$tmp/o2.json" 2>/dev/null
 echo "optimize --threads 2          $(figures "$tmp/o2.json")"
-echo "serve + 1 worker (1 thread)   $(served 1)"
-echo "serve + 2 workers (1 thread)  $(served 2)"
+echo "serve + 1 worker, --verify 0   $(served 1 --verify 0)"
+echo "serve + 1 worker (default)    $(served 1)"
+echo "serve + 2 workers, --verify 0  $(served 2 --verify 0)"
+echo "serve + 2 workers (default)   $(served 2)"
 echo "serve --local-threads 1       $(served 0 --local-threads 1)"
 echo "serve --local-threads 2       $(served 0 --local-threads 2)"

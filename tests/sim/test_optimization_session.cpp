@@ -5,6 +5,7 @@
 // configuration and checks it from starts; a checkpoint that cannot be written ends the run
 // with an error.
 #include "core/model/config_xml.h"
+#include "core/model/parameters.h"
 #include "core/optim/test_functions.h"
 #include "core/util/error.h"
 #include "sim/gait_evaluation.h"
@@ -63,6 +64,15 @@ std::vector<optim::LogRow> runToEnd(sim::OptimizationProblem problem, const Sess
         qWarning("%s", qPrintable(r.error));
     return session.optimizer().log();
 }
+
+// an objective whose every evaluation fails
+class AlwaysFails : public optim::OFCalculator {
+public:
+    optim::Evaluation evaluate(const Eigen::VectorXd&) override {
+        return optim::Evaluation::failure(QStringLiteral("the robot fell apart"));
+    }
+    bool threadSafe() const override { return true; }
+};
 
 // the quadruped with evaluations of 0.5 s
 model::RobotConfig shortQuadruped() {
@@ -278,6 +288,93 @@ private Q_SLOTS:
         s = psoSettings(3, 1);
         s.resumePath = other.checkpointPath;
         QVERIFY(refused(s, QStringLiteral("another parameter space")));
+    }
+
+    // a run without one successful evaluation has no best: an error naming why, not a best
+    // made of the lower bounds
+    void everyEvaluationFailedIsAnError() {
+        sim::OptimizationProblem p = sphereProblem();
+        p.objective = std::make_shared<AlwaysFails>();
+        OptimizationSession session(p, psoSettings(2, 1));
+        const sim::SessionResult r = session.run();
+        QVERIFY(!r.hasBest());
+        QVERIFY2(r.error.contains(QStringLiteral("every evaluation failed (12 evaluations)")),
+                 qPrintable(r.error));
+        QVERIFY2(r.error.contains(QStringLiteral("the robot fell apart")), qPrintable(r.error));
+        QVERIFY(!r.starts);
+    }
+
+    // a gait's checkpoint resumes only on the objective it was made for; --iterations on
+    // resume extends the run to the uninterrupted longer run
+    void aCheckpointIsBoundToItsObjective() {
+        QTemporaryDir dir;
+        const QString checkpoint = dir.filePath(QStringLiteral("gait.ckpt"));
+        model::RobotConfig config = shortQuadruped();
+        config.simulation.duration = 0.2;
+        SessionSettings s;
+        s.settings[QStringLiteral("swarm_size")] = QStringLiteral("6");
+        s.iterations = 1;
+        s.threads = 2;
+        s.checkStarts = 0;
+        s.checkpointPath = checkpoint;
+        QVERIFY(OptimizationSession(sim::gaitProblem(config), s).run().error.isEmpty());
+        // another duration, another servo gain: refused, naming both
+        model::RobotConfig other = config;
+        other.simulation.duration = 0.3;
+        other.servo.kp = 20;
+        SessionSettings resume;
+        resume.resumePath = checkpoint;
+        resume.threads = 2;
+        resume.checkStarts = 0;
+        try {
+            OptimizationSession refused(sim::gaitProblem(other), resume);
+            QFAIL("resumed on another objective");
+        } catch (const Error& e) {
+            QVERIFY2(e.message().contains(QStringLiteral("duration 0.2 -> 0.3")),
+                     qPrintable(e.message()));
+            QVERIFY2(e.message().contains(QStringLiteral("servo_kp 10 -> 20")),
+                     qPrintable(e.message()));
+        }
+        // another robot (a servo offset) with the same settings and space: another design
+        model::RobotConfig moved = config;
+        cpg::NetworkSpec network = moved.design.network();
+        network.neurons.front().servoOffset += 5;
+        QVERIFY(moved.design.setNetwork(network).ok());
+        try {
+            OptimizationSession refused(sim::gaitProblem(moved), resume);
+            QFAIL("resumed on another design");
+        } catch (const Error& e) {
+            QVERIFY2(e.message().contains(QStringLiteral("the design")), qPrintable(e.message()));
+        }
+        // the open parameters' current values are not the objective: accepted
+        const model::RobotConfig tuned =
+            model::withParameters(config, model::parameterSpace(config).upper());
+        OptimizationSession same(sim::gaitProblem(tuned), resume);
+        QCOMPARE(same.optimizer().iteration(), qint64(1));
+        // the finished run goes on to 2 iterations, as a 2-iteration run would
+        resume.resumeIterations = 2;
+        OptimizationSession extended(sim::gaitProblem(config), resume);
+        QVERIFY(extended.run().error.isEmpty());
+        QCOMPARE(extended.optimizer().iteration(), qint64(2));
+        SessionSettings two = s;
+        two.iterations = 2;
+        two.checkpointPath.clear();
+        OptimizationSession straight(sim::gaitProblem(config), two);
+        QVERIFY(straight.run().error.isEmpty());
+        QVERIFY(straight.optimizer().log() == extended.optimizer().log());
+        // fewer iterations than done: refused
+        resume.resumeIterations = 1;
+        resume.resumePath = checkpoint;
+        SessionSettings ck = s;
+        ck.iterations = 2;
+        OptimizationSession(sim::gaitProblem(config), ck).run();
+        try {
+            OptimizationSession refused(sim::gaitProblem(config), resume);
+            QFAIL("went back to fewer iterations");
+        } catch (const Error& e) {
+            QVERIFY2(e.message().contains(QStringLiteral("below the 2 iterations")),
+                     qPrintable(e.message()));
+        }
     }
 
     // a checkpoint that cannot be written ends the run with the reason, and nothing else

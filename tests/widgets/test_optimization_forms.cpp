@@ -59,6 +59,9 @@ private Q_SLOTS:
 
     // the server and its secret as typed, or what is wrong with them
     void serverFormReadsTheTarget() {
+        // (no token file of this user: none is read)
+        QTemporaryDir home;
+        qputenv("ROOMBOTS_TOKEN_FILE", QFile::encodeName(home.filePath(QStringLiteral("none"))));
         ServerForm form;
         QString host, error;
         quint16 port = 0;

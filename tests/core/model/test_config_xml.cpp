@@ -234,6 +234,41 @@ private Q_SLOTS:
                    "value=\"1\" open=\"true\" min=\"0\" max=\"3\" "
                    "share=\"s\"/></neuron></neuron_list>")
             << "t.xml:5:|share group 's'";
+        // hostile or foreign input the reader used to pass
+        QTest::newRow("namespaced root")
+            << QByteArray(
+                   "<?xml version=\"1.0\"?>\n<r:roombot_config xmlns:r=\"urn:x\" "
+                   "version=\"1\"><module_tree><module id=\"m\"/></module_tree>"
+                   "</r:roombot_config>")
+            << "t.xml:2:|XML namespaces are not part of the format";
+        QTest::newRow("default namespace")
+            << QByteArray(
+                   "<?xml version=\"1.0\"?>\n<roombot_config xmlns=\"urn:x\" "
+                   "version=\"1\"><module_tree><module id=\"m\"/></module_tree>"
+                   "</roombot_config>")
+            << "t.xml:2:|XML namespaces are not part of the format";
+        QTest::newRow("undeclared entity in an attribute")
+            << minimal("<neuron_list><neuron id=\"&ghost;\" joint=\"0\"/></neuron_list>")
+            << "t.xml:4:|entity references are not allowed ('&ghost;')";
+        QTest::newRow("too many attributes")
+            << minimal("<joints " + QByteArray("j0=\"0\" ").repeated(50000) + "/>")
+            << "t.xml:4:|more than 100 attributes";
+        QTest::newRow("unknown optimizer setting")
+            << minimal("",
+                       "<optimizer algorithm=\"pso\">\n<setting name=\"particles\" "
+                       "value=\"20\"/></optimizer>\n")
+            << "t.xml:7:|unknown setting 'particles'";
+        QTest::newRow("swarm too large")
+            << minimal("",
+                       "<optimizer algorithm=\"pso\">\n<setting name=\"swarm_size\" "
+                       "value=\"100000000\"/></optimizer>\n")
+            << "t.xml:7:|'swarm_size' must be in [2, 10000]";
+        QTest::newRow("informants beyond the swarm")
+            << minimal("",
+                       "<optimizer algorithm=\"pso\">\n<setting name=\"swarm_size\" "
+                       "value=\"10\"/>\n<setting name=\"informants\" value=\"11\"/>"
+                       "</optimizer>\n")
+            << "t.xml:8:|'informants' must be in [1, 10]";
         QTest::newRow("missing version")
             << QByteArray(
                    "<roombot_config><module_tree><module id=\"m\"/></module_tree></roombot_config>")

@@ -1,6 +1,6 @@
 // OptimizerServer, Worker and ObserverClient on loopback, in one thread: the run over the
-// network equals the serial run; lost workers, time-outs, repeated results and bad clients
-// change nothing; observers see every row.
+// network equals the serial run; lost workers, time-outs, forged, repeated or false results,
+// hoarding and bad clients change nothing; observers see every row.
 #include "core/net/observer_client.h"
 #include "core/net/optimizer_server.h"
 #include "core/net/worker.h"
@@ -83,7 +83,8 @@ public:
     bool refusedByServer = false;
     bool closed = false;
 
-    FakeWorker(quint16 port, const QByteArray& secret, int threads) {
+    FakeWorker(quint16 port, const QByteArray& secret, int threads,
+               const QString& name = QStringLiteral("fake")) {
         auto* socket = new QTcpSocket();
         connection = new Connection(socket, kDefaultMaxFrameBytes, this);
         connect(connection, &Connection::closed, this, [this] { closed = true; });
@@ -92,7 +93,8 @@ public:
                 const QByteArray nonce = makeNonce();
                 connection->send(hello(Role::Worker, nonce,
                                        clientProof(secret, Role::Worker, m.nonce, nonce), threads,
-                                       "fake", QByteArray()));
+                                       name, QByteArray()));
+                connection->startSealing(sessionKeys(secret, m.nonce, nonce, false));
             } else if (m.type == MessageType::Welcome) {
                 welcomed = true;
             } else if (m.type == MessageType::Refused) {
@@ -107,6 +109,94 @@ public:
         });
         socket->connectToHost(QHostAddress::LocalHost, port);
     }
+};
+
+// A man in the middle: forwards one connection between a client and the server, and does
+// something to the client's frame number `index` (0 is the clear Hello, then sealed frames)
+// or, with toClient, to the server's; later connections pass untouched. Records what the
+// server sent.
+class TamperingProxy : public QObject {
+public:
+    enum class Action { Flip, Replay, Drop, Reorder };
+    QByteArray fromServer;
+    bool tampered = false;
+
+    TamperingProxy(quint16 serverPort, Action action, int index, bool toClient = false)
+        : serverPort_(serverPort), action_(action), index_(index), toClient_(toClient) {
+        listener_.listen(QHostAddress::LocalHost, 0);
+        connect(&listener_, &QTcpServer::newConnection, this, [this] { accept(); });
+    }
+    quint16 port() const { return listener_.serverPort(); }
+
+private:
+    struct Pipe {
+        QByteArray buffer;
+        int frames = 0;
+        QByteArray held;  // Reorder: the frame sent after the next one
+    };
+
+    void accept() {
+        while (QTcpSocket* client = listener_.nextPendingConnection()) {
+            auto* server = new QTcpSocket(client);
+            const bool first = connections_++ == 0;
+            auto up = std::make_shared<Pipe>(), down = std::make_shared<Pipe>();
+            server->connectToHost(QHostAddress::LocalHost, serverPort_);
+            connect(client, &QTcpSocket::readyRead, this,
+                    [=] { forward(*up, client->readAll(), server, first && !toClient_); });
+            connect(server, &QTcpSocket::readyRead, this, [=] {
+                const QByteArray bytes = server->readAll();
+                fromServer += bytes;
+                forward(*down, bytes, client, first && toClient_);
+            });
+            connect(client, &QTcpSocket::disconnected, server, &QTcpSocket::disconnectFromHost);
+            connect(server, &QTcpSocket::disconnected, client, &QTcpSocket::disconnectFromHost);
+        }
+    }
+
+    // splits the stream into frames and passes them on, tampering with one
+    void forward(Pipe& pipe, const QByteArray& bytes, QTcpSocket* to, bool tamper) {
+        if (!tamper) {
+            to->write(bytes);
+            return;
+        }
+        pipe.buffer += bytes;
+        while (pipe.buffer.size() >= 4) {
+            const quint32 length = qFromBigEndian<quint32>(pipe.buffer.constData());
+            if (static_cast<quint32>(pipe.buffer.size()) < 4 + length)
+                return;
+            QByteArray frame = pipe.buffer.left(4 + static_cast<int>(length));
+            pipe.buffer.remove(0, frame.size());
+            const int n = pipe.frames++;
+            if (n == index_) {
+                tampered = true;
+                switch (action_) {
+                    case Action::Flip:
+                        frame[frame.size() - 20] = static_cast<char>(frame[frame.size() - 20] ^ 1);
+                        break;
+                    case Action::Replay:
+                        to->write(frame);
+                        break;
+                    case Action::Drop:
+                        continue;
+                    case Action::Reorder:
+                        pipe.held = frame;
+                        continue;
+                }
+            }
+            to->write(frame);
+            if (!pipe.held.isEmpty() && n == index_ + 1) {
+                to->write(pipe.held);
+                pipe.held.clear();
+            }
+        }
+    }
+
+    QTcpServer listener_;
+    quint16 serverPort_;
+    Action action_;
+    int index_;
+    bool toClient_;
+    int connections_ = 0;
 };
 
 }  // namespace
@@ -158,11 +248,10 @@ private Q_SLOTS:
         OptimizerServer server(kConfig, serverSettings());
         server.listen();
         QSignalSpy left(&server, &OptimizerServer::clientLeft);
-        // a worker that dies as soon as it holds two jobs
+        // a worker that dies on its first job (a new worker holds one job at first)
         FakeWorker dying(server.port(), kSecret, 2);
         dying.onJob = [](FakeWorker& w, const Message&) {
-            if (w.jobs.size() == 2)
-                w.connection->abort(QStringLiteral("crash"));
+            w.connection->abort(QStringLiteral("crash"));
         };
         QTRY_VERIFY(dying.welcomed);
         Worker good(workerSettings(server.port()), makeCalculator);
@@ -171,11 +260,11 @@ private Q_SLOTS:
         QTimer::singleShot(0, &good, &Worker::start);
         serveOptimization(*optimizer, server);
         compareRuns(*reference, *optimizer);
-        QCOMPARE(dying.jobs.size(), size_t(2));
+        QCOMPARE(dying.jobs.size(), size_t(1));
         QCOMPARE(server.stats().workersLost, qint64(1));
-        QCOMPARE(server.stats().jobsRequeued, qint64(2));
+        QCOMPARE(server.stats().jobsRequeued, qint64(1));
         QVERIFY(left.count() >= 1);
-        QCOMPARE(left.first().at(2).toInt(), 2);
+        QCOMPARE(left.first().at(2).toInt(), 1);
         QCOMPARE(good.resultsSent(), optimizer->evaluations());
     }
 
@@ -187,12 +276,8 @@ private Q_SLOTS:
         OptimizerServer server(kConfig, settings);
         server.listen();
         QSignalSpy timedOut(&server, &OptimizerServer::jobTimedOut);
-        // a worker that takes one job and sits on it (answering heartbeats), then sends a
-        // result for a job that does not exist
+        // a worker that takes one job and sits on it (answering heartbeats)
         FakeWorker stuck(server.port(), kSecret, 1);
-        stuck.onJob = [](FakeWorker& w, const Message&) {
-            w.connection->send(result({999999, optim::Evaluation::success(-1e9)}));
-        };
         QTRY_VERIFY(stuck.welcomed);
         Worker good(workerSettings(server.port()), makeCalculator);
         QTimer::singleShot(0, &good, &Worker::start);
@@ -201,26 +286,201 @@ private Q_SLOTS:
         compareRuns(*reference, *optimizer);
         QVERIFY(timedOut.count() >= 1);
         QVERIFY(server.stats().jobsRequeued >= 1);
-        QVERIFY(server.stats().resultsIgnored >= 1);
+        // it held one job only, and still does
+        QCOMPARE(stuck.jobs.size(), size_t(1));
     }
 
-    void repeatedResultsCountOnce() {
+    void resultsForJobsNotGivenEndTheConnection_data() {
+        QTest::addColumn<bool>("repeat");
+        QTest::newRow("a job id it was never sent") << false;
+        QTest::newRow("its own job, answered twice") << true;
+    }
+    void resultsForJobsNotGivenEndTheConnection() {
+        QFETCH(bool, repeat);
         const auto reference = serialRun();
         OptimizerServer server(kConfig, serverSettings());
         server.listen();
-        // a worker that answers every job correctly, twice
-        FakeWorker twice(server.port(), kSecret, 3);
+        QSignalSpy left(&server, &OptimizerServer::clientLeft);
+        // a forger: a result for the next id (ids are predictable), or its own job twice
+        FakeWorker forger(server.port(), kSecret, 4);
         auto calculator = makeCalculator(kConfig);
-        twice.onJob = [&calculator](FakeWorker& w, const Message& m) {
+        forger.onJob = [&](FakeWorker& w, const Message& m) {
             const optim::Evaluation e = optim::evaluateSafely(*calculator, m.x);
             w.connection->send(result({m.id, e}));
-            w.connection->send(result({m.id, e}));
+            w.connection->send(
+                result({repeat ? m.id : m.id + 1000000, optim::Evaluation::success(-1e300)}));
         };
+        QTRY_VERIFY(forger.welcomed);
+        Worker good(workerSettings(server.port()), makeCalculator);
+        QTimer::singleShot(0, &good, &Worker::start);
         auto optimizer = makeRun();
         serveOptimization(*optimizer, server);
         compareRuns(*reference, *optimizer);
-        QCOMPARE(static_cast<qint64>(twice.jobs.size()), optimizer->evaluations());
-        QCOMPARE(server.stats().resultsIgnored, optimizer->evaluations());
+        QVERIFY(optimizer->bestValue() > -1e300);
+        QCOMPARE(server.stats().resultsRejected, qint64(1));
+        QVERIFY(forger.closed);
+        QVERIFY(left.count() >= 1);
+        QVERIFY2(left.first().at(1).toString().contains(QStringLiteral("which it was not given")),
+                 qPrintable(left.first().at(1).toString()));
+    }
+
+    void aHoardingWorkerGetsOneJobAndStallsNothing() {
+        const auto reference = serialRun();
+        ServerSettings settings = serverSettings();
+        settings.minSpeculationMs = 50;
+        settings.housekeepingMs = 10;
+        OptimizerServer server(kConfig, settings);
+        server.listen();
+        // announces 4096 threads, answers heartbeats, never a job
+        FakeWorker hoarder(server.port(), kSecret, 4096);
+        QTRY_VERIFY(hoarder.welcomed);
+        Worker good(workerSettings(server.port(), 2), makeCalculator);
+        QTimer::singleShot(0, &good, &Worker::start);
+        auto optimizer = makeRun();
+        QElapsedTimer t;
+        t.start();
+        serveOptimization(*optimizer, server);
+        compareRuns(*reference, *optimizer);
+        QCOMPARE(hoarder.jobs.size(), size_t(1));
+        QVERIFY(server.stats().jobsSpeculated >= 1);
+        QCOMPARE(good.resultsSent(), optimizer->evaluations());
+        // far from the 10-minute job time-out (a generous bound for a loaded machine)
+        QVERIFY2(t.elapsed() < 60000, qPrintable(QString::number(t.elapsed())));
+    }
+
+    void aLyingWorkerIsBannedAndTheRunEqualsTheLocalOne_data() {
+        QTest::addColumn<double>("factor");
+        QTest::newRow("better values") << 0.5;
+        QTest::newRow("slightly off") << (1.0 + 1e-15);
+    }
+    void aLyingWorkerIsBannedAndTheRunEqualsTheLocalOne() {
+        QFETCH(double, factor);
+        const auto reference = serialRun();
+        ServerSettings settings = serverSettings();
+        settings.verifyFraction = 0.1;
+        OptimizerServer server(kConfig, settings);
+        auto checker = makeCalculator(kConfig);
+        server.setLocalEvaluator(std::make_unique<optim::SerialEvaluator>(*checker), 1, false);
+        server.listen();
+        QSignalSpy banned(&server, &OptimizerServer::workerBanned);
+        // a liar with plenty of threads, answering every job at once
+        FakeWorker liar(server.port(), kSecret, 8, QStringLiteral("liar"));
+        auto calculator = makeCalculator(kConfig);
+        liar.onJob = [&](FakeWorker& w, const Message& m) {
+            optim::Evaluation e = optim::evaluateSafely(*calculator, m.x);
+            e.value *= factor;
+            w.connection->send(result({m.id, e}));
+        };
+        QTRY_VERIFY(liar.welcomed);
+        Worker good(workerSettings(server.port()), makeCalculator);
+        QTimer::singleShot(0, &good, &Worker::start);
+        auto optimizer = makeRun();
+        serveOptimization(*optimizer, server);
+        compareRuns(*reference, *optimizer);
+        QCOMPARE(server.stats().workersBanned, qint64(1));
+        QCOMPARE(banned.count(), 1);
+        QCOMPARE(banned.first().at(0).toString(), QStringLiteral("liar"));
+        QVERIFY(liar.closed);
+        QVERIFY(server.stats().resultsChecked >= 1);
+    }
+
+    void aBannedWorkerCannotComeBack() {
+        ServerSettings settings = serverSettings();
+        settings.verifyFraction = 1.0;
+        OptimizerServer server(kConfig, settings);
+        auto checker = makeCalculator(kConfig);
+        server.setLocalEvaluator(std::make_unique<optim::SerialEvaluator>(*checker), 1, false);
+        server.listen();
+        FakeWorker liar(server.port(), kSecret, 1, QStringLiteral("liar"));
+        liar.onJob = [](FakeWorker& w, const Message& m) {
+            w.connection->send(result({m.id, optim::Evaluation::success(0.0)}));
+        };
+        QTRY_VERIFY(liar.welcomed);
+        auto optimizer = makeRun();
+        server.submit(optimizer->ask());
+        // (collect() serves the network and runs the checks)
+        for (int i = 0; i < 200 && !liar.closed; ++i)
+            server.collect(50);
+        QVERIFY(liar.closed);
+        QCOMPARE(server.stats().workersBanned, qint64(1));
+        FakeWorker again(server.port(), kSecret, 1, QStringLiteral("liar"));
+        QTRY_VERIFY(again.closed);
+        QVERIFY(again.refusedByServer);
+        QVERIFY(!again.welcomed);
+    }
+
+    void honestWorkersPassTheirProbation() {
+        const auto reference = serialRun();
+        ServerSettings settings = serverSettings();
+        settings.verifyFraction = 0.25;
+        settings.probationResults = 3;
+        OptimizerServer server(kConfig, settings);
+        auto checker = makeCalculator(kConfig);
+        server.setLocalEvaluator(std::make_unique<optim::SerialEvaluator>(*checker), 1, false);
+        server.listen();
+        Worker a(workerSettings(server.port(), 2), makeCalculator);
+        Worker b(workerSettings(server.port(), 2), makeCalculator);
+        a.start();
+        b.start();
+        auto optimizer = makeRun();
+        serveOptimization(*optimizer, server);
+        compareRuns(*reference, *optimizer);
+        QCOMPARE(server.stats().workersBanned, qint64(0));
+        QCOMPARE(a.resultsSent() + b.resultsSent(), optimizer->evaluations());
+        // every result during the probation, then about a quarter: far from all of them
+        QVERIFY(server.stats().resultsChecked >= 3);
+        QVERIFY2(server.stats().resultsChecked < optimizer->evaluations(),
+                 qPrintable(QString::number(server.stats().resultsChecked)));
+    }
+
+    void tamperedFramesEndTheConnection_data() {
+        QTest::addColumn<int>("action");
+        QTest::addColumn<bool>("toClient");
+        using A = TamperingProxy::Action;
+        QTest::newRow("a result with a flipped bit") << int(A::Flip) << false;
+        QTest::newRow("a replayed frame") << int(A::Replay) << false;
+        QTest::newRow("a dropped frame") << int(A::Drop) << false;
+        QTest::newRow("two frames swapped") << int(A::Reorder) << false;
+        QTest::newRow("a job with a flipped bit") << int(A::Flip) << true;
+    }
+    void tamperedFramesEndTheConnection() {
+        QFETCH(int, action);
+        QFETCH(bool, toClient);
+        const auto reference = serialRun();
+        ServerSettings settings = serverSettings();
+        settings.heartbeatMs = 50;  // (pongs keep the worker's frames coming)
+        OptimizerServer server(kConfig, settings);
+        server.listen();
+        QSignalSpy left(&server, &OptimizerServer::clientLeft);
+        // the worker reaches the server through the proxy only; its second frame (the first
+        // after the Hello, sealed) from the worker, or the server's second job, is tampered with
+        TamperingProxy proxy(server.port(), static_cast<TamperingProxy::Action>(action),
+                             toClient ? 3 : 1, toClient);
+        WorkerSettings ws = workerSettings(proxy.port());
+        ws.reconnectMinMs = 10;
+        Worker worker(ws, makeCalculator);
+        worker.start();
+        auto optimizer = makeRun();
+        serveOptimization(*optimizer, server);
+        compareRuns(*reference, *optimizer);
+        QVERIFY(proxy.tampered);
+        // the tampered connection ended, then the worker came back and did the run
+        QVERIFY(left.count() >= 1 || toClient);
+        if (!toClient)
+            QVERIFY2(
+                left.first().at(1).toString().contains(QStringLiteral("failed authentication")),
+                qPrintable(left.first().at(1).toString()));
+        QVERIFY(worker.resultsSent() >= optimizer->evaluations());
+        // the config never went through in clear
+        QVERIFY(!proxy.fromServer.isEmpty());
+        QVERIFY(!proxy.fromServer.contains(kConfig));
+    }
+
+    void verificationNeedsALocalEvaluator() {
+        ServerSettings settings = serverSettings();
+        settings.verifyFraction = 0.1;
+        OptimizerServer server(kConfig, settings);
+        QVERIFY_EXCEPTION_THROWN(server.listen(), Error);
     }
 
     void badClientsAreDroppedWhileGoodWorkersGoOn() {

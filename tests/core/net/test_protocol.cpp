@@ -1,5 +1,6 @@
 // The frame protocol: every message survives encoding, bad frames are rejected without
 // crashing or buffering more than the maximum, and the proofs depend on secret and challenges.
+#include "core/net/frame_cipher.h"
 #include "core/net/protocol.h"
 #include "core/util/error.h"
 
@@ -174,6 +175,96 @@ private Q_SLOTS:
         QVERIFY(empty.open(QIODevice::WriteOnly));
         empty.close();
         QVERIFY_EXCEPTION_THROWN(readTokenFile(empty.fileName()), Error);
+    }
+
+    void weakTokensAreWarnedAbout() {
+        QTemporaryDir dir;
+        const QString path = dir.filePath(QStringLiteral("token"));
+        QFile f(path);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("abc\n");
+        f.close();
+        QVERIFY(QFile::setPermissions(
+            path, QFile::ReadOwner | QFile::WriteOwner | QFile::ReadGroup | QFile::ReadOther));
+        QStringList warnings;
+        QCOMPARE(readTokenFile(path, &warnings), QByteArray("abc"));
+        QCOMPARE(warnings.size(), 2);
+        QVERIFY2(warnings.join('\n').contains(QStringLiteral("other users (mode 644)")),
+                 qPrintable(warnings.join('\n')));
+        QVERIFY(warnings.join('\n').contains(QStringLiteral("3 bytes")));
+        // a private, long token: nothing to say
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("0123456789abcdef0123\n");
+        f.close();
+        QVERIFY(QFile::setPermissions(path, QFile::ReadOwner | QFile::WriteOwner));
+        warnings.clear();
+        readTokenFile(path, &warnings);
+        QVERIFY2(warnings.isEmpty(), qPrintable(warnings.join('\n')));
+    }
+
+    void aMissingTokenIsMadeRandomAndPrivate() {
+        QTemporaryDir dir;
+        const QString path = dir.filePath(QStringLiteral("roombots/token"));
+        bool created = false;
+        const QByteArray token = loadOrCreateToken(path, &created);
+        QVERIFY(created);
+        QCOMPARE(token.size(), 64);  // 32 random bytes in hex
+        // readable by its owner only (no group or other bits)
+        QVERIFY(QFileInfo(path).permissions() & QFile::ReadOwner);
+        QCOMPARE(int(QFileInfo(path).permissions() & 0x0ff), 0);
+        QStringList warnings;
+        QCOMPARE(loadOrCreateToken(path, &created, &warnings), token);
+        QVERIFY(!created);
+        QVERIFY(warnings.isEmpty());
+        // another file, another token
+        QVERIFY(loadOrCreateToken(dir.filePath(QStringLiteral("other")), &created) != token);
+    }
+
+    void sealedFramesOpenOnlyOnceInOrderUntouched() {
+        const QByteArray s = makeNonce(), c = makeNonce();
+        const SessionKeys server = sessionKeys("secret", s, c, true);
+        const SessionKeys client = sessionKeys("secret", s, c, false);
+        QCOMPARE(server.send, client.receive);
+        QCOMPARE(server.receive, client.send);
+        QVERIFY(server.send != server.receive);
+        FrameCipher sender(server);
+        const Message config = welcome("proof", "hash", "<roombot_config secret-design/>", 2000);
+        const QByteArray a = encodeFrame(config, &sender);
+        const QByteArray b = encodeFrame(job({7, Eigen::VectorXd::Constant(3, 0.5)}), &sender);
+        const QByteArray d = encodeFrame(ping(), &sender);
+        // nothing of the config in clear
+        QVERIFY(!a.contains("secret-design"));
+        QCOMPARE(a.size(), encodeFrame(config).size() + kSealTagBytes);
+        auto readAll = [&](const QList<QByteArray>& frames, const SessionKeys& keys, QString* why) {
+            FrameCipher cipher(keys);
+            FrameReader reader;
+            reader.setCipher(&cipher);
+            int n = 0;
+            for (const QByteArray& f : frames) {
+                reader.append(f);
+                Message m;
+                if (reader.next(&m, why) != FrameReader::Status::Frame)
+                    return n;
+                ++n;
+            }
+            return n;
+        };
+        QString why;
+        QCOMPARE(readAll({a, b, d}, client, &why), 3);
+        // reordered, replayed, dropped, flipped bit, other key: the stream ends there
+        QCOMPARE(readAll({b, a}, client, &why), 0);
+        QVERIFY2(why.contains(QStringLiteral("failed authentication")), qPrintable(why));
+        QCOMPARE(readAll({a, a}, client, &why), 1);
+        QCOMPARE(readAll({a, d}, client, &why), 1);
+        QByteArray flipped = b;
+        flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 1);
+        QCOMPARE(readAll({a, flipped, d}, client, &why), 1);
+        QCOMPARE(readAll({a, b, d}, sessionKeys("Secret", s, c, false), &why), 0);
+        QCOMPARE(readAll({a, b, d}, sessionKeys("secret", c, s, false), &why), 0);
+        // a clear frame is refused, but a clear Refused before the first sealed frame is read
+        QCOMPARE(readAll({encodeFrame(ping())}, client, &why), 0);
+        QCOMPARE(readAll({encodeFrame(refused("authentication failed"))}, client, &why), 1);
+        QCOMPARE(readAll({a, encodeFrame(refused("late"))}, client, &why), 1);
     }
 };
 

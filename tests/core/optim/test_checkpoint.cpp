@@ -121,7 +121,8 @@ private Q_SLOTS:
         // another format version
         QByteArray version = good;
         version[7] = static_cast<char>(kCheckpointVersion + 1);
-        QVERIFY2(message(version).contains("version 2 is not supported"),
+        QVERIFY2(message(version).contains(
+                     QStringLiteral("version %1 is not supported").arg(kCheckpointVersion + 1)),
                  qPrintable(message(version)));
         // not a checkpoint at all
         QVERIFY(message(QByteArray("<roombot_config/>")).contains("not an optimizer checkpoint"));
