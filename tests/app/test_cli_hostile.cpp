@@ -179,6 +179,14 @@ private Q_SLOTS:
         QVERIFY2(r.err.contains(QRegularExpression(QRegularExpression::escape(path) +
                                                    ":11:\\d+: the design fails at once")),
                  qPrintable(r.err));
+        // optimizing it: every evaluation fails, so there is no best to print
+        const Run o = runCli({"optimize", path, "--budget", "6", "--set", "swarm_size=6",
+                              "--threads", "1", "--json"});
+        QCOMPARE(o.exitCode, 1);
+        QVERIFY2(o.err.contains(QStringLiteral("every evaluation failed (6 evaluations)")),
+                 qPrintable(o.err));
+        QVERIFY2(o.err.contains(QStringLiteral("exploded")), qPrintable(o.err));
+        QVERIFY2(o.out.isEmpty(), o.out.constData());
         // the shipped examples all pass it
         QStringList all{"validate"};
         for (const QString& name : roombots::testing::exampleNames())
