@@ -110,6 +110,27 @@ void HopfOscillatorModel::initialState(const double* param, int index, double* s
     state[kDo] = 0.0;
 }
 
+double HopfOscillatorModel::maxStep(const double* p, const Link* links, int linkCount) const {
+    const double mu = p[kMu];
+    const double omega = std::max(p[kStanceFrequency], p[kSwingFrequency]);
+    double coupling = p[kFeedbackGain];
+    for (int l = 0; l < linkCount; ++l)
+        coupling += std::abs(links[l].values[kK]);
+    // the fastest rates of the neuron, each resolved by a step of about its inverse
+    double h = std::numeric_limits<double>::infinity();
+    auto limit = [&h](double rate, double factor) {
+        if (rate > 0.0)
+            h = std::min(h, factor / rate);
+    };
+    limit(2.0 * std::max(p[kAlpha], p[kBeta]) * mu, 1.0);
+    if (p[kStanceFrequency] != p[kSwingFrequency])
+        limit(p[kB] * omega * std::sqrt(mu), 0.5);
+    limit(omega, 0.2);
+    limit(std::max(p[kAr], p[kAx]), 1.0);
+    limit(coupling, 1.0);
+    return h;
+}
+
 void HopfOscillatorModel::derivative(const NeuronInput& in, const double* s, double* d) const {
     const double* p = in.param;
     const double x = s[kX];

@@ -29,8 +29,12 @@
 // State layout: [x, y, A, dA/dt, O, dO/dt]. Initial state: on the limit cycle at angle
 // 2 pi frac(0.618... * index), A = O = 0 (zero output, at rest).
 //
-// Stiffness: the radial dynamics have rate 2 alpha mu; fixed-step RK4 needs
-// dt < 2.78 / (2 alpha mu) (0.028 s with the defaults) and b large makes omega switch sharply.
+// Stiffness: the radial dynamics have rate 2 max(alpha, beta) mu, and b makes omega switch
+// from swing to stance while y crosses a band of width ~4 / b, in ~4 / (b omega sqrt(mu)) s.
+// Fixed-step RK4 at the 10-ms control step is unstable or wrong past those (alpha = beta = 50,
+// mu = 4 oscillated at 0.021 s instead of 1.5 s): maxStep() gives the step that resolves them
+// (h <= 1 / (2 max(alpha, beta) mu), 0.5 / (b omega_max sqrt(mu)), 0.2 / omega_max,
+// 1 / max(a_r, a_x), 1 / (sum |k| + K)) and Network sub-steps the control step to it.
 
 #include "core/cpg/model.h"
 
@@ -71,6 +75,7 @@ public:
     const std::vector<ParamInfo>& linkParams() const override;
     void initialState(const double* param, int index, double* state) const override;
     void derivative(const NeuronInput& in, const double* state, double* dstate) const override;
+    double maxStep(const double* param, const Link* links, int linkCount) const override;
     double output(const double* param, const double* state) const override;
     int linkStrengthIndex() const override { return kK; }
     void gaitLink(const double* childParam, double k, double phaseBias,

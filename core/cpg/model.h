@@ -115,6 +115,15 @@ public:
     virtual void derivative(const NeuronInput& in, const double* state, double* dstate) const = 0;
     /// Output Theta of the neuron [rad] (before servo sign and offset).
     virtual double output(const double* param, const double* state) const = 0;
+    /// The largest RK4 step [s] that keeps a neuron with these SI parameters and incoming
+    /// links accurate (its fastest rate times the step about 1 or less); the network sub-steps
+    /// a control step that is longer. Infinite when any step will do.
+    virtual double maxStep(const double* param, const Link* links, int linkCount) const {
+        (void)param;
+        (void)links;
+        (void)linkCount;
+        return std::numeric_limits<double>::infinity();
+    }
     /// Brings a state back into its canonical range after a step (e.g. wraps a phase).
     virtual void normalize(double* state) const { (void)state; }
     /// Index of the link parameter that scales the coupling (0 means no coupling): a gait

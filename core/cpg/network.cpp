@@ -223,18 +223,55 @@ void Network::reset() {
     time_ = 0.0;
 }
 
+int Network::substeps(double dt) const {
+    double h = std::numeric_limits<double>::infinity();
+    int stiffest = -1;
+    for (const int i : local_) {
+        const Neuron& neuron = neurons_[size_t(i)];
+        const double hi = model_->maxStep(neuron.param.values.data(), neuron.links.data(),
+                                          int(neuron.links.size()));
+        if (hi < h) {
+            h = hi;
+            stiffest = i;
+        }
+    }
+    if (!(h < std::numeric_limits<double>::infinity()) || dt <= h)
+        return 1;
+    const double n = std::ceil(dt / h - 1e-9);
+    if (!(n <= kMaxSubsteps)) {
+        const QString id = neurons_[size_t(stiffest)].id;
+        throw Error(QStringLiteral("neuron '%1': its parameters are too stiff for a CPG step of %2 "
+                                   "s (it would need %3 RK4 sub-steps, at most %4); lower "
+                                   "alpha, beta, mu, b, the frequencies or the couplings")
+                        .arg(id)
+                        .arg(dt)
+                        .arg(n, 0, 'g', 3)
+                        .arg(kMaxSubsteps),
+                    id);
+    }
+    return static_cast<int>(n);
+}
+
 void Network::step(double dt) {
     if (!(dt > 0.0) || !std::isfinite(dt))
         throw Error(QStringLiteral("CPG time step must be > 0 s, got %1 s").arg(dt));
-    const size_t s = size_t(stride_);
-    const Model& m = *model_;
     if (!blends_.empty())
         updateGaitTransition();
-    // start of step; remote neurons stay there during the step
+    const int n = substeps(dt);
+    // remote neurons, and every parent with StartOfStep, stay at these states during the step
+    frozen_ = state_;
+    for (int k = 0; k < n; ++k)
+        rk4(dt / n);
+    time_ += dt;
+}
+
+void Network::rk4(double dt) {
+    const size_t s = size_t(stride_);
+    const Model& m = *model_;
     start_ = state_;
     stage_ = state_;
     const double* parents =
-        settings_.coupling == Coupling::StartOfStep ? start_.data() : stage_.data();
+        settings_.coupling == Coupling::StartOfStep ? frozen_.data() : stage_.data();
     // the four RK4 stages
     static constexpr double kStageWeight[4] = {1.0, 2.0, 2.0, 1.0};
     static constexpr double kNextStage[3] = {0.5, 0.5, 1.0};
@@ -269,7 +306,6 @@ void Network::step(double dt) {
             state_[k] = start_[k] + h * sum_[k];
         m.normalize(state_.data() + b);
     }
-    time_ += dt;
 }
 
 double Network::output(int i) const {

@@ -37,6 +37,9 @@
 
 namespace roombots::cpg {
 
+/// Most RK4 sub-steps of one Network::step(); a neuron stiffer than that is refused.
+constexpr int kMaxSubsteps = 1000;
+
 /// How links read their parents' states inside one RK4 step.
 enum class Coupling {
     /// Classic RK4 of the whole network: each stage reads the parents' stage states.
@@ -79,8 +82,13 @@ public:
 
     /// Network time [s]: the sum of the steps since building or reset().
     double time() const { return time_; }
-    /// Advances the local neurons by `dt` seconds with one RK4 step; throws Error if dt <= 0.
+    /// Advances the local neurons by `dt` seconds: RK4 in as many equal sub-steps as the
+    /// stiffest local neuron needs (Model::maxStep(); one for the phase model at the usual
+    /// control steps). Throws Error if dt <= 0, or naming the neuron when it would need more
+    /// than kMaxSubsteps.
     void step(double dt);
+    /// The RK4 sub-steps step(dt) takes.
+    int substeps(double dt) const;
     /// Back to the initial state (zero output), time 0, no measured angles.
     void reset();
 
@@ -186,7 +194,10 @@ private:
     double blendStart_ = 0.0, blendDuration_ = 0.0;  // [s]
 
     // neuron states, stride_ apart, and RK4 work arrays
+    void rk4(double h);
+
     std::vector<double> state_, start_, stage_, slope_, sum_;
+    std::vector<double> frozen_;  // the states at the start of step(), read by StartOfStep
     // measured angles in the neurons' frames [rad], NaN when unknown
     std::vector<double> measured_;
     // indices of the local neurons and a flag per neuron

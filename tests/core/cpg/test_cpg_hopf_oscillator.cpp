@@ -1,10 +1,12 @@
 // Model "hopf" against analysis: the limit cycle radius sqrt(mu), the stance and swing durations
-// set by omega_stance and omega_swing, and the quadruped gait patterns of Righetti & Ijspeert
-// 2008 produced by the coupling matrices.
+// set by omega_stance and omega_swing, the amplitude and period right at the 10-ms control step
+// across the parameters' range (sub-stepping), and the quadruped gait patterns of Righetti &
+// Ijspeert 2008 produced by the coupling matrices.
 #include "core/cpg/hopf_oscillator.h"
 
 #include "core/cpg/gait.h"
 #include "core/cpg/network.h"
+#include "core/util/error.h"
 #include "cpg_test_util.h"
 
 #include <QtTest>
@@ -70,6 +72,101 @@ private Q_SLOTS:
                     }
                 }
             }
+        }
+    }
+
+    // at the control step the limit cycle is right whatever the stiffness: the joint amplitude
+    // within 2% of A, the period within 3% of int_0^2pi dtheta / omega(sqrt(mu) sin theta)
+    // (on the cycle r^2 = mu the radial terms vanish, for any alpha and beta)
+    void limitCycleAtTheControlStepAcrossTheRange() {
+        const double dt = 0.01, amplitude = 30.0;
+        int cases = 0, worstSubsteps = 0;
+        double worstAmplitude = 0, worstPeriod = 0;
+        for (const auto& [alpha, beta] :
+             {std::pair(5.0, 5.0), std::pair(50.0, 50.0), std::pair(200.0, 200.0),
+              std::pair(10.0, 200.0), std::pair(200.0, 10.0)})
+            for (double mu : {0.25, 1.0, 4.0, 16.0})
+                for (double b : {0.0, 10.0, 50.0, 200.0})
+                    for (const auto& [fStance, fSwing] :
+                         {std::pair(0.5, 0.5), std::pair(0.4, 1.2), std::pair(2.0, 5.0)}) {
+                        NetworkSpec spec;
+                        spec.model = QStringLiteral("hopf");
+                        spec.neurons.push_back(
+                            neuron(QStringLiteral("n"), params({{"alpha", alpha},
+                                                                {"beta", beta},
+                                                                {"mu", mu},
+                                                                {"b", b},
+                                                                {"stance_frequency", fStance},
+                                                                {"swing_frequency", fSwing},
+                                                                {"amplitude", amplitude}})));
+                        Network net(spec);
+                        worstSubsteps = std::max(worstSubsteps, net.substeps(dt));
+                        auto omega = [&](double theta) {
+                            const double y = std::sqrt(mu) * std::sin(theta);
+                            return 2 * kPi * fStance / (std::exp(-b * y) + 1) +
+                                   2 * kPi * fSwing / (std::exp(b * y) + 1);
+                        };
+                        const int m = 20000;
+                        double period = 1 / omega(0) + 1 / omega(2 * kPi);
+                        for (int i = 1; i < m; ++i)
+                            period += (i % 2 ? 4.0 : 2.0) / omega(2 * kPi * i / m);
+                        period *= 2 * kPi / m / 3;
+                        // settle (filters and radius), then measure over whole periods
+                        Crossings up;
+                        double low = 1e9, high = -1e9;
+                        const double settle = 3.0 + 2 * period, end = settle + 4 * period;
+                        while (net.time() < end) {
+                            net.step(dt);
+                            const double theta = net.output(0);
+                            if (net.time() > settle) {
+                                up.add(net.time(), theta);
+                                low = std::min(low, theta);
+                                high = std::max(high, theta);
+                            }
+                        }
+                        const QString what = QStringLiteral("alpha %1 beta %2 mu %3 b %4 f %5/%6: ")
+                                                 .arg(alpha)
+                                                 .arg(beta)
+                                                 .arg(mu)
+                                                 .arg(b)
+                                                 .arg(fStance)
+                                                 .arg(fSwing);
+                        QVERIFY2(up.times.size() >= 3, qPrintable(what + "no oscillation"));
+                        const double measured =
+                            (up.times.back() - up.times.front()) / double(up.times.size() - 1);
+                        const double a = (high - low) / 2 * 180 / kPi;
+                        const double amplitudeError = std::abs(a / amplitude - 1);
+                        const double periodError = std::abs(measured / period - 1);
+                        worstAmplitude = std::max(worstAmplitude, amplitudeError);
+                        worstPeriod = std::max(worstPeriod, periodError);
+                        QVERIFY2(amplitudeError < 0.02,
+                                 qPrintable(what + QStringLiteral("amplitude %1 deg").arg(a)));
+                        QVERIFY2(periodError < 0.03,
+                                 qPrintable(what + QStringLiteral("period %1 s, expected %2 s")
+                                                       .arg(measured)
+                                                       .arg(period)));
+                        ++cases;
+                    }
+        qInfo(
+            "%d cases; worst amplitude error %.2f%%, period error %.2f%%; at most %d "
+            "sub-steps of the 10-ms step",
+            cases, 100 * worstAmplitude, 100 * worstPeriod, worstSubsteps);
+        QCOMPARE(cases, 240);
+    }
+
+    // a neuron too stiff for any reasonable sub-stepping is refused by name
+    void tooStiffIsRefusedNamingTheNeuron() {
+        NetworkSpec spec;
+        spec.model = QStringLiteral("hopf");
+        spec.neurons.push_back(
+            neuron(QStringLiteral("stiff"), params({{"alpha", 1e7}, {"amplitude", 10.0}})));
+        Network net(spec);
+        try {
+            net.step(0.01);
+            QFAIL("stepped");
+        } catch (const roombots::Error& e) {
+            QCOMPARE(e.subject(), QStringLiteral("stiff"));
+            QVERIFY2(e.message().contains(QStringLiteral("too stiff")), qPrintable(e.message()));
         }
     }
 
