@@ -135,7 +135,35 @@ int electRoot(const StructuralGraph& graph) {
     const size_t n = path.size();
     if (n % 2 == 1)
         return path[n / 2];
-    return std::min(path[n / 2 - 1], path[n / 2]);
+    // two centres, a and b, joined by an edge: the one whose side of that edge has more
+    // modules, then the one with more connections, then the smaller module id (never the
+    // order the file lists the modules in)
+    const int a = path[n / 2 - 1], b = path[n / 2];
+    auto side = [&graph](int from, int other) {
+        std::vector<bool> seen(static_cast<size_t>(graph.moduleCount), false);
+        seen[static_cast<size_t>(from)] = seen[static_cast<size_t>(other)] = true;
+        std::vector<int> stack{from};
+        int count = 0;
+        while (!stack.empty()) {
+            const int m = stack.back();
+            stack.pop_back();
+            ++count;
+            for (int w : graph.neighbours[static_cast<size_t>(m)])
+                if (!seen[static_cast<size_t>(w)]) {
+                    seen[static_cast<size_t>(w)] = true;
+                    stack.push_back(w);
+                }
+        }
+        return count;
+    };
+    const int sideA = side(a, b), sideB = side(b, a);
+    if (sideA != sideB)
+        return sideA > sideB ? a : b;
+    const size_t degreeA = graph.neighbours[static_cast<size_t>(a)].size();
+    const size_t degreeB = graph.neighbours[static_cast<size_t>(b)].size();
+    if (degreeA != degreeB)
+        return degreeA > degreeB ? a : b;
+    return graph.ids[static_cast<size_t>(a)] < graph.ids[static_cast<size_t>(b)] ? a : b;
 }
 
 RootedTree rootTree(const StructuralGraph& graph, int root) {

@@ -69,8 +69,9 @@ struct RootedTree {
 };
 
 /// The root that minimizes the tree's depth: a centre of the tree (the middle of a longest
-/// path). When there are two centres, the one with the smaller module index (nearer the
-/// design's own root) is taken, so the choice is deterministic.
+/// path). When there are two centres (joined by an edge), the one whose side of that edge has
+/// more modules wins, then the one with more connections, then the smaller module id: the
+/// choice depends on the robot and its ids, never on the order the file lists the modules in.
 int electRoot(const StructuralGraph& graph);
 
 /// The tree hanging from root with the body/effector roles of the report's Algorithm 1: a module

@@ -3,6 +3,9 @@
 #include "symmetry_test_util.h"
 
 #include <QtTest>
+#include <algorithm>
+#include <numeric>
+#include <random>
 
 using namespace roombots;
 using namespace roombots::symmetry;
@@ -67,9 +70,70 @@ private Q_SLOTS:
             const auto h = heights(g);
             const int root = electRoot(g);
             QCOMPARE(h[size_t(root)], *std::min_element(h.begin(), h.end()));
-            // tie-break: the smallest index among the best roots
-            QCOMPARE(root, int(std::min_element(h.begin(), h.end()) - h.begin()));
         }
+    }
+
+    // two centres: the larger side, then more connections, then the smaller id; never the
+    // order of the modules in the file
+    void rootTiesFollowTheRuleNotTheFileOrder() {
+        // a graph by hand: ids and undirected edges
+        auto graph = [](const std::vector<QString>& ids,
+                        const std::vector<std::pair<int, int>>& edges) {
+            StructuralGraph g;
+            g.moduleCount = int(ids.size());
+            g.ids = ids;
+            g.neighbours.assign(ids.size(), {});
+            for (const auto& [a, b] : edges) {
+                g.neighbours[size_t(a)].push_back(b);
+                g.neighbours[size_t(b)].push_back(a);
+            }
+            for (auto& n : g.neighbours)
+                std::sort(n.begin(), n.end());
+            return g;
+        };
+        // the same graph with its modules listed in another order
+        auto permuted = [&graph](const StructuralGraph& g, const std::vector<int>& order) {
+            std::vector<int> where(order.size());
+            for (size_t i = 0; i < order.size(); ++i)
+                where[size_t(order[i])] = int(i);
+            std::vector<QString> ids;
+            for (int old : order)
+                ids.push_back(g.ids[size_t(old)]);
+            std::vector<std::pair<int, int>> edges;
+            for (int v = 0; v < g.moduleCount; ++v)
+                for (int w : g.neighbours[size_t(v)])
+                    if (v < w)
+                        edges.push_back({where[size_t(v)], where[size_t(w)]});
+            return graph(ids, edges);
+        };
+        // a-b-c-d with e on b: centres b and c, b's side {a, b, e} is larger
+        const StructuralGraph sides =
+            graph({"a", "b", "c", "d", "e"}, {{0, 1}, {1, 2}, {2, 3}, {1, 4}});
+        // z-y: equal sides and connections, the smaller id
+        const StructuralGraph ids = graph({"z", "y"}, {{0, 1}});
+        QCOMPARE(sides.ids[size_t(electRoot(sides))], QStringLiteral("b"));
+        QCOMPARE(ids.ids[size_t(electRoot(ids))], QStringLiteral("y"));
+        QCOMPARE(electRoot(permuted(ids, {1, 0})), 0);
+        // every order of the modules of these and of random trees elects the same module
+        std::mt19937 rng(5);
+        std::vector<StructuralGraph> graphs{sides, ids};
+        for (unsigned seed = 1; seed <= 20; ++seed)
+            graphs.push_back(structuralGraph(symtest::randomTree(12, seed)));
+        int ties = 0;
+        for (const StructuralGraph& g : graphs) {
+            const QString elected = g.ids[size_t(electRoot(g))];
+            const auto h = heights(g);
+            ties += std::count(h.begin(), h.end(), *std::min_element(h.begin(), h.end())) == 2;
+            std::vector<int> order(size_t(g.moduleCount));
+            std::iota(order.begin(), order.end(), 0);
+            for (int k = 0; k < 10; ++k) {
+                std::shuffle(order.begin(), order.end(), rng);
+                const StructuralGraph p = permuted(g, order);
+                QCOMPARE(p.ids[size_t(electRoot(p))], elected);
+            }
+        }
+        // (the loop met real ties, not only single centres)
+        QVERIFY2(ties >= 3, qPrintable(QString::number(ties)));
     }
 
     void singleModule() {
