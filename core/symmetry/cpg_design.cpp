@@ -378,6 +378,11 @@ CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s)
         const int legCount = static_cast<int>(legs.size());
         out.gait = chooseGait(s.gait, legCount);
 
+        // the plain module graph's orbits, by module
+        std::vector<int> plainOrbit(static_cast<size_t>(n), -1);
+        for (size_t o = 0; o < a.plain.orbits.size(); ++o)
+            for (int m : a.plain.orbits[o])
+                plainOrbit[static_cast<size_t>(m)] = static_cast<int>(o);
         // symmetric legs: same length, every module symmetric to the representative's
         std::vector<std::vector<bool>> turned(legs.size());
         for (int l = 0; l < legCount; ++l) {
@@ -404,6 +409,32 @@ CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s)
                         std::find(lr.begin(), lr.end(), sr.module) - lr.begin());
                     const int want = tk[pos] ? 2 - sr.joint : sr.joint;
                     ok = sl.module == ll[pos] && sl.joint == want;
+                }
+                // or equivalent in the plain module graph (the report's sharing) with the same
+                // shape: each module at the same joint angles (J0/J2 swapped when turned)
+                if (!ok && plainOrbit[static_cast<size_t>(lr[0])] ==
+                               plainOrbit[static_cast<size_t>(ll[0])]) {
+                    ok = true;
+                    tk.clear();
+                    for (size_t k = 0; k < lr.size() && ok; ++k) {
+                        const auto& jr = a.posture.joints[static_cast<size_t>(lr[k])];
+                        const auto& jl = a.posture.joints[static_cast<size_t>(ll[k])];
+                        const auto same = [](double x, double y) { return std::abs(x - y) < 1e-6; };
+                        const bool straight =
+                            same(jr[0], jl[0]) && same(jr[1], jl[1]) && same(jr[2], jl[2]);
+                        const bool reversed =
+                            same(jr[0], jl[2]) && same(jr[1], jl[1]) && same(jr[2], jl[0]);
+                        ok = straight || reversed;
+                        tk.push_back(!straight && reversed);
+                    }
+                    for (size_t k = 0; k < legSlots[static_cast<size_t>(r)].size() && ok; ++k) {
+                        const Slot& sr = legSlots[static_cast<size_t>(r)][k];
+                        const Slot& sl = legSlots[static_cast<size_t>(l)][k];
+                        const size_t pos = static_cast<size_t>(
+                            std::find(lr.begin(), lr.end(), sr.module) - lr.begin());
+                        const int want = tk[pos] ? 2 - sr.joint : sr.joint;
+                        ok = sl.module == ll[pos] && sl.joint == want;
+                    }
                 }
                 if (ok) {
                     out.legGroups[gi].push_back(l);
@@ -498,11 +529,14 @@ CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s)
                                      : QStringLiteral("body.amplitude"));
                 ns.params[QStringLiteral("offset")] = fixed(0);
                 ns.servoOffset = a.posture.joints[static_cast<size_t>(m)][static_cast<size_t>(j)];
+                // (the body follows the legs a quarter period behind, fixed, as the report's
+                // hand design holds its legs a quarter period from the hips; the biases
+                // along the body chain are open)
                 if (!previous.isEmpty())
-                    ns.links.push_back(
-                        makeLink(previous, openParam(90, -180, 180,
-                                                     firstBody ? QStringLiteral("body_leg_bias")
-                                                               : QStringLiteral("body_bias"))));
+                    ns.links.push_back(makeLink(
+                        previous, firstBody
+                                      ? fixed(90)
+                                      : openParam(90, -180, 180, QStringLiteral("body_bias"))));
                 firstBody = false;
                 previous = ns.id;
                 net.neurons.push_back(ns);

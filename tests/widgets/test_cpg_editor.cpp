@@ -699,7 +699,7 @@ private Q_SLOTS:
         QCOMPARE(w.document()->design(), expected.config->design);
         QCOMPARE(cpg->nodeCount(), 7);
         QVERIFY(neuron(w.document()->design(), QStringLiteral("leg_a.j0")));
-        QCOMPARE(static_cast<int>(model::openParameters(w.document()->design()).size()), 9);
+        QCOMPARE(static_cast<int>(model::openParameters(w.document()->design()).size()), 6);
 
         QVERIFY(keptBySaveAndLoad(w, dir));
         const model::RobotDesign after = w.document()->design();

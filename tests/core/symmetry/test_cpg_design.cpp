@@ -77,15 +77,29 @@ private Q_SLOTS:
     }
 
     void symmetricLegsShare() {
-        // the diagonal pairs exchanged by the body's turn share amplitude and offset
+        // the four legs are equivalent in the plain module graph (order 24) and have the same
+        // shape: one group, as the report's hand design shares them; 6 open parameters
         const auto d = designCpg(symtest::config("quadruped").design);
-        QCOMPARE(int(d.legGroups.size()), 2);
-        std::map<QString, QString> share;
+        QCOMPARE(int(d.legGroups.size()), 1);
+        QCOMPARE(int(d.legGroups.front().size()), 4);
+        std::set<QString> amplitude, offset;
         for (const auto& n : d.design.network().neurons)
-            share[n.module] = n.params.at(QStringLiteral("amplitude")).share;
-        QCOMPARE(share[QStringLiteral("leg_a")], share[QStringLiteral("leg_d")]);
-        QCOMPARE(share[QStringLiteral("leg_b")], share[QStringLiteral("leg_c")]);
-        QVERIFY(share[QStringLiteral("leg_a")] != share[QStringLiteral("leg_b")]);
+            if (n.module.startsWith(QLatin1String("leg"))) {
+                amplitude.insert(n.params.at(QStringLiteral("amplitude")).share);
+                offset.insert(n.params.at(QStringLiteral("offset")).share);
+            }
+        QCOMPARE(int(amplitude.size()), 1);
+        QCOMPARE(int(offset.size()), 1);
+        QVERIFY(d.openParameterCount <= 6);
+        QCOMPARE(d.openParameterCount, 6);
+        // the same driven joints as the hand design: the body's three, J0 of each leg
+        const model::RobotConfig hand = symtest::config("quadruped");
+        std::set<std::pair<QString, int>> generated, byHand;
+        for (const auto& n : d.design.network().neurons)
+            generated.insert({n.module, n.joint});
+        for (const auto& n : hand.design.network().neurons)
+            byHand.insert({n.module, n.joint});
+        QVERIFY(generated == byHand);
     }
 
     void trotLocksDiagonalsInPhase() {
