@@ -2,9 +2,9 @@
 <!DOCTYPE roombot_config PUBLIC "-//Roombots Studio//DTD Roombot Config 1//EN" "roombot_config.dtd">
 <!-- The report's quadruped (configs/quadruped.xml) for its second experiment (report 3.2.1):
      the same CPG with the frequency of all seven neurons open, shared, up to 1 Hz. With one
-     start per evaluation, as the report, the best gait turns back from some starts; with
-     trials="3" it does not (configs/quadruped-frequency-optimized.xml). Simulated as
-     configs/quadruped.xml, at 1 ms / 40 with the idle joints rigid. -->
+     start per evaluation, as the report, the best gait's distance depends on its start
+     (configs/quadruped-frequency-optimized.xml); trials="3" makes each evaluation the mean of
+     three starts. Simulated as configs/quadruped.xml, at 1 ms / 40 with the idle joints rigid. -->
 <roombot_config version="1" name="quadruped-frequency">
   <module_tree>
     <cpg model="phase">
@@ -52,6 +52,18 @@
               <param name="phase_bias" value="90"/>
               <param name="weight" value="1"/>
             </link>
+            <link from="leg_b.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_c.j0">
+              <param name="phase_bias" value="0"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_d.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
           </neuron>
         </neuron_list>
       </module>
@@ -66,6 +78,18 @@
             <param name="offset" value="0" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_a">
               <param name="phase_bias" value="-90"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_a.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_c.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_d.j0">
+              <param name="phase_bias" value="0"/>
               <param name="weight" value="1"/>
             </link>
           </neuron>
@@ -84,6 +108,18 @@
               <param name="phase_bias" value="90"/>
               <param name="weight" value="1"/>
             </link>
+            <link from="leg_a.j0">
+              <param name="phase_bias" value="0"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_b.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_d.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
           </neuron>
         </neuron_list>
       </module>
@@ -98,6 +134,18 @@
             <param name="offset" value="0" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_b">
               <param name="phase_bias" value="-90"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_a.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_b.j0">
+              <param name="phase_bias" value="0"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_c.j0">
+              <param name="phase_bias" value="180"/>
               <param name="weight" value="1"/>
             </link>
           </neuron>

@@ -2,14 +2,13 @@
 <!DOCTYPE roombot_config PUBLIC "-//Roombots Studio//DTD Roombot Config 1//EN" "roombot_config.dtd">
 <!-- The quadruped (configs/quadruped.xml) with the gait the report's first chapter-3
      experiment finds: PSO, 20 particles x 50 iterations, seed 1, frequency fixed at 0.25 Hz
-     (roombots optimize on configs/quadruped.xml). It walked 1.97 m in 30 s from this start
-     with the physics of that time, and walks 2.04 m with what came after (contacts found ahead
-     of impact, one collision sphere per cube, warm-started hinges, compliant friction); from 8
-     starts turned 45 degrees apart, 2.02 m on average (standard error 0.005) at 1 ms / 40
-     iterations and 1.96 m at 0.25 ms / 40. Simulated as this file is now, its idle joints
-     rigid: 2.03 m from 8 starts (2.01 to 2.04 m), and 1.97 m at 0.25 ms / 160. The optimizer
-     stilled the hips and the thorax: the legs swing 88 degrees about -33 degrees, legs a and c
-     together and b and d half a period later. -->
+     (roombots optimize configs/quadruped.xml, 1000 evaluations, 19 min). The legs are coupled
+     to each other with fixed phase biases as well as to the hips, so they trot whatever the
+     amplitudes: legs a and c together, b and d half a period later (176 degrees in the trace),
+     the hips a quarter period before leg a. It walks 1.60 m in 30 s; from 8 starts turned 45
+     degrees apart, 1.59 to 1.60 m (mean 1.595 m), and 1.60 m at 0.25 ms / 160. The legs swing
+     85 degrees about -55 degrees, the hips 25 degrees and the thorax 44 degrees, 101 degrees
+     after the hips; servo tracking error 0.54 rad RMS. -->
 <roombot_config version="1" name="quadruped-optimized">
   <module_tree>
     <cpg model="phase">
@@ -21,25 +20,25 @@
       <joints j0="60" j1="180" j2="-60"/>
       <neuron_list>
         <neuron id="thorax" joint="1" sign="1" servo_offset="180">
-          <param name="amplitude" value="1.305425830868395" open="true" min="0" max="60"/>
+          <param name="amplitude" value="43.95069584242558" open="true" min="0" max="60"/>
           <param name="frequency" value="0.25"/>
           <param name="offset" value="0"/>
         </neuron>
         <neuron id="hip_a" joint="0" sign="1" servo_offset="60">
-          <param name="amplitude" value="0" open="true" min="0" max="60" share="hip_amplitude"/>
+          <param name="amplitude" value="25.122745297427908" open="true" min="0" max="60" share="hip_amplitude"/>
           <param name="frequency" value="0.25"/>
           <param name="offset" value="0"/>
           <link from="thorax">
-            <param name="phase_bias" value="164.80676207519008" open="true" min="-180" max="180" share="hip_thorax_bias"/>
+            <param name="phase_bias" value="-100.67276052775513" open="true" min="-180" max="180" share="hip_thorax_bias"/>
             <param name="weight" value="1"/>
           </link>
         </neuron>
         <neuron id="hip_b" joint="2" sign="-1" servo_offset="-60">
-          <param name="amplitude" value="0" open="true" min="0" max="60" share="hip_amplitude"/>
+          <param name="amplitude" value="25.122745297427908" open="true" min="0" max="60" share="hip_amplitude"/>
           <param name="frequency" value="0.25"/>
           <param name="offset" value="0"/>
           <link from="thorax">
-            <param name="phase_bias" value="164.80676207519008" open="true" min="-180" max="180" share="hip_thorax_bias"/>
+            <param name="phase_bias" value="-100.67276052775513" open="true" min="-180" max="180" share="hip_thorax_bias"/>
             <param name="weight" value="1"/>
           </link>
         </neuron>
@@ -49,12 +48,24 @@
         <joints j0="0" j1="0" j2="0"/>
         <neuron_list>
           <neuron id="leg_a.j0" joint="0" sign="1" servo_offset="0">
-            <param name="amplitude" value="87.94937508189476" open="true" min="0" max="90" share="leg_amplitude"/>
+            <param name="amplitude" value="85.37998225340442" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
             <param name="leg" value="2"/>
-            <param name="offset" value="-33.46197883867815" open="true" min="-90" max="90" share="leg_offset"/>
+            <param name="offset" value="-54.79238047148763" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_a">
               <param name="phase_bias" value="90"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_b.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_c.j0">
+              <param name="phase_bias" value="0"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_d.j0">
+              <param name="phase_bias" value="180"/>
               <param name="weight" value="1"/>
             </link>
           </neuron>
@@ -65,12 +76,24 @@
         <joints j0="0" j1="0" j2="0"/>
         <neuron_list>
           <neuron id="leg_b.j0" joint="0" sign="-1" servo_offset="0">
-            <param name="amplitude" value="87.94937508189476" open="true" min="0" max="90" share="leg_amplitude"/>
+            <param name="amplitude" value="85.37998225340442" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
             <param name="leg" value="3"/>
-            <param name="offset" value="-33.46197883867815" open="true" min="-90" max="90" share="leg_offset"/>
+            <param name="offset" value="-54.79238047148763" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_a">
               <param name="phase_bias" value="-90"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_a.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_c.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_d.j0">
+              <param name="phase_bias" value="0"/>
               <param name="weight" value="1"/>
             </link>
           </neuron>
@@ -81,12 +104,24 @@
         <joints j0="0" j1="0" j2="0"/>
         <neuron_list>
           <neuron id="leg_c.j0" joint="0" sign="-1" servo_offset="0">
-            <param name="amplitude" value="87.94937508189476" open="true" min="0" max="90" share="leg_amplitude"/>
+            <param name="amplitude" value="85.37998225340442" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
             <param name="leg" value="0"/>
-            <param name="offset" value="-33.46197883867815" open="true" min="-90" max="90" share="leg_offset"/>
+            <param name="offset" value="-54.79238047148763" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_b">
               <param name="phase_bias" value="90"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_a.j0">
+              <param name="phase_bias" value="0"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_b.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_d.j0">
+              <param name="phase_bias" value="180"/>
               <param name="weight" value="1"/>
             </link>
           </neuron>
@@ -97,12 +132,24 @@
         <joints j0="0" j1="0" j2="0"/>
         <neuron_list>
           <neuron id="leg_d.j0" joint="0" sign="1" servo_offset="0">
-            <param name="amplitude" value="87.94937508189476" open="true" min="0" max="90" share="leg_amplitude"/>
+            <param name="amplitude" value="85.37998225340442" open="true" min="0" max="90" share="leg_amplitude"/>
             <param name="frequency" value="0.25"/>
             <param name="leg" value="1"/>
-            <param name="offset" value="-33.46197883867815" open="true" min="-90" max="90" share="leg_offset"/>
+            <param name="offset" value="-54.79238047148763" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_b">
               <param name="phase_bias" value="-90"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_a.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_b.j0">
+              <param name="phase_bias" value="0"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_c.j0">
+              <param name="phase_bias" value="180"/>
               <param name="weight" value="1"/>
             </link>
           </neuron>

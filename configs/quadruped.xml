@@ -4,10 +4,12 @@
      J0, J2) at +60/-60 degrees and thorax (body J1) at 180 degrees give the most symmetric
      posture. The 7-neuron phase-oscillator CPG (report Fig. 3.2) drives the hips, the thorax
      and one joint per leg at 0.25 Hz; open parameters: leg amplitude and offset (shared by the
-     four legs), hip amplitude (shared), thorax amplitude, hip-thorax phase bias. It is
-     simulated at 1 ms / 40 iterations with its 8 idle joints (no neuron drives them) rigid,
-     1.8 times faster than with servo-held idle joints; there the chapter-3 gaits walk within
-     2.6% of 0.25 ms / 160 (README, Simulation). -->
+     four legs), hip amplitude (shared), thorax amplitude, hip-thorax phase bias. The legs are
+     coupled to the hips and to each other with fixed phase biases (a and c together, b and d
+     half a period later), so they trot whatever amplitudes the optimizer sets. It is simulated
+     at 1 ms / 40 iterations with its 8 idle joints (no neuron drives them) rigid, 1.8 times
+     faster than with servo-held idle joints; there the chapter-3 gaits walk within 2.6% of
+     0.25 ms / 160 (README, Simulation). -->
 <roombot_config version="1" name="quadruped">
   <module_tree>
     <cpg model="phase">
@@ -55,6 +57,18 @@
               <param name="phase_bias" value="90"/>
               <param name="weight" value="1"/>
             </link>
+            <link from="leg_b.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_c.j0">
+              <param name="phase_bias" value="0"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_d.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
           </neuron>
         </neuron_list>
       </module>
@@ -69,6 +83,18 @@
             <param name="offset" value="0" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_a">
               <param name="phase_bias" value="-90"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_a.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_c.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_d.j0">
+              <param name="phase_bias" value="0"/>
               <param name="weight" value="1"/>
             </link>
           </neuron>
@@ -87,6 +113,18 @@
               <param name="phase_bias" value="90"/>
               <param name="weight" value="1"/>
             </link>
+            <link from="leg_a.j0">
+              <param name="phase_bias" value="0"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_b.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_d.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
           </neuron>
         </neuron_list>
       </module>
@@ -101,6 +139,18 @@
             <param name="offset" value="0" open="true" min="-90" max="90" share="leg_offset"/>
             <link from="hip_b">
               <param name="phase_bias" value="-90"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_a.j0">
+              <param name="phase_bias" value="180"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_b.j0">
+              <param name="phase_bias" value="0"/>
+              <param name="weight" value="1"/>
+            </link>
+            <link from="leg_c.j0">
+              <param name="phase_bias" value="180"/>
               <param name="weight" value="1"/>
             </link>
           </neuron>

@@ -16,3 +16,7 @@ endif()
 roombots_add_test(test_optimization_session SOURCES test_optimization_session.cpp LIBS roombots_sim LABELS sim)
 # the golden trajectories: any change of the physics changes their hashes
 roombots_add_test(test_golden SOURCES test_golden.cpp LIBS roombots_sim LABELS sim)
+# every shipped gait holds the phase relations its CPG declares (a whole run of each example:
+# not run under the sanitizers)
+roombots_add_test(test_shipped_gaits SOURCES test_shipped_gaits.cpp
+  LIBS roombots_sim roombots_test_support LABELS configs slow)

@@ -18,8 +18,16 @@ using namespace roombots;
 
 namespace {
 
+// an example (configs/NAME), or a fixture of these tests (data/NAME)
 model::RobotConfig loadConfig(const char* name) {
-    return testing::loadExample(QLatin1String(name));
+    const QString file = QLatin1String(name);
+    if (!file.startsWith(QLatin1String("data/")))
+        return testing::loadExample(file);
+    const model::ConfigReadResult r =
+        model::readConfigFile(QStringLiteral(ROOMBOTS_SOURCE_DIR "/tests/sim/") + file);
+    if (!r.config)
+        qFatal("%s", qPrintable(r.errorText()));
+    return *r.config;
 }
 
 // a lone module without CPG at the given root pose and joints
@@ -402,8 +410,9 @@ private Q_SLOTS:
 
     void aGaitWalksAsFarAtAQuarterOfTheStep() {
         // friction is compliant (kFrictionSlip), so it has one solution, whatever the solver and
-        // its step find: the 0.25-Hz gait walked 0.546 m in 10 s at 1 ms / 20 iterations and
-        // 0.519 m at 0.25 ms / 40 with rigid friction (5.3%), 0.527 and 0.524 m (0.6%) with it
+        // its step find: an earlier 0.25-Hz gait walked 0.546 m in 10 s at 1 ms / 20 iterations
+        // and 0.519 m at 0.25 ms / 40 with rigid friction (5.3%), 0.527 and 0.524 m (0.6%) with
+        // it; the trot of configs/quadruped-optimized.xml 0.553 and 0.556 m
         const double coarse = walk10s("quadruped-optimized.xml", 0.001, 20),
                      fine = walk10s("quadruped-optimized.xml", 0.00025, 40);
         qInfo("10 s: %.4g m at 1 ms / 20, %.4g m at 0.25 ms / 40", coarse, fine);
@@ -412,10 +421,10 @@ private Q_SLOTS:
     }
 
     void theFastGaitWalksAsFarAtAQuarterOfTheStep() {
-        // the 0.89-Hz gait, its legs and thorax near the servos' speed limit, at a new robot's
+        // a 0.89-Hz gait, its legs and thorax near the servos' speed limit, at a new robot's
         // defaults (1 ms / 40, idle joints held by servos) and at a quarter of the step with 4x
         // the iterations: 0.794 and 0.794 m
-        const char* file = "quadruped-frequency-optimized.xml";
+        const char* file = "data/fast-gait-089hz.xml";
         const double coarse = walk10s(file, 0.001, 40), fine = walk10s(file, 0.00025, 160);
         qInfo("10 s: %.4g m at 1 ms / 40, %.4g m at 0.25 ms / 160", coarse, fine);
         QVERIFY(fine > 0.5);
@@ -424,7 +433,7 @@ private Q_SLOTS:
 
     void theQuadrupedFilesSettingsWalkAsFarAtAQuarterOfTheStep() {
         // the quadruped files hold their idle joints rigid (docs/simulation.md): the 0.25-Hz
-        // gait walks 0.5358 m in 10 s at 1 ms / 40 and 0.5305 m at 0.25 ms / 160
+        // trot walks 0.5549 m in 10 s at 1 ms / 40 and 0.5546 m at 0.25 ms / 160
         const model::SimulationSettings file = loadConfig("quadruped-optimized.xml").simulation;
         QCOMPARE(file.timeStep, 0.001);
         QCOMPARE(file.solverIterations, 40);

@@ -254,7 +254,8 @@ private Q_SLOTS:
         CpgEditor* cpg = w.cpgEditor();
         const model::RobotDesign before = w.document()->design();
         const int links = cpg->linkCount();
-        const QString a = QStringLiteral("leg_a.j0"), b = QStringLiteral("leg_b.j0");
+        // (two neurons with no link between them: the legs are linked to each other)
+        const QString a = QStringLiteral("leg_a.j0"), b = QStringLiteral("thorax");
 
         cpg->addLinkButton()->click();
         QCOMPARE(cpg->page(), CpgEditor::Page::AddLink);
@@ -366,7 +367,8 @@ private Q_SLOTS:
         QVERIFY(!link(d, QStringLiteral("leg_c.j0"), hip));
         QVERIFY(!link(d, QStringLiteral("leg_d.j0"), hip));
         QCOMPARE(cpg->nodeCount(), 6);
-        QCOMPARE(cpg->linkCount(), 3);
+        // (18 links less hip_b's three)
+        QCOMPARE(cpg->linkCount(), 15);
         QVERIFY(cpg->selectedNeuron().isEmpty());
         QCOMPARE(w.document()->undoStack()->count(), 1);
 

@@ -135,7 +135,8 @@ private Q_SLOTS:
     void addAndRemoveLinks() {
         const RobotConfig c = quadruped();
         RobotDesign d = c.design;
-        const QString a = QStringLiteral("leg_a.j0"), b = QStringLiteral("leg_b.j0");
+        // (two neurons with no link between them: the legs are linked to each other)
+        const QString a = QStringLiteral("leg_a.j0"), b = QStringLiteral("thorax");
         QVERIFY(addLink(d, b, a).ok());
         const cpg::LinkSpec* l = link(d, b, a);
         QVERIFY(l);
@@ -254,12 +255,12 @@ private Q_SLOTS:
         expectRefused(setCpgGait(d, QStringLiteral("trot")), d, before, "no neuron is leg 0");
         expectRefused(setCpgGait(d, QStringLiteral("gallop")), d, before, "unknown gait");
 
-        // four legs, with a link between two of them that the template replaces
+        // four legs, with links between them (the file's) that the template replaces
         const QStringList legs{QStringLiteral("leg_a.j0"), QStringLiteral("leg_b.j0"),
                                QStringLiteral("leg_c.j0"), QStringLiteral("leg_d.j0")};
         for (int i = 0; i < 4; ++i)
             QVERIFY(setNeuronParam(d, legs[i], QStringLiteral("leg"), fixed(double(i))).ok());
-        QVERIFY(addLink(d, legs[1], legs[0]).ok());
+        QVERIFY(link(d, legs[1], legs[0]));
         QVERIFY(setCpgGait(d, QStringLiteral("trot")).ok());
         QCOMPARE(d.network().gait, QStringLiteral("trot"));
         QVERIFY(!link(d, legs[1], legs[0]));
