@@ -402,14 +402,19 @@ CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s)
                     tk.push_back(ps.turned);
                 }
                 // the driven joints must correspond (J1 onto J1, J0/J2 swapped when turned)
-                for (size_t k = 0; k < legSlots[static_cast<size_t>(r)].size() && ok; ++k) {
-                    const Slot& sr = legSlots[static_cast<size_t>(r)][k];
-                    const Slot& sl = legSlots[static_cast<size_t>(l)][k];
-                    const size_t pos = static_cast<size_t>(
-                        std::find(lr.begin(), lr.end(), sr.module) - lr.begin());
-                    const int want = tk[pos] ? 2 - sr.joint : sr.joint;
-                    ok = sl.module == ll[pos] && sl.joint == want;
-                }
+                const auto slotsCorrespond = [&](const std::vector<bool>& turnedModules) {
+                    for (size_t k = 0; k < legSlots[static_cast<size_t>(r)].size(); ++k) {
+                        const Slot& sr = legSlots[static_cast<size_t>(r)][k];
+                        const Slot& sl = legSlots[static_cast<size_t>(l)][k];
+                        const size_t pos = static_cast<size_t>(
+                            std::find(lr.begin(), lr.end(), sr.module) - lr.begin());
+                        const int want = turnedModules[pos] ? 2 - sr.joint : sr.joint;
+                        if (sl.module != ll[pos] || sl.joint != want)
+                            return false;
+                    }
+                    return true;
+                };
+                ok = ok && slotsCorrespond(tk);
                 // or equivalent in the plain module graph (the report's sharing) with the same
                 // shape: each module at the same joint angles (J0/J2 swapped when turned)
                 if (!ok && plainOrbit[static_cast<size_t>(lr[0])] ==
@@ -427,14 +432,7 @@ CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s)
                         ok = straight || reversed;
                         tk.push_back(!straight && reversed);
                     }
-                    for (size_t k = 0; k < legSlots[static_cast<size_t>(r)].size() && ok; ++k) {
-                        const Slot& sr = legSlots[static_cast<size_t>(r)][k];
-                        const Slot& sl = legSlots[static_cast<size_t>(l)][k];
-                        const size_t pos = static_cast<size_t>(
-                            std::find(lr.begin(), lr.end(), sr.module) - lr.begin());
-                        const int want = tk[pos] ? 2 - sr.joint : sr.joint;
-                        ok = sl.module == ll[pos] && sl.joint == want;
-                    }
+                    ok = ok && slotsCorrespond(tk);
                 }
                 if (ok) {
                     out.legGroups[gi].push_back(l);
