@@ -4,7 +4,6 @@
 
 #include <QCoreApplication>
 #include <QEventLoop>
-#include <QRandomGenerator>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -43,7 +42,7 @@ OptimizerServer::OptimizerServer(QByteArray config, ServerSettings settings, QOb
       config_(std::move(config)),
       configHash_(configHash(config_)),
       settings_(std::move(settings)),
-      verifyDraw_(QRandomGenerator::system()->generate64()) {
+      verifyDraw_(QRandomGenerator::system()->generate()) {
     registerMetaTypes();
     clock_.start();
     connect(&listener_, &QTcpServer::newConnection, this, &OptimizerServer::onNewConnection);
@@ -416,13 +415,8 @@ bool OptimizerServer::needsCheck(const Peer* peer) {
         return false;
     if (peer->confirmed < settings_.probationResults)
         return true;
-    // a share the worker cannot predict (splitmix64 from a system-random start)
-    verifyDraw_ += 0x9e3779b97f4a7c15ULL;
-    quint64 z = verifyDraw_;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    z ^= z >> 31;
-    return static_cast<double>(z >> 11) * 0x1.0p-53 < settings_.verifyFraction;
+    // a share the worker cannot predict
+    return verifyDraw_.generateDouble() < settings_.verifyFraction;
 }
 
 void OptimizerServer::ban(Peer* peer, quint64 id) {
@@ -569,14 +563,16 @@ void OptimizerServer::housekeeping() {
             if (j.peer && !j.speculated && now - j.sentMs > slow)
                 stalled.push_back(id);
         for (quint64 id : stalled) {
-            if (!spareCapacity(running_[id].peer))
+            const auto job = running_.find(id);
+            if (job == running_.end())
+                continue;
+            if (!spareCapacity(job->second.peer))
                 break;
-            const optim::Candidate c = running_[id].candidate;
             requeue(id, nullptr);
             ++stats_.jobsSpeculated;
             dispatch();
             // (marked so that it is not run a third time)
-            if (auto again = running_.find(c.id); again != running_.end())
+            if (auto again = running_.find(id); again != running_.end())
                 again->second.speculated = true;
         }
     }

@@ -22,6 +22,7 @@
 
 #include <QHostAddress>
 #include <QObject>
+#include <QRandomGenerator>
 #include <QTcpServer>
 #include <QTimer>
 #include <deque>
@@ -200,8 +201,8 @@ private:
     // verification: results held for their check, the checks to run, who is banned
     std::map<quint64, Held> held_;
     std::deque<optim::Candidate> checks_;
-    std::set<QString> banned_;  // "name@address"
-    quint64 verifyDraw_ = 0;    // state of the share's unpredictable draw
+    std::set<QString> banned_;     // "name@address"
+    QRandomGenerator verifyDraw_;  // the share's draw, seeded by the system's generator
 
     // local evaluation
     std::unique_ptr<optim::Evaluator> local_;
