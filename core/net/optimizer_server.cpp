@@ -28,6 +28,13 @@ namespace {
 // the ids of the checks run on the local evaluator (candidate ids stay far below)
 constexpr quint64 kCheckBit = quint64(1) << 63;
 
+// an evaluation as the server counts it: an "ok" with a non-finite value is a failure
+optim::Evaluation counted(const optim::Evaluation& e) {
+    if (e.ok && !std::isfinite(e.value))
+        return optim::Evaluation::failure(QStringLiteral("non-finite value"));
+    return e;
+}
+
 // the same evaluation to the bit: both failed, or the same value
 bool sameEvaluation(const optim::Evaluation& a, const optim::Evaluation& b) {
     if (a.ok != b.ok)
@@ -341,9 +348,7 @@ void OptimizerServer::onResult(const optim::EvaluationResult& r, Peer* from) {
         dispatch();
         return;
     }
-    optim::EvaluationResult checked = r;
-    if (checked.evaluation.ok && !std::isfinite(checked.evaluation.value))
-        checked.evaluation = optim::Evaluation::failure(QStringLiteral("non-finite value"));
+    const optim::EvaluationResult checked{r.id, counted(r.evaluation)};
     const auto job = running_.find(r.id);
     if (job != running_.end())
         noteDuration(clock_.elapsed() - job->second.sentMs);
@@ -378,9 +383,7 @@ void OptimizerServer::onResult(const optim::EvaluationResult& r, Peer* from) {
 void OptimizerServer::onCheck(const optim::EvaluationResult& check) {
     ++stats_.resultsChecked;
     const quint64 id = check.id & ~kCheckBit;
-    optim::EvaluationResult trusted{id, check.evaluation};
-    if (trusted.evaluation.ok && !std::isfinite(trusted.evaluation.value))
-        trusted.evaluation = optim::Evaluation::failure(QStringLiteral("non-finite value"));
+    const optim::EvaluationResult trusted{id, counted(check.evaluation)};
     const auto held = held_.find(id);
     if (held != held_.end()) {
         Peer* peer = held->second.peer;
