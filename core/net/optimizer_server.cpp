@@ -3,25 +3,21 @@
 #include "core/util/error.h"
 
 #include <QCoreApplication>
-#include <QEventLoop>
+#include <QElapsedTimer>
+#include <QRandomGenerator>
+#include <QTcpServer>
+#include <QThread>
+#include <QTimer>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
+#include <map>
+#include <mutex>
 
 namespace roombots::net {
-
-// one connected client
-struct OptimizerServer::Peer {
-    Connection* connection = nullptr;
-    QByteArray serverNonce;
-    bool authenticated = false;
-    Role role = Role::Worker;
-    int threads = 0;
-    QString name;
-    std::set<quint64> jobs;  // ids running on it
-    int allowance = 1;       // jobs it may hold: one more per result returned, up to threads
-    int confirmed = 0;       // results of it that matched their check
-};
 
 namespace {
 
@@ -42,60 +38,318 @@ bool sameEvaluation(const optim::Evaluation& a, const optim::Evaluation& b) {
     return !a.ok || std::memcmp(&a.value, &b.value, sizeof(double)) == 0;
 }
 
+// one connected client
+struct Peer {
+    Connection* connection = nullptr;
+    QByteArray serverNonce;
+    bool authenticated = false;
+    Role role = Role::Worker;
+    int threads = 0;
+    QString name;
+    std::set<quint64> jobs;  // ids running on it
+    int allowance = 1;       // jobs it may hold: one more per result returned, up to threads
+    int confirmed = 0;       // results of it that matched their check
+};
+
 }  // namespace
 
+// What the network thread hands to the driver: the results, and a nudge when signals are
+// queued for the server object. The only state both threads touch.
+struct OptimizerServer::Mailbox {
+    std::mutex mutex;
+    std::condition_variable ready;
+    std::vector<optim::EvaluationResult> results;
+    bool signalsQueued = false;
+
+    void deliver(const optim::EvaluationResult& r) {
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            results.push_back(r);
+        }
+        ready.notify_all();
+    }
+    void nudge() {
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            signalsQueued = true;
+        }
+        ready.notify_all();
+    }
+};
+
+// The server proper: the listener, the connections, the jobs and the local evaluator. Lives
+// in the network thread; every member function runs there.
+class OptimizerServer::Hub : public QObject {
+public:
+    Hub(OptimizerServer* owner, Mailbox& mailbox, QByteArray config, ServerSettings settings)
+        : owner_(owner),
+          mailbox_(mailbox),
+          config_(std::move(config)),
+          configHash_(configHash(config_)),
+          settings_(std::move(settings)),
+          listener_(this),
+          housekeepingTimer_(this),
+          localPoll_(this),
+          verifyDraw_(QRandomGenerator::system()->generate()) {
+        clock_.start();
+        connect(&listener_, &QTcpServer::newConnection, this, &Hub::onNewConnection);
+        connect(&housekeepingTimer_, &QTimer::timeout, this, &Hub::housekeeping);
+        localPoll_.setInterval(std::max(1, settings_.localPollMs));
+        connect(&localPoll_, &QTimer::timeout, this, &Hub::pollLocal);
+    }
+    ~Hub() override {
+        // the connections go with the peers; no callbacks while tearing down
+        for (const auto& p : peers_) {
+            p->connection->disconnect(this);
+            delete p->connection;
+        }
+        peers_.clear();
+    }
+
+    // the driver's requests, run here
+    QString listen();
+    void setLocalEvaluator(std::unique_ptr<optim::Evaluator> local, int maxJobs, bool runsJobs);
+    void submit(const std::vector<optim::Candidate>& candidates);
+    std::vector<quint64> cancel();
+    void publish(const optim::LogRow& row);
+    void finish(const RunSummary& summary, int flushMs);
+
+    quint16 port() const { return listener_.serverPort(); }
+    int workerCount() const;
+    int remoteThreads() const;
+    const ServerStats& stats() const { return stats_; }
+
+private:
+    struct Job {
+        optim::Candidate candidate;
+        Peer* peer = nullptr;  // nullptr: local
+        qint64 sentMs = 0;
+        qint64 deadlineMs = 0;
+        bool speculated = false;  // already run again elsewhere once
+    };
+    // a remote result waiting for its check
+    struct Held {
+        optim::Evaluation evaluation;
+        Peer* peer = nullptr;  // nullptr once the worker is gone
+    };
+
+    // emits a signal of the server object in its own thread, and nudges a waiting collect()
+    template <typename F>
+    void signal(F emitter) {
+        OptimizerServer* owner = owner_;
+        QMetaObject::invokeMethod(
+            owner, [owner, emitter] { emitter(owner); }, Qt::QueuedConnection);
+        mailbox_.nudge();
+    }
+
+    void onNewConnection();
+    void onMessage(Peer* peer, const Message& m);
+    void onClosed(Peer* peer, const QString& reason);
+    void authenticate(Peer* peer, const Message& m);
+    void onResult(const optim::EvaluationResult& r, Peer* from);
+    void onCheck(const optim::EvaluationResult& r);
+    void deliver(const optim::EvaluationResult& r);
+    bool needsCheck(const Peer* peer);
+    void ban(Peer* peer, quint64 id);
+    void noteDuration(qint64 ms);
+    void housekeeping();
+    void dispatch();
+    bool requeue(quint64 id, const Peer* from);
+    void pollLocal();
+    Peer* freestWorker() const;
+    bool spareCapacity(const Peer* except) const;
+
+    OptimizerServer* owner_;
+    Mailbox& mailbox_;
+    QByteArray config_;
+    QByteArray configHash_;
+    ServerSettings settings_;
+    QTcpServer listener_;
+    QTimer housekeepingTimer_;
+    QTimer localPoll_;
+    QElapsedTimer clock_;
+    qint64 lastHeartbeatMs_ = 0;
+    std::vector<std::unique_ptr<Peer>> peers_;
+
+    // jobs: unanswered ids, the queue, the jobs out
+    std::set<quint64> unanswered_;
+    std::deque<optim::Candidate> queue_;
+    std::map<quint64, Job> running_;
+    double typicalJobMs_ = 0;  // running mean of job durations, 0 until one is known
+
+    // verification: results held for their check, the checks to run, who is banned
+    std::map<quint64, Held> held_;
+    std::deque<optim::Candidate> checks_;
+    std::set<QString> banned_;     // "name@address"
+    QRandomGenerator verifyDraw_;  // the share's draw, seeded by the system's generator
+
+    // local evaluation
+    std::unique_ptr<optim::Evaluator> local_;
+    int localSlots_ = 0;
+    int localBusy_ = 0;
+    bool localRunsJobs_ = true;
+
+    std::vector<optim::LogRow> history_;
+    ServerStats stats_;
+    bool finished_ = false;
+};
+
+// ------------------------------------------------------------------------------------------------
+// the server object: the driver's side
+
 OptimizerServer::OptimizerServer(QByteArray config, ServerSettings settings, QObject* parent)
-    : QObject(parent),
-      config_(std::move(config)),
-      configHash_(configHash(config_)),
-      settings_(std::move(settings)),
-      verifyDraw_(QRandomGenerator::system()->generate()) {
+    : QObject(parent), settings_(settings), mailbox_(std::make_unique<Mailbox>()) {
     registerMetaTypes();
-    clock_.start();
-    connect(&listener_, &QTcpServer::newConnection, this, &OptimizerServer::onNewConnection);
-    connect(&housekeepingTimer_, &QTimer::timeout, this, &OptimizerServer::housekeeping);
+    network_ = new QThread();
+    network_->setObjectName(QStringLiteral("optimizer server"));
+    hub_ = new Hub(this, *mailbox_, std::move(config), std::move(settings));
+    hub_->moveToThread(network_);
+    network_->start();
 }
 
 OptimizerServer::~OptimizerServer() {
-    // the connections go with the peers; no callbacks while tearing down
-    for (const auto& p : peers_) {
-        p->connection->disconnect(this);
-        delete p->connection;
-    }
-    peers_.clear();
+    // the hub goes in its own thread (its sockets and timers belong there), then the thread
+    onNetwork([this] {
+        delete hub_;
+        hub_ = nullptr;
+    });
+    network_->quit();
+    network_->wait();
+    delete network_;
+}
+
+template <typename F>
+void OptimizerServer::onNetwork(F&& f) const {
+    if (QThread::currentThread() == network_)
+        f();
+    else
+        QMetaObject::invokeMethod(hub_, std::forward<F>(f), Qt::BlockingQueuedConnection);
 }
 
 void OptimizerServer::listen() {
-    // no secret only where no other machine can reach the server
-    if (settings_.secret.isEmpty() && !settings_.bindAddress.isLoopback())
-        throw Error(QStringLiteral("refusing to listen on %1 without a shared secret (give a "
-                                   "token file)")
-                        .arg(settings_.bindAddress.toString()));
-    if (settings_.verifyFraction > 0 && !local_)
-        throw Error(QStringLiteral("verification needs a local evaluator to run its checks"));
-    if (!listener_.listen(settings_.bindAddress, settings_.port))
-        throw Error(QStringLiteral("cannot listen on %1:%2: %3")
-                        .arg(settings_.bindAddress.toString())
-                        .arg(settings_.port)
-                        .arg(listener_.errorString()));
-    housekeepingTimer_.start(std::max(1, settings_.housekeepingMs));
-}
-
-quint16 OptimizerServer::port() const {
-    return listener_.serverPort();
+    QString error;
+    onNetwork([&] { error = hub_->listen(); });
+    if (!error.isEmpty())
+        throw Error(error);
+    onNetwork([&] { port_ = hub_->port(); });
 }
 
 void OptimizerServer::setLocalEvaluator(std::unique_ptr<optim::Evaluator> local, int maxJobs,
                                         bool runsJobs) {
+    onNetwork([&] { hub_->setLocalEvaluator(std::move(local), maxJobs, runsJobs); });
+}
+
+void OptimizerServer::submit(const std::vector<optim::Candidate>& candidates) {
+    std::vector<optim::Candidate> fresh;
+    for (const optim::Candidate& c : candidates)
+        if (pending_.insert(c.id).second)  // (an id already in the server is not run twice)
+            fresh.push_back(c);
+    if (fresh.empty())
+        return;
+    Hub* hub = hub_;
+    QMetaObject::invokeMethod(
+        hub, [hub, fresh] { hub->submit(fresh); }, Qt::QueuedConnection);
+}
+
+std::vector<optim::EvaluationResult> OptimizerServer::collect(int timeoutMs) {
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(std::max(0, timeoutMs));
+    std::vector<optim::EvaluationResult> out;
+    for (;;) {
+        deliverSignals();
+        std::unique_lock<std::mutex> lock(mailbox_->mutex);
+        mailbox_->ready.wait_until(lock, deadline, [this] {
+            return !mailbox_->results.empty() || mailbox_->signalsQueued || pending_.empty();
+        });
+        const bool signalsQueued = std::exchange(mailbox_->signalsQueued, false);
+        out.swap(mailbox_->results);
+        lock.unlock();
+        if (!out.empty() || pending_.empty() || std::chrono::steady_clock::now() >= deadline ||
+            !signalsQueued)
+            break;
+    }
+    deliverSignals();
+    for (const optim::EvaluationResult& r : out)
+        pending_.erase(r.id);
+    return out;
+}
+
+void OptimizerServer::deliverSignals() {
+    if (QThread::currentThread() == thread())
+        QCoreApplication::sendPostedEvents(this, QEvent::MetaCall);
+}
+
+int OptimizerServer::outstanding() const {
+    return static_cast<int>(pending_.size());
+}
+
+int OptimizerServer::cancel() {
+    std::vector<quint64> dropped;
+    onNetwork([&] { dropped = hub_->cancel(); });
+    for (quint64 id : dropped)
+        pending_.erase(id);
+    return static_cast<int>(dropped.size());
+}
+
+void OptimizerServer::publish(const optim::LogRow& row) {
+    Hub* hub = hub_;
+    QMetaObject::invokeMethod(
+        hub, [hub, row] { hub->publish(row); }, Qt::QueuedConnection);
+}
+
+void OptimizerServer::finish(const RunSummary& summary, int flushMs) {
+    finished_ = true;
+    onNetwork([&] { hub_->finish(summary, flushMs); });
+    deliverSignals();
+}
+
+int OptimizerServer::workerCount() const {
+    int n = 0;
+    onNetwork([&] { n = hub_->workerCount(); });
+    return n;
+}
+
+int OptimizerServer::remoteThreads() const {
+    int n = 0;
+    onNetwork([&] { n = hub_->remoteThreads(); });
+    return n;
+}
+
+ServerStats OptimizerServer::stats() const {
+    ServerStats s;
+    onNetwork([&] { s = hub_->stats(); });
+    return s;
+}
+
+// ------------------------------------------------------------------------------------------------
+// the hub: requests from the driver
+
+QString OptimizerServer::Hub::listen() {
+    // no secret only where no other machine can reach the server
+    if (settings_.secret.isEmpty() && !settings_.bindAddress.isLoopback())
+        return QStringLiteral(
+                   "refusing to listen on %1 without a shared secret (give a "
+                   "token file)")
+            .arg(settings_.bindAddress.toString());
+    if (settings_.verifyFraction > 0 && !local_)
+        return QStringLiteral("verification needs a local evaluator to run its checks");
+    if (!listener_.listen(settings_.bindAddress, settings_.port))
+        return QStringLiteral("cannot listen on %1:%2: %3")
+            .arg(settings_.bindAddress.toString())
+            .arg(settings_.port)
+            .arg(listener_.errorString());
+    housekeepingTimer_.start(std::max(1, settings_.housekeepingMs));
+    return QString();
+}
+
+void OptimizerServer::Hub::setLocalEvaluator(std::unique_ptr<optim::Evaluator> local, int maxJobs,
+                                             bool runsJobs) {
     local_ = std::move(local);
     localSlots_ = local_ ? std::max(1, maxJobs) : 0;
     localRunsJobs_ = runsJobs;
 }
 
-// ------------------------------------------------------------------------------------------------
-// the Evaluator interface
-
-void OptimizerServer::submit(const std::vector<optim::Candidate>& candidates) {
+void OptimizerServer::Hub::submit(const std::vector<optim::Candidate>& candidates) {
     for (const optim::Candidate& c : candidates) {
         if (!unanswered_.insert(c.id).second)
             continue;  // already in the server
@@ -104,65 +358,18 @@ void OptimizerServer::submit(const std::vector<optim::Candidate>& candidates) {
     dispatch();
 }
 
-std::vector<optim::EvaluationResult> OptimizerServer::collect(int timeoutMs) {
-    dispatch();
-    // what is ready now, network included
-    pollLocal(0);
-    QCoreApplication::processEvents();
-    // then wait for a result, serving the network meanwhile
-    QElapsedTimer waited;
-    waited.start();
-    while (results_.empty() && !unanswered_.empty() && waited.elapsed() < timeoutMs) {
-        const int left = static_cast<int>(std::max<qint64>(1, timeoutMs - waited.elapsed()));
-        if (localBusy_ > 0) {
-            pollLocal(std::min(left, std::max(1, settings_.localPollMs)));
-            QCoreApplication::processEvents();
-        } else {
-            QEventLoop loop;
-            waiting_ = &loop;
-            QTimer::singleShot(left, &loop, &QEventLoop::quit);
-            loop.exec();
-            waiting_ = nullptr;
-        }
-    }
-    std::vector<optim::EvaluationResult> out;
-    out.swap(results_);
-    return out;
-}
-
-int OptimizerServer::outstanding() const {
-    return static_cast<int>(unanswered_.size() + results_.size());
-}
-
-int OptimizerServer::cancel() {
+std::vector<quint64> OptimizerServer::Hub::cancel() {
     // the jobs nobody runs now
-    const int dropped = static_cast<int>(queue_.size());
-    for (const optim::Candidate& c : queue_)
+    std::vector<quint64> dropped;
+    for (const optim::Candidate& c : queue_) {
         unanswered_.erase(c.id);
+        dropped.push_back(c.id);
+    }
     queue_.clear();
     return dropped;
 }
 
-void OptimizerServer::processEventsFor(int ms) {
-    QElapsedTimer t;
-    t.start();
-    while (t.elapsed() < ms) {
-        if (localBusy_ > 0) {
-            pollLocal(std::max(1, settings_.localPollMs));
-            QCoreApplication::processEvents();
-        } else {
-            QEventLoop loop;
-            QTimer::singleShot(static_cast<int>(std::max<qint64>(1, ms - t.elapsed())), &loop,
-                               &QEventLoop::quit);
-            loop.exec();
-        }
-    }
-}
-
-// ------------------------------------------------------------------------------------------------
-// progress and the end of the run
-
-void OptimizerServer::publish(const optim::LogRow& row) {
+void OptimizerServer::Hub::publish(const optim::LogRow& row) {
     history_.push_back(row);
     const Message m = progress(row);
     for (const auto& p : peers_)
@@ -170,7 +377,7 @@ void OptimizerServer::publish(const optim::LogRow& row) {
             p->connection->send(m);
 }
 
-void OptimizerServer::finish(const RunSummary& summary, int flushMs) {
+void OptimizerServer::Hub::finish(const RunSummary& summary, int flushMs) {
     finished_ = true;
     listener_.close();
     housekeepingTimer_.stop();
@@ -190,7 +397,6 @@ void OptimizerServer::finish(const RunSummary& summary, int flushMs) {
     while (pending() && t.elapsed() < flushMs) {
         for (const auto& p : peers_)
             p->connection->socket()->waitForBytesWritten(10);
-        QCoreApplication::processEvents();
     }
     // then close every connection
     std::vector<Connection*> connections;
@@ -200,13 +406,13 @@ void OptimizerServer::finish(const RunSummary& summary, int flushMs) {
         c->close(QStringLiteral("run finished"));
 }
 
-int OptimizerServer::workerCount() const {
+int OptimizerServer::Hub::workerCount() const {
     return static_cast<int>(std::count_if(peers_.begin(), peers_.end(), [](const auto& p) {
         return p->authenticated && p->role == Role::Worker;
     }));
 }
 
-int OptimizerServer::remoteThreads() const {
+int OptimizerServer::Hub::remoteThreads() const {
     int n = 0;
     for (const auto& p : peers_)
         if (p->authenticated && p->role == Role::Worker)
@@ -215,9 +421,9 @@ int OptimizerServer::remoteThreads() const {
 }
 
 // ------------------------------------------------------------------------------------------------
-// connections
+// the hub: connections
 
-void OptimizerServer::onNewConnection() {
+void OptimizerServer::Hub::onNewConnection() {
     while (QTcpSocket* socket = listener_.nextPendingConnection()) {
         auto peer = std::make_unique<Peer>();
         Peer* p = peer.get();
@@ -235,7 +441,7 @@ void OptimizerServer::onNewConnection() {
     }
 }
 
-void OptimizerServer::onMessage(Peer* peer, const Message& m) {
+void OptimizerServer::Hub::onMessage(Peer* peer, const Message& m) {
     if (!peer->authenticated) {
         authenticate(peer, m);
         return;
@@ -256,7 +462,7 @@ void OptimizerServer::onMessage(Peer* peer, const Message& m) {
     }
 }
 
-void OptimizerServer::authenticate(Peer* peer, const Message& m) {
+void OptimizerServer::Hub::authenticate(Peer* peer, const Message& m) {
     auto refuse = [peer](const QString& reason) {
         peer->connection->send(refused(reason));
         peer->connection->close(reason);
@@ -297,11 +503,13 @@ void OptimizerServer::authenticate(Peer* peer, const Message& m) {
         for (const optim::LogRow& row : history_)
             peer->connection->send(progress(row));
     }
-    Q_EMIT clientJoined(peer->name, peer->role, peer->threads);
+    signal([name = peer->name, role = peer->role, threads = peer->threads](OptimizerServer* s) {
+        Q_EMIT s->clientJoined(name, role, threads);
+    });
     dispatch();
 }
 
-void OptimizerServer::onClosed(Peer* peer, const QString& reason) {
+void OptimizerServer::Hub::onClosed(Peer* peer, const QString& reason) {
     // its jobs go back to the front of the queue, in id order
     const std::vector<quint64> jobs(peer->jobs.rbegin(), peer->jobs.rend());
     for (auto& [id, held] : held_)
@@ -314,10 +522,14 @@ void OptimizerServer::onClosed(Peer* peer, const QString& reason) {
     if (peer->authenticated) {
         if (peer->role == Role::Worker && !finished_)
             ++stats_.workersLost;
-        Q_EMIT clientLeft(peer->name, reason, requeued);
+        signal([name = peer->name, reason, requeued](OptimizerServer* s) {
+            Q_EMIT s->clientLeft(name, reason, requeued);
+        });
     } else {
         ++stats_.clientsRejected;
-        Q_EMIT clientRejected(peer->connection->peerText(), reason);
+        signal([address = peer->connection->peerText(), reason](OptimizerServer* s) {
+            Q_EMIT s->clientRejected(address, reason);
+        });
     }
     // forget it (the connection object may be the caller: delete it later)
     peer->connection->disconnect(this);
@@ -330,7 +542,7 @@ void OptimizerServer::onClosed(Peer* peer, const QString& reason) {
 // ------------------------------------------------------------------------------------------------
 // jobs
 
-void OptimizerServer::onResult(const optim::EvaluationResult& r, Peer* from) {
+void OptimizerServer::Hub::onResult(const optim::EvaluationResult& r, Peer* from) {
     if (from) {
         // only for a job it holds
         if (from->jobs.erase(r.id) == 0) {
@@ -380,7 +592,7 @@ void OptimizerServer::onResult(const optim::EvaluationResult& r, Peer* from) {
     deliver(checked);
 }
 
-void OptimizerServer::onCheck(const optim::EvaluationResult& check) {
+void OptimizerServer::Hub::onCheck(const optim::EvaluationResult& check) {
     ++stats_.resultsChecked;
     const quint64 id = check.id & ~kCheckBit;
     const optim::EvaluationResult trusted{id, counted(check.evaluation)};
@@ -401,19 +613,18 @@ void OptimizerServer::onCheck(const optim::EvaluationResult& check) {
         dispatch();
 }
 
-void OptimizerServer::deliver(const optim::EvaluationResult& r) {
+void OptimizerServer::Hub::deliver(const optim::EvaluationResult& r) {
     unanswered_.erase(r.id);
     // (a worker that still runs it keeps it on its count until it answers too)
     running_.erase(r.id);
     queue_.erase(std::remove_if(queue_.begin(), queue_.end(),
                                 [&r](const optim::Candidate& c) { return c.id == r.id; }),
                  queue_.end());
-    results_.push_back(r);
-    wake();
+    mailbox_.deliver(r);
     dispatch();
 }
 
-bool OptimizerServer::needsCheck(const Peer* peer) {
+bool OptimizerServer::Hub::needsCheck(const Peer* peer) {
     if (settings_.verifyFraction <= 0 || !local_)
         return false;
     if (peer->confirmed < settings_.probationResults)
@@ -422,24 +633,26 @@ bool OptimizerServer::needsCheck(const Peer* peer) {
     return verifyDraw_.generateDouble() < settings_.verifyFraction;
 }
 
-void OptimizerServer::ban(Peer* peer, quint64 id) {
+void OptimizerServer::Hub::ban(Peer* peer, quint64 id) {
     ++stats_.workersBanned;
     banned_.insert(peer->name + QLatin1Char('@') + peer->connection->peerAddress());
     // its other results waiting for their checks are not believed either: the checks decide
     for (auto& [heldId, held] : held_)
         if (held.peer == peer)
             held.peer = nullptr;
-    Q_EMIT workerBanned(peer->name, peer->connection->peerText(), id);
+    signal([name = peer->name, address = peer->connection->peerText(), id](OptimizerServer* s) {
+        Q_EMIT s->workerBanned(name, address, id);
+    });
     peer->connection->abort(
         QStringLiteral("banned: its result for job %1 differs from the check").arg(id));
 }
 
-void OptimizerServer::noteDuration(qint64 ms) {
+void OptimizerServer::Hub::noteDuration(qint64 ms) {
     const double d = static_cast<double>(std::max<qint64>(0, ms));
     typicalJobMs_ = typicalJobMs_ > 0 ? 0.8 * typicalJobMs_ + 0.2 * d : std::max(1.0, d);
 }
 
-bool OptimizerServer::requeue(quint64 id, const Peer* from) {
+bool OptimizerServer::Hub::requeue(quint64 id, const Peer* from) {
     auto running = running_.find(id);
     if (running == running_.end() || (from && running->second.peer != from))
         return false;
@@ -451,7 +664,7 @@ bool OptimizerServer::requeue(quint64 id, const Peer* from) {
     return true;
 }
 
-OptimizerServer::Peer* OptimizerServer::freestWorker() const {
+Peer* OptimizerServer::Hub::freestWorker() const {
     Peer* best = nullptr;
     int bestFree = 0;
     for (const auto& p : peers_) {
@@ -466,20 +679,20 @@ OptimizerServer::Peer* OptimizerServer::freestWorker() const {
     return best;
 }
 
-bool OptimizerServer::spareCapacity(const Peer* except) const {
+bool OptimizerServer::Hub::spareCapacity(const Peer* except) const {
     if (local_ && localRunsJobs_ && localBusy_ < localSlots_)
         return true;
     const Peer* p = freestWorker();
     return p && p != except;
 }
 
-void OptimizerServer::dispatch() {
+void OptimizerServer::Hub::dispatch() {
     // the checks first: results wait for them
     while (!checks_.empty() && local_ && localBusy_ < localSlots_) {
         ++localBusy_;
         local_->submit({checks_.front()});
         checks_.pop_front();
-        wake();
+        localPoll_.start();
     }
     while (!queue_.empty()) {
         const optim::Candidate c = queue_.front();
@@ -490,7 +703,7 @@ void OptimizerServer::dispatch() {
             ++localBusy_;
             ++stats_.jobsLocal;
             local_->submit({c});
-            wake();
+            localPoll_.start();
             continue;
         }
         Peer* peer = freestWorker();
@@ -505,24 +718,23 @@ void OptimizerServer::dispatch() {
     }
 }
 
-void OptimizerServer::pollLocal(int timeoutMs) {
-    if (!local_ || localBusy_ == 0)
+void OptimizerServer::Hub::pollLocal() {
+    if (!local_ || localBusy_ == 0) {
+        localPoll_.stop();
         return;
-    for (const optim::EvaluationResult& r : local_->collect(timeoutMs)) {
+    }
+    for (const optim::EvaluationResult& r : local_->collect(0)) {
         --localBusy_;
         if (r.id & kCheckBit)
             onCheck(r);
         else
             onResult(r, nullptr);
     }
+    if (localBusy_ == 0)
+        localPoll_.stop();
 }
 
-void OptimizerServer::wake() {
-    if (waiting_)
-        waiting_->quit();
-}
-
-void OptimizerServer::housekeeping() {
+void OptimizerServer::Hub::housekeeping() {
     const qint64 now = clock_.elapsed();
     // clients that do not authenticate in time, or fall silent
     std::vector<std::pair<Connection*, QString>> drop;
@@ -554,7 +766,9 @@ void OptimizerServer::housekeeping() {
     // (the late worker keeps the job on its count until it answers: it is busy with it)
     for (auto it = late.rbegin(); it != late.rend(); ++it) {
         requeue(it->first, nullptr);
-        Q_EMIT jobTimedOut(it->first, it->second);
+        signal([id = it->first, worker = it->second](OptimizerServer* s) {
+            Q_EMIT s->jobTimedOut(id, worker);
+        });
     }
     // nothing else to do: a job that runs far longer than usual runs again elsewhere
     if (queue_.empty() && typicalJobMs_ > 0) {

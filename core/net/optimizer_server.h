@@ -5,8 +5,8 @@
 //
 // Nothing is lost or counted twice: a job lives in the server until its first result comes
 // back; a lost worker's jobs, and jobs past their time-out, go back to the front of the queue;
-// later results of a job are ignored. The server's network work happens inside collect()
-// (and finish()), in the thread that drives the optimization.
+// later results of a job are ignored. The network is served in a thread of the server's own,
+// so the thread that drives the optimization never runs a nested event loop.
 //
 // Workers are verified, not believed: a result is accepted only for a job given to that
 // connection (anything else ends it); with verification on (ServerSettings::verifyFraction),
@@ -22,16 +22,12 @@
 
 #include <QHostAddress>
 #include <QObject>
-#include <QRandomGenerator>
-#include <QTcpServer>
-#include <QTimer>
-#include <deque>
-#include <map>
+#include <atomic>
 #include <memory>
 #include <set>
 #include <vector>
 
-class QEventLoop;
+class QThread;
 
 namespace roombots::net {
 
@@ -67,7 +63,7 @@ struct ServerSettings {
     int probationResults = 8;
     /// How often time-outs are checked.
     int housekeepingMs = 100;
-    /// While local threads are busy, how often collect() looks at them.
+    /// While local threads are busy, how often the network thread looks at them.
     int localPollMs = 2;
 };
 
@@ -87,27 +83,37 @@ struct ServerStats {
 };
 
 /// The optimizer server: hands the candidates submitted to it out to connected workers (and
-/// local threads), and returns their results from collect(). Not thread-safe: use it from the
-/// thread that created it, which must have a Qt event dispatcher (QCoreApplication or QThread).
+/// local threads), and returns their results from collect().
+///
+/// Threads: the network (listening, the connections, heartbeats, time-outs, the local
+/// evaluator) runs in a thread of the server's own, with its own event loop; nothing there
+/// waits for the driver. The driver (submit, collect, outstanding, cancel, publish, finish)
+/// calls from one thread at a time; collect() waits on a condition, never in a nested event
+/// loop. The signals are emitted in the server object's thread: queued there, and also
+/// delivered by collect() when the driver is that thread. The queries (port, workerCount,
+/// remoteThreads, stats, isFinished) may be called from any thread.
 class OptimizerServer : public QObject, public optim::Evaluator {
     Q_OBJECT
 public:
     /// A server for the run of config (bytes sent to every worker, e.g. the XML file).
     /// settings.secret empty is refused unless binding to a loopback address.
     OptimizerServer(QByteArray config, ServerSettings settings, QObject* parent = nullptr);
+    /// Closes every connection and stops the network thread.
     ~OptimizerServer() override;
 
     /// Starts listening. Throws roombots::Error when the address cannot be bound, or when
     /// there is no secret on a non-loopback address.
     void listen();
     /// The port listened on (after listen()).
-    quint16 port() const;
+    quint16 port() const { return port_; }
     /// The settings.
     const ServerSettings& settings() const { return settings_; }
 
     /// Also evaluates on local, at most maxJobs jobs at a time (e.g. a ThreadPoolEvaluator of
     /// maxJobs threads): the checks of verification first, then jobs unless runsJobs is false
-    /// (a local evaluator for checks only). Call before the run.
+    /// (a local evaluator for checks only). Call before the run. From then on local is used
+    /// from the network thread only; a SerialEvaluator would evaluate there and hold up the
+    /// network meanwhile, so give a thread pool.
     void setLocalEvaluator(std::unique_ptr<optim::Evaluator> local, int maxJobs,
                            bool runsJobs = true);
 
@@ -130,11 +136,7 @@ public:
     /// Threads of the authenticated workers connected now.
     int remoteThreads() const;
     /// Counters so far.
-    const ServerStats& stats() const { return stats_; }
-
-    /// Serves events for up to ms milliseconds (e.g. to let workers join before a run, or in
-    /// tests); collect() does this by itself.
-    void processEventsFor(int ms);
+    ServerStats stats() const;
 
 Q_SIGNALS:
     /// A worker or observer authenticated (name as the client gave it, role, threads).
@@ -150,70 +152,22 @@ Q_SIGNALS:
     void workerBanned(const QString& name, const QString& address, quint64 id);
 
 private:
-    struct Peer;
-    struct Job {
-        optim::Candidate candidate;
-        Peer* peer = nullptr;  // nullptr: local
-        qint64 sentMs = 0;
-        qint64 deadlineMs = 0;
-        bool speculated = false;  // already run again elsewhere once
-    };
-    // a remote result waiting for its check
-    struct Held {
-        optim::Evaluation evaluation;
-        Peer* peer = nullptr;  // nullptr once the worker is gone
-    };
+    class Hub;
+    struct Mailbox;
 
-    void onNewConnection();
-    void onMessage(Peer* peer, const Message& m);
-    void onClosed(Peer* peer, const QString& reason);
-    void authenticate(Peer* peer, const Message& m);
-    void onResult(const optim::EvaluationResult& r, Peer* from);
-    void onCheck(const optim::EvaluationResult& r);
-    void deliver(const optim::EvaluationResult& r);
-    bool needsCheck(const Peer* peer);
-    void ban(Peer* peer, quint64 id);
-    void noteDuration(qint64 ms);
-    void housekeeping();
-    void dispatch();
-    bool requeue(quint64 id, const Peer* from);
-    void pollLocal(int timeoutMs);
-    void wake();
-    Peer* freestWorker() const;
-    bool spareCapacity(const Peer* except) const;
+    // runs f in the network thread and waits for it (at once when called from there)
+    template <typename F>
+    void onNetwork(F&& f) const;
+    // delivers the signals queued for this object (the driver in this object's thread)
+    void deliverSignals();
 
-    QByteArray config_;
-    QByteArray configHash_;
     ServerSettings settings_;
-    QTcpServer listener_;
-    QTimer housekeepingTimer_;
-    QElapsedTimer clock_;
-    qint64 lastHeartbeatMs_ = 0;
-    std::vector<std::unique_ptr<Peer>> peers_;
-
-    // jobs: unanswered ids, the queue, the jobs out, the results ready
-    std::set<quint64> unanswered_;
-    std::deque<optim::Candidate> queue_;
-    std::map<quint64, Job> running_;
-    std::vector<optim::EvaluationResult> results_;
-    double typicalJobMs_ = 0;  // running mean of job durations, 0 until one is known
-
-    // verification: results held for their check, the checks to run, who is banned
-    std::map<quint64, Held> held_;
-    std::deque<optim::Candidate> checks_;
-    std::set<QString> banned_;     // "name@address"
-    QRandomGenerator verifyDraw_;  // the share's draw, seeded by the system's generator
-
-    // local evaluation
-    std::unique_ptr<optim::Evaluator> local_;
-    int localSlots_ = 0;
-    int localBusy_ = 0;
-    bool localRunsJobs_ = true;
-
-    std::vector<optim::LogRow> history_;
-    ServerStats stats_;
-    QEventLoop* waiting_ = nullptr;
-    bool finished_ = false;
+    std::unique_ptr<Mailbox> mailbox_;
+    QThread* network_ = nullptr;
+    Hub* hub_ = nullptr;         // lives in network_
+    std::set<quint64> pending_;  // ids submitted and not collected yet (driver only)
+    quint16 port_ = 0;
+    std::atomic<bool> finished_{false};
 };
 
 /// runOptimization() on server, publishing each log row to the observers and announcing the

@@ -1,4 +1,5 @@
-// OptimizerServer, Worker and ObserverClient on loopback, in one thread: the run over the
+// OptimizerServer, Worker and ObserverClient on loopback (the clients in the test's thread,
+// the run driven from a thread of its own, the server in its network thread): the run over the
 // network equals the serial run; lost workers, time-outs, forged, repeated or false results,
 // hoarding and bad clients change nothing; observers see every row.
 #include "core/net/observer_client.h"
@@ -11,8 +12,10 @@
 #include "core/util/error.h"
 
 #include <QSignalSpy>
+#include <QTcpServer>
 #include <QtEndian>
 #include <QtTest>
+#include <future>
 
 using namespace roombots;
 using namespace roombots::net;
@@ -42,6 +45,16 @@ std::unique_ptr<optim::Optimizer> serialRun() {
     optim::SerialEvaluator serial(*calculator);
     optim::runOptimization(*optimizer, serial);
     return optimizer;
+}
+
+// The served run, driven from a thread of its own while this thread serves the clients that
+// live here (workers, fakes, proxies, observers): the driver never serves them.
+optim::RunResult serve(optim::Optimizer& optimizer, OptimizerServer& server) {
+    auto run = std::async(std::launch::async, [&] { return serveOptimization(optimizer, server); });
+    while (run.wait_for(std::chrono::milliseconds(0)) != std::future_status::ready)
+        QTest::qWait(1);
+    QCoreApplication::processEvents();  // (the server's last signals)
+    return run.get();
 }
 
 void compareRuns(const optim::Optimizer& a, const optim::Optimizer& b) {
@@ -215,7 +228,7 @@ private Q_SLOTS:
         a.start();
         b.start();
         auto optimizer = makeRun();
-        serveOptimization(*optimizer, server);
+        serve(*optimizer, server);
         compareRuns(*reference, *optimizer);
         // both took part, and both were told the run is over
         QVERIFY(a.resultsSent() > 0);
@@ -225,6 +238,53 @@ private Q_SLOTS:
         QTRY_COMPARE(bFinished.count(), 1);
         QCOMPARE(server.stats().jobsRequeued, qint64(0));
         QCOMPARE(server.stats().resultsIgnored, qint64(0));
+    }
+
+    void theDriverNeverRunsANestedEventLoop() {
+        // the run driven from this thread, the worker in a thread of its own
+        const auto reference = serialRun();
+        OptimizerServer server(kConfig, serverSettings());
+        server.listen();
+        QSignalSpy joined(&server, &OptimizerServer::clientJoined);
+        QThread workerThread;
+        QObject inWorkerThread;
+        inWorkerThread.moveToThread(&workerThread);
+        workerThread.start();
+        Worker* worker = nullptr;
+        QMetaObject::invokeMethod(
+            &inWorkerThread,
+            [&] {
+                WorkerSettings ws = workerSettings(server.port(), 2);
+                ws.name = QStringLiteral("threaded");
+                worker = new Worker(ws, makeCalculator);
+                worker->start();
+            },
+            Qt::BlockingQueuedConnection);
+        // an event of this thread posted before the run waits for this thread's event loop
+        bool ranDuringTheRun = false;
+        QObject here;
+        QMetaObject::invokeMethod(
+            &here, [&] { ranDuringTheRun = true; }, Qt::QueuedConnection);
+        auto optimizer = makeRun();
+        serveOptimization(*optimizer, server);
+        QVERIFY(!ranDuringTheRun);
+        compareRuns(*reference, *optimizer);
+        // the server's signals still came, in this thread, from collect()
+        QCOMPARE(joined.count(), 1);
+        QCOMPARE(joined.first().at(0).toString(), QStringLiteral("threaded"));
+        int sent = 0;
+        QMetaObject::invokeMethod(
+            &inWorkerThread,
+            [&] {
+                sent = static_cast<int>(worker->resultsSent());
+                delete worker;
+            },
+            Qt::BlockingQueuedConnection);
+        workerThread.quit();
+        workerThread.wait();
+        QCOMPARE(sent, optimizer->evaluations());
+        QCoreApplication::processEvents();
+        QVERIFY(ranDuringTheRun);
     }
 
     void localThreadsAlongsideAWorker() {
@@ -237,7 +297,7 @@ private Q_SLOTS:
         Worker worker(workerSettings(server.port(), 2), makeCalculator);
         worker.start();
         auto optimizer = makeRun();
-        serveOptimization(*optimizer, server);
+        serve(*optimizer, server);
         compareRuns(*reference, *optimizer);
         QVERIFY(server.stats().jobsLocal > 0);
         QCOMPARE(server.stats().jobsLocal + worker.resultsSent(), optimizer->evaluations());
@@ -258,7 +318,7 @@ private Q_SLOTS:
         auto optimizer = makeRun();
         // the dying worker is the only one when the first batch comes
         QTimer::singleShot(0, &good, &Worker::start);
-        serveOptimization(*optimizer, server);
+        serve(*optimizer, server);
         compareRuns(*reference, *optimizer);
         QCOMPARE(dying.jobs.size(), size_t(1));
         QCOMPARE(server.stats().workersLost, qint64(1));
@@ -282,7 +342,7 @@ private Q_SLOTS:
         Worker good(workerSettings(server.port()), makeCalculator);
         QTimer::singleShot(0, &good, &Worker::start);
         auto optimizer = makeRun();
-        serveOptimization(*optimizer, server);
+        serve(*optimizer, server);
         compareRuns(*reference, *optimizer);
         QVERIFY(timedOut.count() >= 1);
         QVERIFY(server.stats().jobsRequeued >= 1);
@@ -314,7 +374,7 @@ private Q_SLOTS:
         Worker good(workerSettings(server.port()), makeCalculator);
         QTimer::singleShot(0, &good, &Worker::start);
         auto optimizer = makeRun();
-        serveOptimization(*optimizer, server);
+        serve(*optimizer, server);
         compareRuns(*reference, *optimizer);
         QVERIFY(optimizer->bestValue() > -1e300);
         QCOMPARE(server.stats().resultsRejected, qint64(1));
@@ -339,7 +399,7 @@ private Q_SLOTS:
         auto optimizer = makeRun();
         QElapsedTimer t;
         t.start();
-        serveOptimization(*optimizer, server);
+        serve(*optimizer, server);
         compareRuns(*reference, *optimizer);
         QCOMPARE(hoarder.jobs.size(), size_t(1));
         QVERIFY(server.stats().jobsSpeculated >= 1);
@@ -375,7 +435,7 @@ private Q_SLOTS:
         Worker good(workerSettings(server.port()), makeCalculator);
         QTimer::singleShot(0, &good, &Worker::start);
         auto optimizer = makeRun();
-        serveOptimization(*optimizer, server);
+        serve(*optimizer, server);
         compareRuns(*reference, *optimizer);
         QCOMPARE(server.stats().workersBanned, qint64(1));
         QCOMPARE(banned.count(), 1);
@@ -398,9 +458,11 @@ private Q_SLOTS:
         QTRY_VERIFY(liar.welcomed);
         auto optimizer = makeRun();
         server.submit(optimizer->ask());
-        // (collect() serves the network and runs the checks)
-        for (int i = 0; i < 200 && !liar.closed; ++i)
-            server.collect(50);
+        // (the server runs the checks in its own thread; this one serves the liar)
+        for (int i = 0; i < 1000 && !liar.closed; ++i) {
+            server.collect(0);
+            QTest::qWait(10);
+        }
         QVERIFY(liar.closed);
         QCOMPARE(server.stats().workersBanned, qint64(1));
         FakeWorker again(server.port(), kSecret, 1, QStringLiteral("liar"));
@@ -423,7 +485,7 @@ private Q_SLOTS:
         a.start();
         b.start();
         auto optimizer = makeRun();
-        serveOptimization(*optimizer, server);
+        serve(*optimizer, server);
         compareRuns(*reference, *optimizer);
         QCOMPARE(server.stats().workersBanned, qint64(0));
         QCOMPARE(a.resultsSent() + b.resultsSent(), optimizer->evaluations());
@@ -461,7 +523,7 @@ private Q_SLOTS:
         Worker worker(ws, makeCalculator);
         worker.start();
         auto optimizer = makeRun();
-        serveOptimization(*optimizer, server);
+        serve(*optimizer, server);
         compareRuns(*reference, *optimizer);
         QVERIFY(proxy.tampered);
         // the tampered connection ended, then the worker came back and did the run
@@ -520,7 +582,7 @@ private Q_SLOTS:
         // the good worker is still there and does the whole run
         QCOMPARE(server.workerCount(), 1);
         auto optimizer = makeRun();
-        serveOptimization(*optimizer, server);
+        serve(*optimizer, server);
         compareRuns(*reference, *optimizer);
         QCOMPARE(good.resultsSent(), optimizer->evaluations());
     }
@@ -564,7 +626,7 @@ private Q_SLOTS:
         QTRY_COMPARE(connected.count(), 1);
         QCOMPARE(observer.config(), kConfig);
         auto optimizer = makeRun();
-        const optim::RunResult r = serveOptimization(*optimizer, server);
+        const optim::RunResult r = serve(*optimizer, server);
         QTRY_COMPARE(finished.count(), 1);
         QCOMPARE(observer.rows().size(), optimizer->log().size());
         QVERIFY(!optimizer->log().empty());
