@@ -9,6 +9,8 @@ add_library(roombots_cpg STATIC
   gait.h gait.cpp
   network.h network.cpp
   serialization.h serialization.cpp
+  distributed_network.h distributed_network.cpp
+  phase_locking.h phase_locking.cpp
 )
 roombots_layer(roombots_cpg core/cpg)
 target_link_libraries(roombots_cpg PUBLIC roombots_util Eigen3::Eigen)

@@ -58,6 +58,10 @@ void checkParamMap(const ParamMap& map, const std::vector<ParamInfo>& infos, con
 
 Network::Network(const NetworkSpec& spec, const NetworkSettings& settings)
     : model_(modelByName(spec.model)), settings_(settings), stride_(model_->stateSize()) {
+    if (settings_.substeps > kMaxSubsteps)
+        throw Error(QStringLiteral("CPG sub-steps must be at most %1, got %2")
+                        .arg(kMaxSubsteps)
+                        .arg(settings_.substeps));
     const Model& m = *model_;
     const std::vector<ParamInfo>& neuronInfos = m.neuronParams();
     const std::vector<ParamInfo>& linkInfos = m.linkParams();
@@ -224,6 +228,8 @@ void Network::reset() {
 }
 
 int Network::substeps(double dt) const {
+    if (settings_.substeps > 0)
+        return settings_.substeps;
     double h = std::numeric_limits<double>::infinity();
     int stiffest = -1;
     for (const int i : local_) {

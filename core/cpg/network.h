@@ -15,7 +15,8 @@
 //
 // Splitting (report section 2.1): several Networks built from the same spec can each integrate a
 // subset of the neurons (setLocalNeurons) and exchange serialized States (serialization.h) once
-// per step. The other parts' neurons are then held at their start-of-step states during a step.
+// per step (DistributedNetwork does it over a bus of modules, with delay and loss). The other
+// parts' neurons are then held at their start-of-step states during a step.
 // With Coupling::StartOfStep the whole network reads every parent that way too, so a split
 // network follows bit-for-bit the trajectory of the whole one. Coupling::Stagewise (default) is
 // the classic RK4 of the whole system (4th order). StartOfStep is 1st order in the couplings:
@@ -52,6 +53,9 @@ enum class Coupling {
 /// How a Network integrates.
 struct NetworkSettings {
     Coupling coupling = Coupling::Stagewise;  ///< see Coupling
+    /// RK4 sub-steps of every step(); 0: as many as the stiffest local neuron needs. Parts of
+    /// a split network use the whole network's count to follow it bit for bit.
+    int substeps = 0;
 };
 
 /// A runnable network of coupled oscillators (see the file comment).
@@ -87,7 +91,7 @@ public:
     /// control steps). Throws Error if dt <= 0, or naming the neuron when it would need more
     /// than kMaxSubsteps.
     void step(double dt);
-    /// The RK4 sub-steps step(dt) takes.
+    /// The RK4 sub-steps step(dt) takes (NetworkSettings::substeps when set).
     int substeps(double dt) const;
     /// Back to the initial state (zero output), time 0, no measured angles.
     void reset();
