@@ -1,5 +1,6 @@
 #include "sim/gait_evaluation.h"
 
+#include "core/cpg/phase_locking.h"
 #include "core/model/config_xml.h"
 #include "core/util/error.h"
 #include "sim/simulation.h"
@@ -24,8 +25,8 @@ GaitResult runOnce(const model::RobotConfig& config, double duration,
         const int steps = static_cast<int>(std::lround(total / sim.controlStep()));
         const int settleSteps = static_cast<int>(std::lround(settle / sim.controlStep()));
         Eigen::Vector3d start = sim.centerOfMass();
-        double squaredError = 0;
-        long long samples = 0;
+        double squaredError = 0, squaredPhaseError = 0;
+        long long samples = 0, phaseSamples = 0;
         for (int i = 0; i < steps; ++i) {
             if (i == settleSteps)
                 start = sim.centerOfMass();
@@ -46,6 +47,11 @@ GaitResult runOnce(const model::RobotConfig& config, double duration,
                         r.idleDeflectionMax, std::abs(servo.angle - pm.joints[j].initialAngle));
                 }
             }
+            if (2 * i >= steps)
+                for (const cpg::LinkPhaseError& e : cpg::linkPhaseErrors(sim.network())) {
+                    squaredPhaseError += e.radians * e.radians;
+                    ++phaseSamples;
+                }
             if (observer)
                 observer(sim);
         }
@@ -56,6 +62,9 @@ GaitResult runOnce(const model::RobotConfig& config, double duration,
         r.joints = sim.physicsModel().hingeCount();
         r.contactsMean = sim.meanContactCount();
         r.trackingErrorRms = samples ? std::sqrt(squaredError / static_cast<double>(samples)) : 0.0;
+        if (phaseSamples > 0)
+            r.phaseErrorRms =
+                std::sqrt(squaredPhaseError / static_cast<double>(phaseSamples)) * 180.0 / M_PI;
         if (r.error.isEmpty()) {
             r.distance = (end - start).head<2>().norm();
             const double measured = r.duration - settle;
@@ -90,7 +99,7 @@ GaitResult evaluateGait(const model::RobotConfig& config, double duration,
     GaitResult total;  // the first trial's counts, the means of the measures
     std::vector<double> distances;
     double wallTime = 0, distance = 0, speed = 0, contacts = 0, squaredError = 0,
-           idleDeflection = 0;
+           idleDeflection = 0, squaredPhaseError = 0;
     for (int k = 0; k < trials; ++k) {
         // the same experiment turned about the vertical: the ground is isotropic
         const double turn = 360.0 * k / trials;  // [deg]
@@ -115,6 +124,7 @@ GaitResult evaluateGait(const model::RobotConfig& config, double duration,
         contacts += r.contactsMean;
         squaredError += r.trackingErrorRms * r.trackingErrorRms;
         idleDeflection = std::max(idleDeflection, r.idleDeflectionMax);
+        squaredPhaseError += r.phaseErrorRms * r.phaseErrorRms;
     }
     total.trialDistances = distances;
     total.wallTime = wallTime;
@@ -124,6 +134,8 @@ GaitResult evaluateGait(const model::RobotConfig& config, double duration,
     total.contactsMean = contacts / trials;
     total.trackingErrorRms = std::sqrt(squaredError / trials);
     total.idleDeflectionMax = idleDeflection;
+    if (total.phaseErrorRms >= 0)  // (measured in one trial, measured in all)
+        total.phaseErrorRms = std::sqrt(squaredPhaseError / trials);
     total.realTimeFactor = total.wallTime > 0 ? trials * total.duration / total.wallTime : 0.0;
     return total;
 }

@@ -36,6 +36,10 @@ struct GaitResult {
     /// all trials), while its servo holds it [rad]; 0 when such joints are rigid. Where it stays
     /// small, idle_joints="rigid" simulates the same robot faster.
     double idleDeflectionMax = 0;
+    /// How well the CPG held the phase relations it declares over the second half of the
+    /// run: the RMS of its effective links' phase errors (cpg/phase_locking.h) [deg]; -1 when
+    /// not measured (not the phase model, or no effective link).
+    double phaseErrorRms = -1;
     std::vector<double> trialDistances;  ///< the distance of each trial [m] (those run)
 };
 

@@ -1,5 +1,6 @@
 #include "sim/simulation.h"
 
+#include "core/cpg/distributed_network.h"
 #include "core/cpg/network.h"
 #include "core/util/error.h"
 #include "sim/ode_thread.h"
@@ -40,6 +41,21 @@ std::vector<bool> rigidJoints(const model::RobotConfig& config) {
             rigid[static_cast<size_t>(m * model::kJointCount + n.joint)] = false;
     }
     return rigid;
+}
+
+std::unique_ptr<cpg::DistributedNetwork> distributedCpg(const model::RobotConfig& config) {
+    const model::RobotDesign& d = config.design;
+    std::vector<int> nodes;
+    for (const cpg::NeuronSpec& n : d.network().neurons)
+        nodes.push_back(d.indexOf(n.module));
+    std::vector<std::pair<int, int>> tree;
+    for (int m = 0; m < d.moduleCount(); ++m)
+        if (d.parentIndex(m) >= 0)
+            tree.push_back({d.parentIndex(m), m});
+    const model::SimulationSettings& s = config.simulation;
+    return std::make_unique<cpg::DistributedNetwork>(
+        d.network(), nodes, d.moduleCount(), tree, s.controlStep,
+        cpg::BusSettings{s.busDelay, s.busLoss, static_cast<quint32>(s.busSeed)});
 }
 
 namespace {
@@ -185,6 +201,8 @@ Simulation::Simulation(const model::RobotConfig& config)
 
     // the CPG, and which neuron drives which joint
     network_ = std::make_unique<cpg::Network>(config_.design.network());
+    if (s.cpg == model::CpgMode::Distributed)
+        bus_ = distributedCpg(config_);
     neuronOfJoint_.assign(model_.joints.size(), -1);
     for (size_t j = 0; j < model_.joints.size(); ++j) {
         const JointModel& jm = model_.joints[j];
@@ -237,6 +255,10 @@ Simulation::Simulation(const model::RobotConfig& config)
 }
 
 Simulation::~Simulation() = default;
+
+const cpg::Network& Simulation::network() const {
+    return bus_ ? bus_->view() : *network_;
+}
 
 void Simulation::readJointAngles() {
     for (size_t j = 0; j < servos_.size(); ++j) {
@@ -318,12 +340,20 @@ void Simulation::step() {
     // the CPG, fed with the measured angles, sets the servo targets
     const double dt = controlStep();
     for (size_t j = 0; j < servos_.size(); ++j)
-        if (neuronOfJoint_[j] >= 0)
-            network_->setMeasuredServoAngle(neuronOfJoint_[j], servos_[j].angle);
-    network_->step(dt);
+        if (neuronOfJoint_[j] >= 0) {
+            if (bus_)
+                bus_->setMeasuredServoAngle(neuronOfJoint_[j], servos_[j].angle);
+            else
+                network_->setMeasuredServoAngle(neuronOfJoint_[j], servos_[j].angle);
+        }
+    if (bus_)
+        bus_->step();
+    else
+        network_->step(dt);
+    const cpg::Network& cpg = network();
     for (size_t j = 0; j < servos_.size(); ++j)
         if (neuronOfJoint_[j] >= 0)
-            servos_[j].target = network_->servoTarget(neuronOfJoint_[j]);
+            servos_[j].target = cpg.servoTarget(neuronOfJoint_[j]);
     // physics, with the servos' P (or PID) loop at the physics rate like Webots'
     try {
         for (int k = 0; k < physicsSteps_; ++k) {

@@ -14,7 +14,8 @@
 
 namespace roombots::cpg {
 class Network;
-}
+class DistributedNetwork;
+}  // namespace roombots::cpg
 
 namespace roombots::sim {
 
@@ -30,6 +31,11 @@ struct ServoState {
 /// The joints (index 3 * module + joint) that config's simulation holds rigid: those no neuron
 /// drives, when its settings' idle_joints is "rigid"; none otherwise.
 std::vector<bool> rigidJoints(const model::RobotConfig& config);
+
+/// config's CPG split over its modules, with the bus of its simulation settings over the
+/// module tree (each module a node, each connection a hop); throws roombots::Error for an
+/// invalid CPG or bus.
+std::unique_ptr<cpg::DistributedNetwork> distributedCpg(const model::RobotConfig& config);
 
 class Simulation {
 public:
@@ -51,8 +57,11 @@ public:
 
     const PhysicsModel& physicsModel() const { return model_; }
     const model::RobotConfig& config() const { return config_; }
-    /// The CPG network driving the servos.
-    const cpg::Network& network() const { return *network_; }
+    /// The CPG network driving the servos (with a distributed CPG: every neuron as its own
+    /// module has it).
+    const cpg::Network& network() const;
+    /// The distributed CPG (settings cpg="distributed"), or null for a central one.
+    const cpg::DistributedNetwork* distributedNetwork() const { return bus_.get(); }
 
     /// Centre of mass of the robot [m].
     Eigen::Vector3d centerOfMass() const;
@@ -92,7 +101,8 @@ private:
     model::RobotConfig config_;
     PhysicsModel model_;
     std::unique_ptr<cpg::Network> network_;
-    std::vector<int> neuronOfJoint_;  // neuron index per joint, -1 if none
+    std::unique_ptr<cpg::DistributedNetwork> bus_;  // with cpg="distributed"
+    std::vector<int> neuronOfJoint_;                // neuron index per joint, -1 if none
 
     struct Ode;
     std::unique_ptr<Ode> ode_;

@@ -65,6 +65,27 @@ SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& set
     addNumber(tr("Contact damping [N s/m]"), &SimulationSettings::contactDamping, 1, 0, 1e7, 1,
               QString());
 
+    cpg_ = new QComboBox(this);
+    cpg_->addItem(tr("One network for the robot"), static_cast<int>(model::CpgMode::Central));
+    cpg_->addItem(tr("Each module its own, over a bus"),
+                  static_cast<int>(model::CpgMode::Distributed));
+    cpg_->setCurrentIndex(std::max(0, cpg_->findData(static_cast<int>(settings.cpg))));
+    cpg_->setToolTip(
+        tr("Distributed: every module integrates its own neurons and hears of the others' "
+           "states only through messages passed between neighbouring modules, as on the real "
+           "robot"));
+    form_->addRow(tr("CPG"), cpg_);
+    addNumber(tr("Bus delay per hop [ms]"), &SimulationSettings::busDelay, 1e3, 0, 10000, 1,
+              tr("Latency of a message between neighbouring modules, rounded up to control "
+                 "steps"));
+    addNumber(tr("Bus loss per hop [%]"), &SimulationSettings::busLoss, 100, 0, 100, 1,
+              tr("Share of the messages a hop loses"));
+    busSeed_ = new QSpinBox(this);
+    busSeed_->setRange(0, 2147483647);
+    busSeed_->setValue(settings.busSeed);
+    busSeed_->setToolTip(tr("Seed of the losses: the same seed, the same run"));
+    form_->addRow(tr("Bus seed"), busSeed_);
+
     auto* hint = new QLabel(tr("A gait's distance depends on the time step and the solver: "
                                "after changing them, use Check convergence in the Simulation "
                                "panel."),
@@ -81,6 +102,8 @@ SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& set
     connect(buttons_, &QDialogButtonBox::accepted, this, &QDialog::accept);
     connect(buttons_, &QDialogButtonBox::rejected, this, &QDialog::reject);
     connect(solver_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+            &SimulationSettingsDialog::check);
+    connect(cpg_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
             &SimulationSettingsDialog::check);
     check();
 }
@@ -110,6 +133,13 @@ SimulationSettings SimulationSettingsDialog::settings() const {
     s.solverIterations = iterations_->value();
     s.idleJoints = static_cast<model::IdleJoints>(idleJoints_->currentData().toInt());
     s.trials = trials_->value();
+    s.cpg = static_cast<model::CpgMode>(cpg_->currentData().toInt());
+    s.busSeed = busSeed_->value();
+    if (s.cpg == model::CpgMode::Central) {
+        // (a central CPG has no bus)
+        s.busDelay = s.busLoss = 0;
+        s.busSeed = 1;
+    }
     return s;
 }
 
@@ -120,10 +150,21 @@ QStringList SimulationSettingsDialog::problems() const {
 void SimulationSettingsDialog::check() {
     iterations_->setEnabled(solver_->currentData().toInt() ==
                             static_cast<int>(model::Solver::QuickStep));
+    const bool bus = cpg_->currentData().toInt() == static_cast<int>(model::CpgMode::Distributed);
+    numberBox(&SimulationSettings::busDelay)->setEnabled(bus);
+    numberBox(&SimulationSettings::busLoss)->setEnabled(bus);
+    busSeed_->setEnabled(bus);
     const QStringList p = problems();
     problem_->setText(p.join(QLatin1Char('\n')));
     problem_->setVisible(!p.isEmpty());
     buttons_->button(QDialogButtonBox::Ok)->setEnabled(p.isEmpty());
+}
+
+QDoubleSpinBox* SimulationSettingsDialog::numberBox(double SimulationSettings::*member) const {
+    for (const NumberField& f : numbers_)
+        if (f.member == member)
+            return f.box;
+    return nullptr;
 }
 
 }  // namespace roombots::widgets

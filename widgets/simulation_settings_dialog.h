@@ -1,6 +1,7 @@
 #pragma once
 // SimulationSettingsDialog: the <simulation> settings of a configuration (duration, time step,
-// solver, idle joints, trials, contacts), checked against the file's rules as they are typed.
+// solver, idle joints, trials, contacts, where the CPG runs and its bus), checked against the
+// file's rules as they are typed.
 
 #include "core/model/config.h"
 
@@ -41,6 +42,7 @@ private:
     void addNumber(const QString& label, double model::SimulationSettings::*member, double scale,
                    double min, double max, int decimals, const QString& tip);
     void check();
+    QDoubleSpinBox* numberBox(double model::SimulationSettings::*member) const;
 
     model::SimulationSettings original_;
     std::vector<NumberField> numbers_;
@@ -48,6 +50,8 @@ private:
     QSpinBox* iterations_ = nullptr;
     QComboBox* idleJoints_ = nullptr;
     QSpinBox* trials_ = nullptr;
+    QComboBox* cpg_ = nullptr;
+    QSpinBox* busSeed_ = nullptr;
     QLabel* problem_ = nullptr;
     QDialogButtonBox* buttons_ = nullptr;
     QFormLayout* form_ = nullptr;

@@ -1,6 +1,7 @@
 // roombots simulate FILE: run one gait evaluation and report what it measured.
 #include "app/cli/cli_util.h"
 #include "app/cli/commands.h"
+#include "core/cpg/distributed_network.h"
 #include "core/cpg/network.h"
 #include "core/model/config_xml.h"
 #include "core/util/files.h"
@@ -90,9 +91,34 @@ int runSimulate(const QStringList& args) {
                        "duration [s], wall_time [s], real_time_factor, time_step [s], "
                        "bodies, joints, contacts_mean, tracking_error_rms [rad], "
                        "idle_deflection_max [rad] (the most a joint no neuron drives turned "
-                       "from its design angle, held by its servo), trials, trial_distances "
-                       "[m]."));
-    parser.addOptions({duration, trials, heading, setting, trace, json});
+                       "from its design angle, held by its servo), phase_error_rms [deg] (how far "
+                       "the links are from their phase biases over the second half, -1 when not "
+                       "measured), cpg, trials, trial_distances [m]; with a distributed CPG also "
+                       "bus_delay [s], bus_loss, bus_messages, bus_lost, bus_bytes, "
+                       "bus_link_age [s] (the mean age of the states the links read)."));
+    const QCommandLineOption cpgMode(
+        QStringLiteral("cpg"),
+        QStringLiteral("Where the CPG runs: central (one network) or distributed (every module "
+                       "its own neurons, states exchanged with its neighbours over the module "
+                       "tree; default: the file's)."),
+        QStringLiteral("MODE"));
+    const QCommandLineOption busDelay(
+        QStringLiteral("bus-delay"),
+        QStringLiteral("Distributed CPG: the latency of one hop between modules in seconds, "
+                       "rounded up to control steps (implies --cpg distributed)."),
+        QStringLiteral("S"));
+    const QCommandLineOption busLoss(
+        QStringLiteral("bus-loss"),
+        QStringLiteral("Distributed CPG: the probability 0..1 that a hop loses a message "
+                       "(implies --cpg distributed)."),
+        QStringLiteral("P"));
+    const QCommandLineOption busSeed(
+        QStringLiteral("bus-seed"),
+        QStringLiteral("Distributed CPG: the seed of the loss draws (implies --cpg "
+                       "distributed)."),
+        QStringLiteral("N"));
+    parser.addOptions(
+        {duration, trials, heading, setting, cpgMode, busDelay, busLoss, busSeed, trace, json});
     const int exit =
         parseOrExit(parser, args,
                     QStringLiteral("Simulates a configuration in ODE with its CPG and prints the "
@@ -119,6 +145,27 @@ int runSimulate(const QStringList& args) {
             return 2;
         }
     }
+    std::optional<model::CpgMode> mode;
+    if (parser.isSet(cpgMode)) {
+        mode = model::choiceFromName<model::CpgMode>(parser.value(cpgMode));
+        if (!mode) {
+            err() << "--cpg: expected one of " << model::choiceNames<model::CpgMode>().join(", ")
+                  << ", got '" << parser.value(cpgMode) << "'\n";
+            return 2;
+        }
+    }
+    const bool busGiven = parser.isSet(busDelay) || parser.isSet(busLoss) || parser.isSet(busSeed);
+    if (busGiven && mode == model::CpgMode::Central) {
+        err() << "--bus-delay, --bus-loss and --bus-seed apply to --cpg distributed only\n";
+        return 2;
+    }
+    const double delay =
+        parser.isSet(busDelay) ? numberOption(parser, QStringLiteral("bus-delay"), 0, 10, &ok) : 0;
+    const double loss =
+        parser.isSet(busLoss) ? numberOption(parser, QStringLiteral("bus-loss"), 0, 1, &ok) : 0;
+    const int seed = parser.isSet(busSeed)
+                         ? intOption(parser, QStringLiteral("bus-seed"), 0, 2147483647, &ok)
+                         : 1;
     if (!ok)
         return 2;
     const QString file = parser.positionalArguments().first();
@@ -129,6 +176,21 @@ int runSimulate(const QStringList& args) {
     }
     if (runs > 0)
         cfg.config->simulation.trials = runs;
+    model::SimulationSettings& settings = cfg.config->simulation;
+    if (mode)
+        settings.cpg = *mode;
+    if (busGiven)
+        settings.cpg = model::CpgMode::Distributed;
+    if (settings.cpg == model::CpgMode::Central) {
+        settings.busDelay = settings.busLoss = 0;
+        settings.busSeed = 1;
+    }
+    if (parser.isSet(busDelay))
+        settings.busDelay = delay;
+    if (parser.isSet(busLoss))
+        settings.busLoss = loss;
+    if (parser.isSet(busSeed))
+        settings.busSeed = seed;
     if (turn != 0)
         *cfg.config = sim::turnedStart(*cfg.config, turn);
     if (chosen) {
@@ -140,9 +202,14 @@ int runSimulate(const QStringList& args) {
         sim::applySetting(*chosen, &cfg.config->simulation);
     }
     TraceWriter writer;
-    sim::StepObserver observer;
-    if (parser.isSet(trace))
-        observer = [&writer](const sim::Simulation& s) { writer.row(s); };
+    std::optional<cpg::BusStats> bus;  // the first trial's
+    const bool tracing = parser.isSet(trace);
+    const sim::StepObserver observer = [&](const sim::Simulation& s) {
+        if (tracing)
+            writer.row(s);
+        if (s.distributedNetwork())
+            bus = s.distributedNetwork()->stats();
+    };
     const sim::GaitResult r = sim::evaluateGait(*cfg.config, seconds, observer);
     if (parser.isSet(trace)) {
         QString error;
@@ -169,6 +236,16 @@ int runSimulate(const QStringList& args) {
         o[QStringLiteral("contacts_mean")] = r.contactsMean;
         o[QStringLiteral("tracking_error_rms")] = r.trackingErrorRms;
         o[QStringLiteral("idle_deflection_max")] = r.idleDeflectionMax;
+        o[QStringLiteral("phase_error_rms")] = r.phaseErrorRms;
+        o[QStringLiteral("cpg")] = model::choiceName(settings.cpg);
+        if (bus) {
+            o[QStringLiteral("bus_delay")] = settings.busDelay;
+            o[QStringLiteral("bus_loss")] = settings.busLoss;
+            o[QStringLiteral("bus_messages")] = static_cast<double>(bus->messagesSent);
+            o[QStringLiteral("bus_lost")] = static_cast<double>(bus->messagesLost);
+            o[QStringLiteral("bus_bytes")] = static_cast<double>(bus->bytesSent);
+            o[QStringLiteral("bus_link_age")] = bus->meanLinkAge;
+        }
         o[QStringLiteral("trials")] = static_cast<int>(r.trialDistances.size());
         QJsonArray distances;
         for (double d : r.trialDistances)
@@ -190,6 +267,14 @@ int runSimulate(const QStringList& args) {
     out() << "  " << r.bodies << " bodies, " << r.joints << " joints, "
           << QString::number(r.contactsMean, 'f', 1) << " contacts per step, servo tracking error "
           << QString::number(r.trackingErrorRms, 'f', 3) << " rad RMS\n";
+    if (r.phaseErrorRms >= 0)
+        out() << "  phase locking: the CPG's links held their phase biases within "
+              << QString::number(r.phaseErrorRms, 'f', 1) << " deg RMS over the second half\n";
+    if (bus)
+        out() << "  distributed CPG: " << bus->messagesSent << " hops ("
+              << QString::number(static_cast<double>(bus->bytesSent) / 1024.0, 'f', 0) << " KiB), "
+              << bus->messagesLost << " lost; the links read states "
+              << QString::number(bus->meanLinkAge * 1e3, 'f', 1) << " ms old on average\n";
     if (r.idleDeflectionMax > 0)
         out() << "  idle joints (no neuron) held by their servos turned up to "
               << QString::number(r.idleDeflectionMax, 'f', 3)

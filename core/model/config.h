@@ -20,6 +20,10 @@ enum class IdleJoints { Servo, Rigid };
 /// The servo's controller: P (like Webots) or PID.
 enum class ServoController { P, Pid };
 
+/// Where the CPG runs: one network for the whole robot, or one per module that learns the
+/// others' states from messages over the module tree (cpg::DistributedNetwork).
+enum class CpgMode { Central, Distributed };
+
 /// The names of a closed choice in the configuration file and on the command line; the enums
 /// are converted to and from text there only.
 template <class E>
@@ -33,6 +37,11 @@ template <>
 struct Choices<IdleJoints> {
     static constexpr std::pair<IdleJoints, const char*> table[] = {{IdleJoints::Servo, "servo"},
                                                                    {IdleJoints::Rigid, "rigid"}};
+};
+template <>
+struct Choices<CpgMode> {
+    static constexpr std::pair<CpgMode, const char*> table[] = {
+        {CpgMode::Central, "central"}, {CpgMode::Distributed, "distributed"}};
 };
 template <>
 struct Choices<ServoController> {
@@ -83,6 +92,14 @@ struct SimulationSettings {
     /// vertical; the evaluation's distance is their mean. Many gaits are chaotic (a tiny change
     /// of the start changes the distance of one run a lot); the mean is what converges.
     int trials = 1;
+    /// Where the CPG runs (file: "central" or "distributed"); distributed, every module
+    /// integrates its own neurons and exchanges their states with its neighbours over a bus
+    /// whose hops take busDelay [s] and lose a message with probability busLoss (draws seeded
+    /// by busSeed). The file gives the bus_ settings with cpg="distributed" only.
+    CpgMode cpg = CpgMode::Central;
+    double busDelay = 0.0;
+    double busLoss = 0.0;
+    int busSeed = 1;
 
     friend bool operator==(const SimulationSettings& a, const SimulationSettings& b) {
         return a.duration == b.duration && a.timeStep == b.timeStep &&
@@ -90,7 +107,8 @@ struct SimulationSettings {
                a.gravity == b.gravity && a.friction == b.friction && a.solver == b.solver &&
                a.solverIterations == b.solverIterations && a.idleJoints == b.idleJoints &&
                a.contactStiffness == b.contactStiffness && a.contactDamping == b.contactDamping &&
-               a.trials == b.trials;
+               a.trials == b.trials && a.cpg == b.cpg && a.busDelay == b.busDelay &&
+               a.busLoss == b.busLoss && a.busSeed == b.busSeed;
     }
 };
 
@@ -109,6 +127,9 @@ inline QStringList simulationSettingsProblems(const SimulationSettings& s) {
         problems << QStringLiteral("settle_time must be less than duration");
     if (!controlStepFits(s.controlStep, s.timeStep))
         problems << QStringLiteral("control_step must be a whole multiple of time_step");
+    if (s.cpg == CpgMode::Central && (s.busDelay != 0 || s.busLoss != 0 || s.busSeed != 1))
+        problems << QStringLiteral(
+            "bus_delay, bus_loss and bus_seed apply to cpg=\"distributed\" only");
     return problems;
 }
 

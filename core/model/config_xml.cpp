@@ -688,10 +688,10 @@ struct Reader {
 
 void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     checkChildren(ctx, n, {});
-    Attributes a(
-        ctx, n,
-        {"duration", "time_step", "control_step", "settle_time", "gravity", "friction", "solver",
-         "solver_iterations", "idle_joints", "contact_stiffness", "contact_damping", "trials"});
+    Attributes a(ctx, n,
+                 {"duration", "time_step", "control_step", "settle_time", "gravity", "friction",
+                  "solver", "solver_iterations", "idle_joints", "contact_stiffness",
+                  "contact_damping", "trials", "cpg", "bus_delay", "bus_loss", "bus_seed"});
     s.duration = a.number("duration", s.duration, 1e-3, 1e5);
     s.timeStep = a.number("time_step", s.timeStep, 1e-5, 0.1);
     s.controlStep = a.number("control_step", s.controlStep, 1e-5, 1.0);
@@ -705,6 +705,10 @@ void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     s.contactStiffness = a.number("contact_stiffness", s.contactStiffness, 1, 1e9);
     s.contactDamping = a.number("contact_damping", s.contactDamping, 0, 1e7);
     s.trials = static_cast<int>(a.integer("trials", s.trials, 1, 1000));
+    s.cpg = a.choice("cpg", s.cpg);
+    s.busDelay = a.number("bus_delay", s.busDelay, 0, 10);
+    s.busLoss = a.number("bus_loss", s.busLoss, 0, 1);
+    s.busSeed = static_cast<int>(a.integer("bus_seed", s.busSeed, 0, 2147483647));
     for (const QString& problem : simulationSettingsProblems(s))
         ctx.error(n, QStringLiteral("<simulation>: ") + problem);
 }
@@ -1030,6 +1034,12 @@ QByteArray writeConfig(const RobotConfig& config) {
     w.writeAttribute(QStringLiteral("contact_stiffness"), num(s.contactStiffness));
     w.writeAttribute(QStringLiteral("contact_damping"), num(s.contactDamping));
     w.writeAttribute(QStringLiteral("trials"), QString::number(s.trials));
+    if (s.cpg != CpgMode::Central) {
+        w.writeAttribute(QStringLiteral("cpg"), choiceName(s.cpg));
+        w.writeAttribute(QStringLiteral("bus_delay"), num(s.busDelay));
+        w.writeAttribute(QStringLiteral("bus_loss"), num(s.busLoss));
+        w.writeAttribute(QStringLiteral("bus_seed"), QString::number(s.busSeed));
+    }
     const ServoSettings& v = config.servo;
     w.writeEmptyElement(QStringLiteral("servo"));
     w.writeAttribute(QStringLiteral("controller"), choiceName(v.controller));

@@ -158,6 +158,12 @@ optim::SettingsMap objectiveBinding(const RobotConfig& config) {
     b[QStringLiteral("contact_stiffness")] = formatSetting(sim.contactStiffness);
     b[QStringLiteral("contact_damping")] = formatSetting(sim.contactDamping);
     b[QStringLiteral("trials")] = QString::number(sim.trials);
+    if (sim.cpg != CpgMode::Central) {
+        b[QStringLiteral("cpg")] = choiceName(sim.cpg);
+        b[QStringLiteral("bus_delay")] = formatSetting(sim.busDelay);
+        b[QStringLiteral("bus_loss")] = formatSetting(sim.busLoss);
+        b[QStringLiteral("bus_seed")] = QString::number(sim.busSeed);
+    }
     b[QStringLiteral("servo_controller")] = choiceName(servo.controller);
     b[QStringLiteral("servo_kp")] = formatSetting(servo.kp);
     b[QStringLiteral("servo_ki")] = formatSetting(servo.ki);

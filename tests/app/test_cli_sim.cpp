@@ -83,6 +83,51 @@ private Q_SLOTS:
         QVERIFY2(bad.err.contains(QStringLiteral("--trials")), qPrintable(bad.err));
     }
 
+    void simulateADistributedCpg() {
+        // every module its own neurons, over a bus with a delay and losses
+        const Run r =
+            cli({QStringLiteral("simulate"), config("quadruped-optimized.xml"),
+                 QStringLiteral("--duration"), QStringLiteral("2"), QStringLiteral("--bus-delay"),
+                 QStringLiteral("0.02"), QStringLiteral("--bus-loss"), QStringLiteral("0.1"),
+                 QStringLiteral("--json")});
+        QCOMPARE(r.exitCode, 0);
+        const QJsonObject o = QJsonDocument::fromJson(r.out).object();
+        QCOMPARE(o.value(QStringLiteral("cpg")).toString(), QStringLiteral("distributed"));
+        QCOMPARE(o.value(QStringLiteral("bus_delay")).toDouble(), 0.02);
+        const double sent = o.value(QStringLiteral("bus_messages")).toDouble();
+        const double lost = o.value(QStringLiteral("bus_lost")).toDouble();
+        QVERIFY(sent > 0);
+        QVERIFY2(lost > 0.05 * sent && lost < 0.15 * sent, qPrintable(QString::number(lost)));
+        // one hop at least: 20 ms old, more for what came further
+        QVERIFY(o.value(QStringLiteral("bus_link_age")).toDouble() >= 0.02);
+        QVERIFY(o.value(QStringLiteral("phase_error_rms")).toDouble() >= 0);
+        // the text says it too
+        const Run text = cli({QStringLiteral("simulate"), config("quadruped-optimized.xml"),
+                              QStringLiteral("--duration"), QStringLiteral("1"),
+                              QStringLiteral("--cpg"), QStringLiteral("distributed")});
+        QCOMPARE(text.exitCode, 0);
+        QVERIFY2(text.outText().contains(QStringLiteral("distributed CPG:")),
+                 qPrintable(text.outText()));
+        QVERIFY2(text.outText().contains(QStringLiteral("0 lost")), qPrintable(text.outText()));
+
+        const Run central =
+            cli({QStringLiteral("simulate"), config("single.xml"), QStringLiteral("--cpg"),
+                 QStringLiteral("central"), QStringLiteral("--bus-loss"), QStringLiteral("0.1")});
+        QCOMPARE(central.exitCode, 2);
+        QVERIFY2(central.err.contains(QStringLiteral("--cpg distributed only")),
+                 qPrintable(central.err));
+        const Run unknown = cli({QStringLiteral("simulate"), config("single.xml"),
+                                 QStringLiteral("--cpg"), QStringLiteral("everywhere")});
+        QCOMPARE(unknown.exitCode, 2);
+        QVERIFY2(
+            unknown.err.contains(QStringLiteral("--cpg: expected one of central, distributed")),
+            qPrintable(unknown.err));
+        const Run loss = cli({QStringLiteral("simulate"), config("single.xml"),
+                              QStringLiteral("--bus-loss"), QStringLiteral("2")});
+        QCOMPARE(loss.exitCode, 2);
+        QVERIFY2(loss.err.contains(QStringLiteral("--bus-loss")), qPrintable(loss.err));
+    }
+
     void convergenceReport() {
         // the mean over headings per setting, its error against the last; the same on 1 or 2
         // threads

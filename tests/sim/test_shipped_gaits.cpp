@@ -4,6 +4,7 @@
 // trot whatever the amplitudes: legs a and c together, b and d half a period later, also with
 // the hips still.
 #include "core/cpg/network.h"
+#include "core/cpg/phase_locking.h"
 #include "core/cpg/phase_oscillator.h"
 #include "core/model/config_xml.h"
 #include "sim/simulation.h"
@@ -40,18 +41,9 @@ std::vector<LinkError> linkErrors(const model::RobotConfig& config) {
         sim.step();
     std::vector<LinkError> out;
     const cpg::Network& net = sim.network();
-    for (int i = 0; i < net.neuronCount(); ++i)
-        for (const cpg::Link& link : net.neuron(i).links) {
-            // a link of a still parent couples nothing; a still child has no phase to keep
-            const double parentAmplitude = net.state(link.from).values[Phase::kR];
-            const double childAmplitude = net.state(i).values[Phase::kR];
-            if (std::abs(parentAmplitude) < 1e-6 || std::abs(childAmplitude) < 1e-6 ||
-                link.values[Phase::kWeight] == 0.0)
-                continue;
-            const double lag = net.state(link.from).values[Phase::kPhi] -
-                               net.state(i).values[Phase::kPhi] - link.values[Phase::kPhaseBias];
-            out.push_back({net.neuron(i).id, net.neuron(link.from).id, wrapDegrees(lag)});
-        }
+    for (const cpg::LinkPhaseError& e : cpg::linkPhaseErrors(net))
+        out.push_back(
+            {net.neuron(e.child).id, net.neuron(e.parent).id, e.radians * 180 / cpg::kPi});
     return out;
 }
 

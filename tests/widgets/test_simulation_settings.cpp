@@ -92,6 +92,37 @@ private Q_SLOTS:
         QVERIFY(!iterations->isEnabled());
     }
 
+    void theCpgCanRunOnEveryModule() {
+        const model::SimulationSettings file = quadruped().simulation;
+        SimulationSettingsDialog dialog(file);
+        auto* cpg = field<QComboBox>(&dialog, QStringLiteral("CPG"));
+        auto* delay = field<QDoubleSpinBox>(&dialog, QStringLiteral("Bus delay per hop [ms]"));
+        auto* loss = field<QDoubleSpinBox>(&dialog, QStringLiteral("Bus loss per hop [%]"));
+        auto* seed = field<QSpinBox>(&dialog, QStringLiteral("Bus seed"));
+        QVERIFY(cpg && delay && loss && seed);
+        // a central CPG has no bus to set
+        QCOMPARE(cpg->currentData().toInt(), int(model::CpgMode::Central));
+        QVERIFY(!delay->isEnabled() && !loss->isEnabled() && !seed->isEnabled());
+        cpg->setCurrentIndex(cpg->findData(int(model::CpgMode::Distributed)));
+        QVERIFY(delay->isEnabled() && loss->isEnabled() && seed->isEnabled());
+        delay->setValue(20);
+        loss->setValue(10);
+        seed->setValue(5);
+        model::SimulationSettings s = dialog.settings();
+        QCOMPARE(s.cpg, model::CpgMode::Distributed);
+        QCOMPARE(s.busDelay, 0.02);
+        QCOMPARE(s.busLoss, 0.1);
+        QCOMPARE(s.busSeed, 5);
+        QVERIFY(dialog.problems().isEmpty());
+        // back to central: the bus goes with it, and the file's rules hold
+        cpg->setCurrentIndex(cpg->findData(int(model::CpgMode::Central)));
+        s = dialog.settings();
+        QCOMPARE(s.busDelay, 0.0);
+        QCOMPARE(s.busLoss, 0.0);
+        QVERIFY(s == file);
+        QVERIFY(okButton(&dialog)->isEnabled());
+    }
+
     void documentChangesThemAsOneUndoStep() {
         widgets::DesignDocument doc;
         doc.reset(quadruped(), QString());
