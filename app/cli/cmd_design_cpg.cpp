@@ -22,7 +22,13 @@ int runDesignCpg(const QStringList& args) {
         QStringList{QStringLiteral("o"), QStringLiteral("output")},
         QStringLiteral("Write the configuration to OUT.xml (default: standard output)."),
         QStringLiteral("OUT.xml"));
-    parser.addOptions({gait, output});
+    const QCommandLineOption maxOpen(
+        QStringLiteral("max-open"),
+        QStringLiteral("At most N open parameters: what symmetry cannot tie is reduced step by "
+                       "step (leg offsets fixed, one amplitude and phase lag per leg, then for "
+                       "all legs, one body amplitude, then none); 0: no limit (default 10)."),
+        QStringLiteral("N"), QStringLiteral("10"));
+    parser.addOptions({gait, maxOpen, output});
     const int exit = parseOrExit(
         parser, args,
         QStringLiteral("Generates a phase-oscillator CPG for a robot from its structure: "
@@ -41,6 +47,10 @@ int runDesignCpg(const QStringList& args) {
               << "' (known: " << symmetry::cpgGaitNames().join(QStringLiteral(", ")) << ")\n";
         return 2;
     }
+    bool ok = true;
+    settings.maxOpenParameters = intOption(parser, QStringLiteral("max-open"), 0, 1000000, &ok);
+    if (!ok)
+        return 2;
     const QString file = parser.positionalArguments().first();
     const model::ConfigReadResult r = model::readConfigFile(file);
     if (!r.config) {
@@ -67,7 +77,12 @@ int runDesignCpg(const QStringList& args) {
     }
     out() << parser.value(output) << ": " << config.design.network().neurons.size() << " neurons, "
           << design.legs.size() << (design.chain ? " chain" : " legs") << ", gait " << design.gait
-          << ", " << design.openParameterCount << " open parameters\n";
+          << ", " << design.openParameterCount << " open parameters";
+    if (design.reduction > 0)
+        out() << " ("
+              << symmetry::reductionSteps().mid(0, design.reduction).join(QStringLiteral("; "))
+              << ")";
+    out() << "\n";
     out().flush();
     return 0;
 }

@@ -243,7 +243,47 @@ std::vector<int> drivenJoints(const StructuralGraph& graph, const RootedTree& tr
     return joints;
 }
 
+namespace {
+
+// the reductions of the open parameters, in the order they are made (see reductionSteps)
+enum Reduction {
+    kFullDesign = 0,
+    kLegOffsetsFixed = 1,    // leg offsets fixed at the symmetric posture
+    kOnePerLegChain = 2,     // one amplitude and one phase lag per leg group
+    kOneForAllLegs = 3,      // every leg group shares them
+    kOneBodyAmplitude = 4,   // one body amplitude, body chain biases fixed
+    kBodyAmplitudeFixed = 5  // the body's amplitude fixed at its start value
+};
+
+CpgDesign designAt(const model::RobotDesign& input, const CpgDesignSettings& s, int level);
+
+}  // namespace
+
+QStringList reductionSteps() {
+    return {QStringLiteral("leg offsets fixed at the most symmetric posture"),
+            QStringLiteral("one amplitude and one phase lag per leg group"),
+            QStringLiteral("one amplitude and one phase lag for all legs"),
+            QStringLiteral("one body amplitude, the biases along the body fixed"),
+            QStringLiteral("the body amplitude fixed")};
+}
+
 CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s) {
+    if (s.maxOpenParameters < 0)
+        throw Error(QStringLiteral("CPG design: the most open parameters must be >= 0 (0: no "
+                                   "limit), got %1")
+                        .arg(s.maxOpenParameters));
+    CpgDesign out = designAt(input, s, kFullDesign);
+    for (int level = kLegOffsetsFixed;
+         s.maxOpenParameters > 0 && out.openParameterCount > s.maxOpenParameters &&
+         level <= kBodyAmplitudeFixed;
+         ++level)
+        out = designAt(input, s, level);
+    return out;
+}
+
+namespace {
+
+CpgDesign designAt(const model::RobotDesign& input, const CpgDesignSettings& s, int level) {
     if (!cpgGaitNames().contains(s.gait))
         throw Error(QStringLiteral("unknown gait '%1' (known: %2)")
                         .arg(s.gait, cpgGaitNames().join(QStringLiteral(", "))));
@@ -253,6 +293,7 @@ CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s)
             QStringLiteral("CPG design: frequency bounds must be 0 < min <= max, "
                            "amplitude bounds and offset range >= 0"));
     CpgDesign out;
+    out.reduction = level;
     out.analysis = analyzeStructure(input, s.posture);
     const StructureAnalysis& a = out.analysis;
     const StructuralGraph& g = a.graph;
@@ -472,11 +513,18 @@ CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s)
                     std::find(leg.begin(), leg.end(), joints_[k].module) - leg.begin());
                 const bool flip = turned[static_cast<size_t>(l)][pos] && joints_[k].joint != 1;
                 NeuronSpec ns = neuron(joints_[k].module, joints_[k].joint, flip ? -1.0 : 1.0);
-                const QString key = k == 0 ? group : group + QStringLiteral(".n%1").arg(k + 1);
+                // a parameter per joint of the group, or (reduced) one per group or leg
+                const QString base = level >= kOneForAllLegs ? QStringLiteral("leg") : group;
+                const QString key =
+                    level >= kOnePerLegChain
+                        ? base
+                        : (k == 0 ? group : group + QStringLiteral(".n%1").arg(k + 1));
                 ns.params[QStringLiteral("amplitude")] = openParam(
                     s.legAmplitude, 0, s.maxLegAmplitude, key + QStringLiteral(".amplitude"));
-                ns.params[QStringLiteral("offset")] = openParam(
-                    0, -s.legOffsetRange, s.legOffsetRange, key + QStringLiteral(".offset"));
+                ns.params[QStringLiteral("offset")] =
+                    level >= kLegOffsetsFixed ? fixed(0)
+                                              : openParam(0, -s.legOffsetRange, s.legOffsetRange,
+                                                          key + QStringLiteral(".offset"));
                 if (k > 0)
                     ns.links.push_back(
                         makeLink(neuronId(g, joints_[k - 1].module, joints_[k - 1].joint),
@@ -522,9 +570,12 @@ CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s)
                 const auto sign = bodySign.find({m, j});
                 NeuronSpec ns = neuron(m, j, sign == bodySign.end() ? 1.0 : sign->second);
                 ns.params[QStringLiteral("amplitude")] =
-                    openParam(s.bodyAmplitude, 0, s.maxBodyAmplitude,
-                              j == 1 ? QStringLiteral("body.amplitude_centre")
-                                     : QStringLiteral("body.amplitude"));
+                    level >= kBodyAmplitudeFixed
+                        ? fixed(s.bodyAmplitude)
+                        : openParam(s.bodyAmplitude, 0, s.maxBodyAmplitude,
+                                    j == 1 && level < kOneBodyAmplitude
+                                        ? QStringLiteral("body.amplitude_centre")
+                                        : QStringLiteral("body.amplitude"));
                 ns.params[QStringLiteral("offset")] = fixed(0);
                 ns.servoOffset = a.posture.joints[static_cast<size_t>(m)][static_cast<size_t>(j)];
                 // (the body follows the legs a quarter period behind, fixed, as the report's
@@ -532,7 +583,7 @@ CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s)
                 // along the body chain are open)
                 if (!previous.isEmpty())
                     ns.links.push_back(makeLink(
-                        previous, firstBody
+                        previous, firstBody || level >= kOneBodyAmplitude
                                       ? fixed(90)
                                       : openParam(90, -180, 180, QStringLiteral("body_bias"))));
                 firstBody = false;
@@ -558,20 +609,27 @@ CpgDesign designCpg(const model::RobotDesign& input, const CpgDesignSettings& s)
     return out;
 }
 
+}  // namespace
+
 model::RobotConfig withDesignedCpg(const model::RobotConfig& config,
                                    const CpgDesignSettings& settings, CpgDesign* designOut) {
     CpgDesign d = designCpg(config.design, settings);
     model::RobotConfig c = config;
     c.design = d.design;
-    c.description = QStringLiteral(
-                        "Generated CPG (report section 4.2.3): %1 neurons, %2 %3, gait %4, body "
-                        "at the most symmetric posture, %5 open parameters. %6")
-                        .arg(c.design.network().neurons.size())
-                        .arg(d.legs.size())
-                        .arg(d.chain ? QStringLiteral("chain") : QStringLiteral("legs"))
-                        .arg(d.gait)
-                        .arg(d.openParameterCount)
-                        .arg(config.description)
+    const QString reduced =
+        d.reduction > 0
+            ? QStringLiteral(" (") +
+                  reductionSteps().mid(0, d.reduction).join(QStringLiteral("; ")) + QLatin1Char(')')
+            : QString();
+    c.description = (QStringLiteral("Generated CPG (report section 4.2.3): %1 neurons, %2 %3, "
+                                    "gait %4, body at the most symmetric posture, %5 open "
+                                    "parameters")
+                         .arg(c.design.network().neurons.size())
+                         .arg(d.legs.size())
+                         .arg(d.chain ? QStringLiteral("chain") : QStringLiteral("legs"))
+                         .arg(d.gait)
+                         .arg(d.openParameterCount) +
+                     reduced + QStringLiteral(". ") + config.description)
                         .trimmed();
     if (designOut)
         *designOut = std::move(d);

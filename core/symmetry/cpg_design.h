@@ -30,7 +30,17 @@ struct CpgDesignSettings {
     double bodyAmplitude = 10;     ///< start value of body amplitudes [deg]
     double maxBodyAmplitude = 30;  ///< body amplitudes are open in [0, this] [deg]
     PostureSettings posture;       ///< for the analysis (the symmetric posture)
+    /// At most this many open parameters (0: no limit): what symmetry cannot tie is reduced
+    /// step by step (reductionSteps()) until the design fits. The report kept <= 10 for its
+    /// runs: a search space small enough for online learning.
+    int maxOpenParameters = 10;
 };
+
+/// The reductions designCpg() makes, in order, when a design has more open parameters than
+/// CpgDesignSettings::maxOpenParameters: the k-th is made only after the ones before it did
+/// not suffice. With all of them a design has at most 4 open parameters (frequency, one leg
+/// amplitude, one leg phase lag, one body amplitude or a chain's wave parameters).
+QStringList reductionSteps();
 
 /// The gait names designCpg() accepts.
 QStringList cpgGaitNames();
@@ -53,6 +63,7 @@ struct CpgDesign {
     bool chain = false;          ///< true when the robot is a path driven by one travelling wave
     model::RobotDesign design;   ///< the input with the symmetric posture and the network
     int openParameterCount = 0;  ///< dimensions of model::openParameters(design)
+    int reduction = 0;           ///< how many of reductionSteps() were made
 };
 
 /// Designs a CPG for design. Throws roombots::Error with a message naming the problem when the

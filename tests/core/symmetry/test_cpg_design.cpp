@@ -5,6 +5,7 @@
 #include "core/model/cpg_edit.h"
 #include "core/model/parameters.h"
 #include "core/symmetry/cpg_design.h"
+#include "core/util/error.h"
 #include "symmetry_test_util.h"
 
 #include <QtTest>
@@ -275,6 +276,57 @@ private Q_SLOTS:
             QVERIFY(c.design.check().ok());
             cpg::Network net(c.design.network());  // builds without error
             QVERIFY(net.neuronCount() > 0);
+        }
+    }
+
+    // what symmetry cannot tie is reduced until at most 10 parameters are open (the report's
+    // runs), on random robots of 5 to 11 modules; without the limit many open more
+    void atMostTenOpenParametersForAnyRobot() {
+        int unreduced = 0, beyondTen = 0, reduced = 0, robots = 0;
+        for (unsigned seed = 1; seed <= 40; ++seed) {
+            const model::RobotDesign d = symtest::randomTree(5 + static_cast<int>(seed % 7), seed);
+            CpgDesignSettings unlimited;
+            unlimited.maxOpenParameters = 0;
+            CpgDesign full;
+            try {
+                full = designCpg(d, unlimited);
+            } catch (const Error&) {
+                continue;  // (no joint qualifies: nothing to reduce)
+            }
+            ++robots;
+            unreduced = std::max(unreduced, full.openParameterCount);
+            QCOMPARE(full.reduction, 0);
+            const CpgDesign limited = designCpg(d);
+            QVERIFY2(
+                limited.openParameterCount <= 10 && limited.openParameterCount >= 1,
+                qPrintable(
+                    QStringLiteral("seed %1: %2 open").arg(seed).arg(limited.openParameterCount)));
+            QVERIFY(limited.design.check().ok());
+            // the same neurons, only fewer of their parameters open
+            QCOMPARE(neuronJoints(limited.design.network()), neuronJoints(full.design.network()));
+            if (full.openParameterCount > 10) {
+                ++beyondTen;
+                QVERIFY(limited.reduction > 0);
+                ++reduced;
+            } else {
+                QCOMPARE(limited.reduction, 0);
+                QCOMPARE(limited.openParameterCount, full.openParameterCount);
+            }
+            // the tightest limit goes through every step
+            CpgDesignSettings three;
+            three.maxOpenParameters = 3;
+            const CpgDesign smallest = designCpg(d, three);
+            QVERIFY(smallest.openParameterCount <= 4);
+        }
+        QVERIFY(robots >= 30);
+        QVERIFY2(beyondTen >= 5, qPrintable(QString::number(beyondTen)));
+        QVERIFY(unreduced > 10);
+        QCOMPARE(reduced, beyondTen);
+        // the report's robots keep their sharing by symmetry alone
+        for (const char* name : {"quadruped", "hexapod", "snake"}) {
+            CpgDesign design;
+            withDesignedCpg(symtest::config(name), {}, &design);
+            QCOMPARE(design.reduction, 0);
         }
     }
 
