@@ -12,7 +12,7 @@ namespace roombots::sim {
 
 namespace {
 
-// one run of config from its own start
+// one run of config from its own start (from rest with settle_time="auto")
 GaitResult runOnce(const model::RobotConfig& config, double duration,
                    const StepObserver& observer) {
     GaitResult r;
@@ -20,6 +20,12 @@ GaitResult runOnce(const model::RobotConfig& config, double duration,
     clock.start();
     try {
         Simulation sim(config);
+        if (config.simulation.settleAuto) {
+            r.restTime = comeToRest(sim, observer);
+            if (sim.instability())
+                throw Error(*sim.instability());
+        }
+        const double rest = sim.time();
         const double total = duration > 0 ? duration : config.simulation.duration;
         const double settle = std::min(config.simulation.settleTime, total);
         const int steps = static_cast<int>(std::lround(total / sim.controlStep()));
@@ -56,7 +62,7 @@ GaitResult runOnce(const model::RobotConfig& config, double duration,
                 observer(sim);
         }
         const Eigen::Vector3d end = sim.centerOfMass();
-        r.duration = sim.time();
+        r.duration = sim.time() - rest;
         r.timeStep = sim.timeStep();
         r.bodies = static_cast<int>(sim.physicsModel().bodies.size());
         r.joints = sim.physicsModel().hingeCount();
@@ -82,6 +88,31 @@ GaitResult runOnce(const model::RobotConfig& config, double duration,
 }
 
 }  // namespace
+
+bool RestDetector::update(const Simulation& sim) {
+    constexpr double kQuietSpeed = 0.005;  // [m/s]
+    constexpr double kQuietSpin = 0.05;    // [rad/s]
+    constexpr double kQuietTime = 0.1;     // [s]
+    if (atRest_)
+        return true;
+    const bool quiet = sim.maxBodySpeed() < kQuietSpeed && sim.maxBodySpin() < kQuietSpin;
+    quietSteps_ = quiet ? quietSteps_ + 1 : 0;
+    atRest_ = quietSteps_ * sim.controlStep() >= kQuietTime - 1e-9 ||
+              sim.time() >= model::kMaxRestTime - 1e-9;
+    return atRest_;
+}
+
+double comeToRest(Simulation& sim, const StepObserver& observer) {
+    RestDetector rest;
+    const double start = sim.time();
+    while (!rest.atRest() && !sim.instability()) {
+        sim.hold();
+        if (observer)
+            observer(sim);
+        rest.update(sim);
+    }
+    return sim.time() - start;
+}
 
 model::RobotConfig turnedStart(const model::RobotConfig& config, double degrees) {
     model::RobotConfig turned = config;

@@ -20,11 +20,14 @@ class Simulation;
 /// What one evaluation measured (with several trials: their mean). SI units.
 struct GaitResult {
     bool ok = false;
-    QString error;                ///< why it failed (invalid CPG, instability), when !ok
-    double distance = 0;          ///< horizontal distance of the centre of mass [m]
-    double speed = 0;             ///< distance / measured time [m/s]
-    double objective = 1;         ///< 1 / (1 + distance)
-    double duration = 0;          ///< simulated time of one trial [s]
+    QString error;         ///< why it failed (invalid CPG, instability), when !ok
+    double distance = 0;   ///< horizontal distance of the centre of mass [m]
+    double speed = 0;      ///< distance / measured time [m/s]
+    double objective = 1;  ///< 1 / (1 + distance)
+    double duration = 0;   ///< simulated time of one trial's gait [s]
+    /// With settle_time="auto": the time the robot took to come to rest before its gait
+    /// (of the first trial) [s]; 0 otherwise.
+    double restTime = 0;
     double wallTime = 0;          ///< of all trials [s]
     double realTimeFactor = 0;    ///< simulated time of all trials / wall time
     double timeStep = 0;          ///< physics step [s]
@@ -45,6 +48,24 @@ struct GaitResult {
 
 /// Called after every control step (for traces and live views).
 using StepObserver = std::function<void(const Simulation&)>;
+
+/// Tells when a robot held still (Simulation::hold()) has come to rest: every body slower
+/// than 5 mm/s and 0.05 rad/s for 0.1 s, or model::kMaxRestTime at the latest (a robot that
+/// keeps rocking starts its gait anyway).
+class RestDetector {
+public:
+    /// After each held step: true once the robot is at rest (and from then on).
+    bool update(const Simulation& sim);
+    bool atRest() const { return atRest_; }
+
+private:
+    int quietSteps_ = 0;
+    bool atRest_ = false;
+};
+
+/// Holds sim still until it has come to rest (RestDetector); observer sees every step.
+/// Returns the time it took [s].
+double comeToRest(Simulation& sim, const StepObserver& observer = {});
 
 /// config with its start turned by degrees about the vertical (the yaw of its root pose): as
 /// the ground is isotropic, the same experiment.

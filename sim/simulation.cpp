@@ -334,11 +334,7 @@ void Simulation::physicsStep() {
     ++physicsStepCount_;
 }
 
-void Simulation::step() {
-    if (instability_)
-        return;
-    // the CPG, fed with the measured angles, sets the servo targets
-    const double dt = controlStep();
+void Simulation::stepCpg(double dt) {
     for (size_t j = 0; j < servos_.size(); ++j)
         if (neuronOfJoint_[j] >= 0) {
             if (bus_)
@@ -354,6 +350,30 @@ void Simulation::step() {
     for (size_t j = 0; j < servos_.size(); ++j)
         if (neuronOfJoint_[j] >= 0)
             servos_[j].target = cpg.servoTarget(neuronOfJoint_[j]);
+}
+
+void Simulation::step() {
+    advance(true);
+}
+
+void Simulation::hold() {
+    advance(false);
+}
+
+void Simulation::advance(bool cpg) {
+    if (instability_)
+        return;
+    // the CPG, fed with the measured angles, sets the servo targets
+    const double dt = controlStep();
+    if (cpg) {
+        stepCpg(dt);
+    } else {
+        // held: the servos at the CPG's targets of now (the posture its gait starts from)
+        const cpg::Network& net = network();
+        for (size_t j = 0; j < servos_.size(); ++j)
+            if (neuronOfJoint_[j] >= 0)
+                servos_[j].target = net.servoTarget(neuronOfJoint_[j]);
+    }
     // physics, with the servos' P (or PID) loop at the physics rate like Webots'
     try {
         for (int k = 0; k < physicsSteps_; ++k) {
@@ -436,6 +456,15 @@ double Simulation::meanContactCount() const {
     return physicsStepCount_
                ? static_cast<double>(contactSum_) / static_cast<double>(physicsStepCount_)
                : 0.0;
+}
+
+double Simulation::maxBodySpin() const {
+    double best = 0;
+    for (dBodyID b : ode_->bodies) {
+        const dReal* w = dBodyGetAngularVel(b);
+        best = std::max(best, std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]));
+    }
+    return best;
 }
 
 double Simulation::maxBodySpeed() const {

@@ -47,6 +47,9 @@ public:
 
     /// Advances one control step: CPG, servo targets, then the physics steps it holds.
     void step();
+    /// Advances one control step with the CPG paused: the servos keep their targets (the
+    /// CPG's starting ones at first), the physics runs. Used to let a robot come to rest.
+    void hold();
 
     /// Simulated time [s].
     double time() const { return time_; }
@@ -88,12 +91,16 @@ public:
 
     /// Largest linear speed of any body [m/s].
     double maxBodySpeed() const;
+    /// Largest angular speed of any body [rad/s].
+    double maxBodySpin() const;
 
     /// Adds the velocity v [m/s] to every body (a push, for experiments and tests).
     void push(const Eigen::Vector3d& v);
 
 private:
     void physicsStep();
+    void advance(bool cpg);
+    void stepCpg(double dt);
     void updateServos(double dt);
     void readJointAngles();
     void checkStability();

@@ -1,5 +1,6 @@
 #include "widgets/simulation_settings_dialog.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
@@ -26,6 +27,13 @@ SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& set
               tr("Simulated time of one evaluation"));
     addNumber(tr("Settle time [s]"), &SimulationSettings::settleTime, 1, 0, 1e5, 3,
               tr("Time before the distance is measured"));
+    fromRest_ = new QCheckBox(tr("Let the robot come to rest first"), this);
+    fromRest_->setChecked(settings.settleAuto);
+    fromRest_->setToolTip(
+        tr("Hold the robot still until it rests on the ground (at most %1 s), then start the "
+           "gait and measure the distance from there: falling is not walking")
+            .arg(model::kMaxRestTime));
+    form_->addRow(tr("Start from rest"), fromRest_);
     addNumber(tr("Time step [ms]"), &SimulationSettings::timeStep, 1e3, 0.01, 100, 3,
               tr("Physics step; it must divide the control step"));
     addNumber(tr("Control step [ms]"), &SimulationSettings::controlStep, 1e3, 0.01, 1000, 3,
@@ -105,6 +113,7 @@ SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& set
             &SimulationSettingsDialog::check);
     connect(cpg_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
             &SimulationSettingsDialog::check);
+    connect(fromRest_, &QCheckBox::toggled, this, &SimulationSettingsDialog::check);
     check();
 }
 
@@ -133,6 +142,9 @@ SimulationSettings SimulationSettingsDialog::settings() const {
     s.solverIterations = iterations_->value();
     s.idleJoints = static_cast<model::IdleJoints>(idleJoints_->currentData().toInt());
     s.trials = trials_->value();
+    s.settleAuto = fromRest_->isChecked();
+    if (s.settleAuto)
+        s.settleTime = 0;
     s.cpg = static_cast<model::CpgMode>(cpg_->currentData().toInt());
     s.busSeed = busSeed_->value();
     if (s.cpg == model::CpgMode::Central) {
@@ -154,6 +166,7 @@ void SimulationSettingsDialog::check() {
     numberBox(&SimulationSettings::busDelay)->setEnabled(bus);
     numberBox(&SimulationSettings::busLoss)->setEnabled(bus);
     busSeed_->setEnabled(bus);
+    numberBox(&SimulationSettings::settleTime)->setEnabled(!fromRest_->isChecked());
     const QStringList p = problems();
     problem_->setText(p.join(QLatin1Char('\n')));
     problem_->setVisible(!p.isEmpty());

@@ -8,6 +8,7 @@
 #include <QDialog>
 #include <vector>
 
+class QCheckBox;
 class QComboBox;
 class QDialogButtonBox;
 class QDoubleSpinBox;
@@ -51,6 +52,7 @@ private:
     QComboBox* idleJoints_ = nullptr;
     QSpinBox* trials_ = nullptr;
     QComboBox* cpg_ = nullptr;
+    QCheckBox* fromRest_ = nullptr;
     QSpinBox* busSeed_ = nullptr;
     QLabel* problem_ = nullptr;
     QDialogButtonBox* buttons_ = nullptr;

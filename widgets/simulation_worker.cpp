@@ -2,6 +2,7 @@
 
 #include "core/cpg/network.h"
 #include "core/util/error.h"
+#include "sim/gait_evaluation.h"
 #include "sim/simulation.h"
 
 #include <QTimer>
@@ -48,6 +49,7 @@ void SimulationWorker::load(const model::RobotConfig& config) {
     }
     startCom_ = simulation_->centerOfMass();
     duration_ = config.simulation.duration;
+    rest_.reset(config.simulation.settleAuto ? new sim::RestDetector : nullptr);
     send(true);
 }
 
@@ -128,13 +130,23 @@ void SimulationWorker::tick() {
 }
 
 void SimulationWorker::advance() {
-    simulation_->step();
+    if (rest_) {
+        simulation_->hold();
+        if (rest_->update(*simulation_)) {
+            // at rest: the gait starts now, for the whole duration
+            rest_.reset();
+            startCom_ = simulation_->centerOfMass();
+            duration_ += simulation_->time();
+        }
+    } else {
+        simulation_->step();
+    }
     ++steps_;
     // the joint values of this control step
     const sim::Simulation& s = *simulation_;
     TraceSample sample;
     sample.time = s.time();
-    sample.distance = horizontal(s.centerOfMass(), startCom_);
+    sample.distance = rest_ ? 0.0 : horizontal(s.centerOfMass(), startCom_);
     const auto& servos = s.servos();
     sample.targets.reserve(servos.size());
     sample.angles.reserve(servos.size());
@@ -158,7 +170,7 @@ void SimulationWorker::send(bool force) {
     snap.time = s.time();
     snap.partPoses = s.partPoses();
     snap.centerOfMass = s.centerOfMass();
-    snap.distance = horizontal(snap.centerOfMass, startCom_);
+    snap.distance = rest_ ? 0.0 : horizontal(snap.centerOfMass, startCom_);
     snap.steps = steps_;
     snap.samples = std::move(pending_);
     pending_.clear();

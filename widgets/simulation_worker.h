@@ -4,7 +4,8 @@
 // duration, and sends what a view needs (part poses, time, servo targets and angles, neuron
 // outputs, centre of mass) as snapshots by queued signals, one at a time: while the receiver
 // has not taken the last one, the samples of the steps since pile up in the next. The GUI
-// never touches the simulation itself.
+// never touches the simulation itself. With settle_time="auto" the robot is first held still
+// until it has come to rest (as an evaluation does); the distance counts from there.
 
 #include "core/model/config.h"
 #include "core/model/kinematics.h"
@@ -20,7 +21,8 @@ class QTimer;
 
 namespace roombots::sim {
 class Simulation;
-}
+class RestDetector;
+}  // namespace roombots::sim
 
 namespace roombots::widgets {
 
@@ -91,6 +93,8 @@ private:
     double wallStartSim_ = 0;  // simulated time when the wall clock was started [s]
     double speed_ = 1.0;
     double duration_ = 0;  // the run ends at this simulated time [s]
+    // settle_time="auto": held still until at rest, then the gait and the distance start
+    std::unique_ptr<sim::RestDetector> rest_;
     qint64 steps_ = 0;
     Eigen::Vector3d startCom_ = Eigen::Vector3d::Zero();
     std::vector<TraceSample> pending_;

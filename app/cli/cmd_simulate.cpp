@@ -91,7 +91,9 @@ int runSimulate(const QStringList& args) {
                        "duration [s], wall_time [s], real_time_factor, time_step [s], "
                        "bodies, joints, contacts_mean, tracking_error_rms [rad], "
                        "idle_deflection_max [rad] (the most a joint no neuron drives turned "
-                       "from its design angle, held by its servo), phase_error_rms [deg] (how far "
+                       "from its design angle, held by its servo), rest_time [s] (with "
+                       "settle_time=\"auto\": how long the robot took to come to rest before "
+                       "its gait), phase_error_rms [deg] (how far "
                        "the links are from their phase biases over the second half, -1 when not "
                        "measured), cpg, trials, trial_distances [m]; with a distributed CPG also "
                        "bus_delay [s], bus_loss, bus_messages, bus_lost, bus_bytes, "
@@ -237,6 +239,7 @@ int runSimulate(const QStringList& args) {
         o[QStringLiteral("tracking_error_rms")] = r.trackingErrorRms;
         o[QStringLiteral("idle_deflection_max")] = r.idleDeflectionMax;
         o[QStringLiteral("phase_error_rms")] = r.phaseErrorRms;
+        o[QStringLiteral("rest_time")] = r.restTime;
         o[QStringLiteral("cpg")] = model::choiceName(settings.cpg);
         if (bus) {
             o[QStringLiteral("bus_delay")] = settings.busDelay;
@@ -267,6 +270,9 @@ int runSimulate(const QStringList& args) {
     out() << "  " << r.bodies << " bodies, " << r.joints << " joints, "
           << QString::number(r.contactsMean, 'f', 1) << " contacts per step, servo tracking error "
           << QString::number(r.trackingErrorRms, 'f', 3) << " rad RMS\n";
+    if (r.restTime > 0)
+        out() << "  came to rest in " << QString::number(r.restTime, 'f', 2)
+              << " s before its gait; the distance counts from there\n";
     if (r.phaseErrorRms >= 0)
         out() << "  phase locking: the CPG's links held their phase biases within "
               << QString::number(r.phaseErrorRms, 'f', 1) << " deg RMS over the second half\n";

@@ -74,14 +74,22 @@ QStringList choiceNames() {
     return names;
 }
 
+/// The longest a robot is given to come to rest before its gait starts (settle_time="auto") [s].
+inline constexpr double kMaxRestTime = 3.0;
+
 /// Simulation settings. SI units: seconds, metres per second squared.
 struct SimulationSettings {
     double duration = 30.0;     ///< simulated time of one evaluation [s]
     double timeStep = 0.001;    ///< physics step [s]
     double controlStep = 0.01;  ///< CPG and servo-command period [s]; a multiple of timeStep
     double settleTime = 0.0;    ///< time before the distance is measured [s]
-    double gravity = 9.81;      ///< magnitude of gravity, pointing down [m/s^2]
-    double friction = 1.0;      ///< Coulomb friction coefficient with the ground and between parts
+    /// Distance from rest (file: settle_time="auto", the default of a file that gives none):
+    /// the robot first comes to rest on the ground with its servos holding the CPG's
+    /// starting targets (at most kMaxRestTime), then the CPG starts and the distance is
+    /// measured over duration; settleTime is then 0.
+    bool settleAuto = false;
+    double gravity = 9.81;  ///< magnitude of gravity, pointing down [m/s^2]
+    double friction = 1.0;  ///< Coulomb friction coefficient with the ground and between parts
     Solver solver = Solver::QuickStep;  ///< file: "quickstep" or "exact"
     int solverIterations = 40;          ///< iterations of ODE's QuickStep solver
     /// Joints no neuron drives (file: "servo" or "rigid": its two sides one body).
@@ -104,11 +112,11 @@ struct SimulationSettings {
     friend bool operator==(const SimulationSettings& a, const SimulationSettings& b) {
         return a.duration == b.duration && a.timeStep == b.timeStep &&
                a.controlStep == b.controlStep && a.settleTime == b.settleTime &&
-               a.gravity == b.gravity && a.friction == b.friction && a.solver == b.solver &&
-               a.solverIterations == b.solverIterations && a.idleJoints == b.idleJoints &&
-               a.contactStiffness == b.contactStiffness && a.contactDamping == b.contactDamping &&
-               a.trials == b.trials && a.cpg == b.cpg && a.busDelay == b.busDelay &&
-               a.busLoss == b.busLoss && a.busSeed == b.busSeed;
+               a.settleAuto == b.settleAuto && a.gravity == b.gravity && a.friction == b.friction &&
+               a.solver == b.solver && a.solverIterations == b.solverIterations &&
+               a.idleJoints == b.idleJoints && a.contactStiffness == b.contactStiffness &&
+               a.contactDamping == b.contactDamping && a.trials == b.trials && a.cpg == b.cpg &&
+               a.busDelay == b.busDelay && a.busLoss == b.busLoss && a.busSeed == b.busSeed;
     }
 };
 
@@ -123,6 +131,8 @@ inline bool controlStepFits(double controlStep, double timeStep) {
 /// say it, one phrase each ("settle_time must be less than duration"); empty when nothing is.
 inline QStringList simulationSettingsProblems(const SimulationSettings& s) {
     QStringList problems;
+    if (s.settleAuto && s.settleTime != 0)
+        problems << QStringLiteral("settle_time is either \"auto\" or a time");
     if (s.settleTime >= s.duration)
         problems << QStringLiteral("settle_time must be less than duration");
     if (!controlStepFits(s.controlStep, s.timeStep))

@@ -695,7 +695,13 @@ void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     s.duration = a.number("duration", s.duration, 1e-3, 1e5);
     s.timeStep = a.number("time_step", s.timeStep, 1e-5, 0.1);
     s.controlStep = a.number("control_step", s.controlStep, 1e-5, 1.0);
-    s.settleTime = a.number("settle_time", s.settleTime, 0, 1e5);
+    if (a.text("settle_time") == QLatin1String("auto")) {
+        s.settleAuto = true;
+        s.settleTime = 0;
+    } else if (a.has("settle_time")) {
+        s.settleAuto = false;
+        s.settleTime = a.number("settle_time", s.settleTime, 0, 1e5);
+    }
     s.gravity = a.number("gravity", s.gravity, 0, 100);
     s.friction = a.number("friction", s.friction, 0, 100);
     s.solver = a.choice("solver", s.solver);
@@ -796,6 +802,8 @@ ConfigReadResult parseConfig(const QByteArray& data, const QString& fileName) {
 
     RobotConfig config;
     config.description = description;
+    // a file that gives no settle_time measures the distance from rest
+    config.simulation.settleAuto = true;
     checkChildren(ctx, root, {{"module_tree", 1}, {"parameter", 1}, {"optimizer", 1}});
     {
         Attributes a(ctx, root, {"version", "name"});
@@ -1025,7 +1033,8 @@ QByteArray writeConfig(const RobotConfig& config) {
     w.writeAttribute(QStringLiteral("duration"), num(s.duration));
     w.writeAttribute(QStringLiteral("time_step"), num(s.timeStep));
     w.writeAttribute(QStringLiteral("control_step"), num(s.controlStep));
-    w.writeAttribute(QStringLiteral("settle_time"), num(s.settleTime));
+    w.writeAttribute(QStringLiteral("settle_time"),
+                     s.settleAuto ? QStringLiteral("auto") : num(s.settleTime));
     w.writeAttribute(QStringLiteral("gravity"), num(s.gravity));
     w.writeAttribute(QStringLiteral("friction"), num(s.friction));
     w.writeAttribute(QStringLiteral("solver"), choiceName(s.solver));

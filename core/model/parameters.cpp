@@ -149,7 +149,8 @@ optim::SettingsMap objectiveBinding(const RobotConfig& config) {
     b[QStringLiteral("duration")] = formatSetting(sim.duration);
     b[QStringLiteral("time_step")] = formatSetting(sim.timeStep);
     b[QStringLiteral("control_step")] = formatSetting(sim.controlStep);
-    b[QStringLiteral("settle_time")] = formatSetting(sim.settleTime);
+    b[QStringLiteral("settle_time")] =
+        sim.settleAuto ? QStringLiteral("auto") : formatSetting(sim.settleTime);
     b[QStringLiteral("gravity")] = formatSetting(sim.gravity);
     b[QStringLiteral("friction")] = formatSetting(sim.friction);
     b[QStringLiteral("solver")] = choiceName(sim.solver);

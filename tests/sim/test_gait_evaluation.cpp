@@ -1,4 +1,5 @@
 // Gait evaluation: distance and objective, failures, open parameters, the OFCalculator.
+#include "core/cpg/network.h"
 #include "core/model/config_xml.h"
 #include "sim/convergence.h"
 #include "sim/gait_evaluation.h"
@@ -270,6 +271,38 @@ private Q_SLOTS:
         QVERIFY(a.ok && b.ok);
         QCOMPARE(a.value, b.value);
         QVERIFY(a.value > 0 && a.value <= 1);
+    }
+
+    // settle_time="auto": a module dropped tilted from 30 cm, its CPG still, tumbles before it
+    // rests; from rest it has not walked at all
+    void fallingIsNotWalking() {
+        model::RobotConfig config = loadConfig("single");
+        cpg::NetworkSpec still = config.design.network();
+        for (cpg::NeuronSpec& n : still.neurons)
+            n.params[QStringLiteral("amplitude")].value = 0;
+        QVERIFY(config.design.setNetwork(still).ok());
+        model::RootPose pose = config.design.rootPose();
+        pose.z += 0.3;
+        pose.roll += 50;
+        pose.pitch += 20;
+        config.design.setRootPose(pose);
+        config.simulation.duration = 2;
+        config.simulation.settleAuto = false;
+        const sim::GaitResult fromDrop = sim::evaluateGait(config);
+        config.simulation.settleAuto = true;
+        const sim::GaitResult fromRest = sim::evaluateGait(config);
+        QVERIFY2(fromDrop.ok && fromRest.ok, qPrintable(fromDrop.error + fromRest.error));
+        QVERIFY2(fromDrop.distance > 0.01, qPrintable(QString::number(fromDrop.distance)));
+        QVERIFY2(fromRest.distance < 0.002, qPrintable(QString::number(fromRest.distance)));
+        // it fell and rolled for a while, then rested; the gait ran its whole duration
+        QVERIFY(fromRest.restTime > 0.25 && fromRest.restTime <= model::kMaxRestTime);
+        QCOMPARE(fromRest.duration, 2.0);
+        QCOMPARE(fromDrop.restTime, 0.0);
+        // held still, it is at rest when the gait starts
+        sim::Simulation s(config);
+        sim::comeToRest(s);
+        QVERIFY(s.maxBodySpeed() < 0.005);
+        QCOMPARE(s.network().time(), 0.0);
     }
 
     void invalidCpgIsAFailureNotACrash() {

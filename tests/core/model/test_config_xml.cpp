@@ -40,6 +40,29 @@ QByteArray minimal(const QByteArray& moduleBody, const QByteArray& extra = QByte
 class TestConfigXml : public QObject {
     Q_OBJECT
 private Q_SLOTS:
+    // a file that gives no settle_time measures from rest; "auto" and times read and write back
+    void settleTimeAutoByDefault() {
+        const ConfigReadResult none = parseConfig(minimal(""), QStringLiteral("m.xml"));
+        QVERIFY2(none.config, qPrintable(none.errorText()));
+        QVERIFY(none.config->simulation.settleAuto);
+        QVERIFY(writeConfig(*none.config).contains("settle_time=\"auto\""));
+        const ConfigReadResult timed =
+            parseConfig(minimal("", "<parameter><simulation settle_time=\"2\"/></parameter>\n"),
+                        QStringLiteral("m.xml"));
+        QVERIFY2(timed.config, qPrintable(timed.errorText()));
+        QVERIFY(!timed.config->simulation.settleAuto);
+        QCOMPARE(timed.config->simulation.settleTime, 2.0);
+        const ConfigReadResult back =
+            parseConfig(writeConfig(*none.config), QStringLiteral("back.xml"));
+        QVERIFY(back.config && back.config->simulation == none.config->simulation);
+        const ConfigReadResult bad =
+            parseConfig(minimal("", "<parameter><simulation settle_time=\"soon\"/></parameter>\n"),
+                        QStringLiteral("m.xml"));
+        QVERIFY(!bad.config);
+        QVERIFY2(bad.errorText().contains(QStringLiteral("settle_time")),
+                 qPrintable(bad.errorText()));
+    }
+
     void everyConfigLoads_data() {
         QTest::addColumn<QString>("path");
         for (const QString& p : exampleConfigs())
