@@ -15,6 +15,7 @@ target_sources(roombots_cli PRIVATE
   cli/cmd_work.cpp
   cli/cmd_analyze.cpp
   cli/cmd_design_cpg.cpp
+  cli/cmd_learn.cpp
   cli/cmd_export.cpp
 )
 # the MPI back-end of `roombots optimize --mpi`, when the build has MPI

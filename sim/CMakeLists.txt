@@ -1,7 +1,8 @@
 # roombots_sim: the ODE world built from a robot model. Knows no GUI.
 add_library(roombots_sim STATIC)
 roombots_layer(roombots_sim sim)
-target_link_libraries(roombots_sim PUBLIC roombots_model roombots_optim roombots_net PkgConfig::ODE)
+target_link_libraries(roombots_sim PUBLIC roombots_model roombots_optim roombots_net
+  roombots_symmetry PkgConfig::ODE)
 target_sources(roombots_sim PRIVATE
   ode_thread.h ode_thread.cpp
   part_geometry.h part_geometry.cpp
@@ -14,6 +15,7 @@ target_sources(roombots_sim PRIVATE
   convergence.h convergence.cpp
   convergence_job.h convergence_job.cpp
   optimization_session.h optimization_session.cpp
+  learning.h learning.cpp
   remote_worker.h remote_worker.cpp
   remote_run.h remote_run.cpp
 )

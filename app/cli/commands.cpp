@@ -28,6 +28,8 @@ const std::vector<Command>& commands() {
          runAnalyze},
         {"design-cpg", "generate a CPG from the structure (legs, gait template, symmetries)",
          runDesignCpg},
+        {"learn", "let any robot learn to walk: designed CPG, optimized from rest, checked",
+         runLearn},
     };
     return all;
 }

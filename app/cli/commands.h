@@ -30,6 +30,7 @@ int runServe(const QStringList& args);
 int runWork(const QStringList& args);
 int runAnalyze(const QStringList& args);
 int runDesignCpg(const QStringList& args);
+int runLearn(const QStringList& args);
 int runExport(const QStringList& args);
 
 }  // namespace roombots::cli

@@ -5,6 +5,9 @@ roombots_add_test(test_cli_optimize SOURCES test_cli_optimize.cpp LIBS Qt5::Core
 add_dependencies(test_cli_optimize roombots)
 roombots_add_test(test_cli_sim SOURCES test_cli_sim.cpp LIBS Qt5::Core LABELS app)
 add_dependencies(test_cli_sim roombots)
+roombots_add_test(test_cli_learn SOURCES test_cli_learn.cpp
+  LIBS roombots_model roombots_test_support LABELS app)
+add_dependencies(test_cli_learn roombots)
 roombots_add_test(test_cli_export SOURCES test_cli_export.cpp LIBS Qt5::Core LABELS app)
 add_dependencies(test_cli_export roombots)
 roombots_add_test(test_cli_symmetry SOURCES test_cli_symmetry.cpp LIBS Qt5::Core LABELS app)

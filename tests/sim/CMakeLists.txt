@@ -2,6 +2,8 @@ roombots_add_test(test_part_geometry SOURCES test_part_geometry.cpp LIBS roombot
 roombots_add_test(test_simulation SOURCES test_simulation.cpp LIBS roombots_sim LABELS sim slow)
 roombots_add_test(test_warm_start SOURCES test_warm_start.cpp LIBS roombots_sim LABELS sim)
 roombots_add_test(test_gait_evaluation SOURCES test_gait_evaluation.cpp LIBS roombots_sim LABELS sim)
+roombots_add_test(test_learning SOURCES test_learning.cpp
+  LIBS roombots_sim roombots_test_support LABELS sim)
 roombots_add_test(test_distributed_cpg SOURCES test_distributed_cpg.cpp
   LIBS roombots_sim roombots_test_support LABELS sim)
 # exporters; MuJoCo loading of the MJCF only where MuJoCo is installed (libmujoco-dev)

@@ -1,0 +1,225 @@
+// roombots learn FILE: any robot learns to walk (report chapter 4): on the ground, from rest,
+// a CPG designed from its structure with few open parameters, optimized within a budget,
+// checked from 8 starts and written out.
+#include "app/cli/cli_util.h"
+#include "app/cli/commands.h"
+#include "app/cli/optimize_common.h"
+#include "core/model/config_xml.h"
+#include "core/model/parameters.h"
+#include "core/optim/factory.h"
+#include "core/util/error.h"
+#include "sim/convergence.h"
+#include "sim/learning.h"
+#include "sim/optimization_session.h"
+
+#include <QElapsedTimer>
+#include <QFileInfo>
+#include <QJsonArray>
+
+namespace roombots::cli {
+
+namespace {
+
+constexpr int kStarts = 8;  // the untuned and the learned gait are measured from these
+
+QString defaultOutput(const QString& file) {
+    return QFileInfo(file).completeBaseName() + QStringLiteral("-learned.xml");
+}
+
+}  // namespace
+
+int runLearn(const QStringList& args) {
+    QCommandLineParser parser;
+    parser.addPositionalArgument(QStringLiteral("file"),
+                                 QStringLiteral("The robot (a configuration file)."),
+                                 QStringLiteral("FILE"));
+    const QCommandLineOption budget(QStringLiteral("budget"),
+                                    QStringLiteral("Objective evaluations at most (default 300)."),
+                                    QStringLiteral("EVALS"), QStringLiteral("300"));
+    const QCommandLineOption gait(
+        QStringLiteral("gait"),
+        QStringLiteral("Inter-leg coupling of the designed CPG: auto (by the number of legs), "
+                       "walk, trot, pace, bound, tripod, wave (see roombots design-cpg)."),
+        QStringLiteral("GAIT"), QStringLiteral("auto"));
+    const QCommandLineOption duration(
+        QStringLiteral("duration"),
+        QStringLiteral("Simulated time of each evaluation in seconds, after the robot has come "
+                       "to rest (default: the file's)."),
+        QStringLiteral("S"));
+    const QCommandLineOption maxOpen(
+        QStringLiteral("max-open"),
+        QStringLiteral("At most N open parameters (default 10; see roombots design-cpg)."),
+        QStringLiteral("N"), QStringLiteral("10"));
+    const QCommandLineOption algorithm(
+        QStringLiteral("algorithm"),
+        QStringLiteral("Optimizer: pso (default), cmaes, powell or random."),
+        QStringLiteral("NAME"), QStringLiteral("pso"));
+    const QCommandLineOption seed(QStringLiteral("seed"),
+                                  QStringLiteral("Seed of the optimizer (default 1): the same "
+                                                 "seed, the same run, with any --threads."),
+                                  QStringLiteral("S"), QStringLiteral("1"));
+    const QCommandLineOption threads(QStringLiteral("threads"),
+                                     QStringLiteral("Evaluation threads (default: one per core)."),
+                                     QStringLiteral("N"), QStringLiteral("0"));
+    const QCommandLineOption output(
+        QStringList{QStringLiteral("o"), QStringLiteral("output")},
+        QStringLiteral("Write the robot with its learned gait to OUT.xml (default: "
+                       "FILE's name with -learned.xml, in the current folder)."),
+        QStringLiteral("OUT.xml"));
+    const QCommandLineOption json(
+        QStringLiteral("json"),
+        QStringLiteral("Print one JSON object: open_parameters, neurons, gait, reductions, "
+                       "initial_distance and learned_distance (the mean over 8 starts [m], "
+                       "over the duration from rest), evaluations, wall_time [s], "
+                       "best_parameters, output."));
+    parser.addOptions({budget, gait, duration, maxOpen, algorithm, seed, threads, output, json});
+    const int exit = parseOrExit(
+        parser, args,
+        QStringLiteral("Lets a robot learn to walk: puts it on the ground, designs its CPG from "
+                       "its structure (legs, gait template, symmetric legs sharing their "
+                       "parameters, at most 10 open), measures the untuned gait from 8 starts, "
+                       "optimizes it within the budget with the distance measured from rest, "
+                       "checks the best gait from the same 8 starts and writes the robot with "
+                       "it. Progress on stderr, as roombots optimize."));
+    if (exit >= 0)
+        return exit;
+    if (!expectOneFile(parser, args))
+        return 2;
+    bool ok = true;
+    sim::LearnSettings learn;
+    learn.gait = parser.value(gait);
+    if (!symmetry::cpgGaitNames().contains(learn.gait)) {
+        err() << "--gait: expected one of " << symmetry::cpgGaitNames().join(QStringLiteral(", "))
+              << ", got '" << learn.gait << "'\n";
+        ok = false;
+    }
+    learn.maxOpenParameters = intOption(parser, QStringLiteral("max-open"), 1, 1000, &ok);
+    if (parser.isSet(duration))
+        learn.duration = numberOption(parser, QStringLiteral("duration"), 0.1, 1e5, &ok);
+    sim::SessionSettings session;
+    session.algorithm = parser.value(algorithm);
+    if (!optim::algorithmNames().contains(session.algorithm)) {
+        err() << "--algorithm: expected one of " << optim::algorithmNames().join(", ") << ", got '"
+              << session.algorithm << "'\n";
+        ok = false;
+    }
+    session.budget =
+        intOption(parser, QStringLiteral("budget"), 1, std::numeric_limits<int>::max(), &ok);
+    session.threads = intOption(parser, QStringLiteral("threads"), 0, 1024, &ok);
+    bool seedOk = false;
+    session.seed = parser.value(seed).toULongLong(&seedOk);
+    if (!seedOk) {
+        err() << "--seed: expected an integer in [0, 2^64), got '" << parser.value(seed) << "'\n";
+        ok = false;
+    }
+    if (!ok) {
+        err() << "Run '" << args.value(0) << " --help' for usage.\n";
+        return 2;
+    }
+    const QString file = parser.positionalArguments().first();
+    session.outputPath = parser.isSet(output) ? parser.value(output) : defaultOutput(file);
+    session.checkStarts = kStarts;
+
+    // the robot made ready: on the ground, from rest, its CPG designed
+    const model::ConfigReadResult read = model::readConfigFile(file);
+    if (!read.config) {
+        err() << read.errorText() << "\n";
+        return 1;
+    }
+    model::RobotConfig config;
+    symmetry::CpgDesign design;
+    try {
+        config = sim::learningConfig(*read.config, learn, &design);
+    } catch (const Error& e) {
+        err() << file << ": " << e.message() << "\n";
+        return 1;
+    }
+    const QStringList reductions = symmetry::reductionSteps().mid(0, design.reduction);
+    err() << file << ": " << config.design.network().neurons.size() << " neurons, "
+          << design.legs.size() << (design.chain ? " chain" : " legs") << ", gait " << design.gait
+          << ", " << design.openParameterCount << " open parameters";
+    if (!reductions.isEmpty())
+        err() << " (" << reductions.join(QStringLiteral("; ")) << ")";
+    err() << "\n";
+    err().flush();
+
+    // the untuned gait, then the search
+    QElapsedTimer clock;
+    clock.start();
+    const std::optional<sim::StartsCheck> untuned =
+        sim::checkFromStarts(config, kStarts, session.threads);
+    const double initial = untuned ? untuned->runs.mean : 0.0;
+    if (untuned)
+        err() << "untuned gait " << untuned->summary() << "\n";
+    err().flush();
+    std::unique_ptr<sim::OptimizationSession> run;
+    try {
+        run = std::make_unique<sim::OptimizationSession>(sim::gaitProblem(config), session);
+    } catch (const Error& e) {
+        err() << file << ": " << e.message() << "\n";
+        return 2;
+    }
+    qint64 lastPrinted = -1000;
+    QObject::connect(run.get(), &sim::OptimizationSession::iterationCompleted,
+                     [&](const sim::SessionProgress& p) {
+                         if (clock.elapsed() - lastPrinted >= 100) {
+                             printProgress(p);
+                             lastPrinted = clock.elapsed();
+                         }
+                     });
+    QObject::connect(run.get(), &sim::OptimizationSession::stateChanged,
+                     [](sim::SessionState state) {
+                         if (state != sim::SessionState::Checking)
+                             return;
+                         err() << "checking the learned gait from " << kStarts << " starts\n";
+                         err().flush();
+                     });
+    const sim::SessionResult result = run->run();
+    if (!result.error.isEmpty()) {
+        err() << file << ": " << result.error << "\n";
+        return 1;
+    }
+    if (!result.hasBest() || !result.starts) {
+        err() << file << ": no evaluation succeeded: nothing learned\n";
+        return 1;
+    }
+    const double learned = result.starts->runs.mean;
+    const optim::ParameterSpace space = model::parameterSpace(config);
+
+    if (parser.isSet(json)) {
+        QJsonObject o;
+        o[QStringLiteral("config")] = file;
+        o[QStringLiteral("open_parameters")] = space.size();
+        o[QStringLiteral("neurons")] = static_cast<int>(config.design.network().neurons.size());
+        o[QStringLiteral("gait")] = design.gait;
+        o[QStringLiteral("reductions")] = QJsonArray::fromStringList(reductions);
+        o[QStringLiteral("initial_distance")] = initial;
+        o[QStringLiteral("learned_distance")] = learned;
+        o[QStringLiteral("evaluations")] = result.run.evaluations;
+        o[QStringLiteral("wall_time")] = static_cast<double>(clock.elapsed()) / 1000.0;
+        QJsonObject named;
+        for (int i = 0; i < space.size() && i < result.run.bestParameters.size(); ++i)
+            named[space.dimension(i).name] = result.run.bestParameters[i];
+        o[QStringLiteral("best_parameters")] = named;
+        o[QStringLiteral("output")] = session.outputPath;
+        printJson(o);
+        return 0;
+    }
+    out() << file << ": learned to walk " << QString::number(learned, 'f', 3)
+          << " m from rest (mean of " << kStarts << " starts), untuned "
+          << QString::number(initial, 'f', 3) << " m\n"
+          << "  " << result.starts->summary() << "\n"
+          << "  " << space.size() << " open parameters, " << result.run.evaluations
+          << " evaluations, " << QString::number(clock.elapsed() / 1000.0, 'f', 1) << " s\n";
+    for (int i = 0; i < space.size() && i < result.run.bestParameters.size(); ++i)
+        out() << "  " << space.dimension(i).name << " = "
+              << QString::number(result.run.bestParameters[i], 'g', 8) << "\n";
+    if (learned <= initial)
+        out() << "  the learned gait walks no farther than the untuned one: try a larger "
+                 "--budget\n";
+    out() << "written: " << session.outputPath << "\n";
+    out().flush();
+    return 0;
+}
+
+}  // namespace roombots::cli
