@@ -16,6 +16,7 @@ target_sources(roombots_cli PRIVATE
   cli/cmd_analyze.cpp
   cli/cmd_design_cpg.cpp
   cli/cmd_learn.cpp
+  cli/cmd_zoo.cpp
   cli/cmd_export.cpp
 )
 # the MPI back-end of `roombots optimize --mpi`, when the build has MPI

@@ -16,6 +16,7 @@ target_sources(roombots_sim PRIVATE
   convergence_job.h convergence_job.cpp
   optimization_session.h optimization_session.cpp
   learning.h learning.cpp
+  zoo.h zoo.cpp
   remote_worker.h remote_worker.cpp
   remote_run.h remote_run.cpp
 )

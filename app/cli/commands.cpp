@@ -30,6 +30,7 @@ const std::vector<Command>& commands() {
          runDesignCpg},
         {"learn", "let any robot learn to walk: designed CPG, optimized from rest, checked",
          runLearn},
+        {"zoo", "write random valid robots (no overlaps, at rest on the ground)", runZoo},
     };
     return all;
 }

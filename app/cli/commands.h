@@ -31,6 +31,7 @@ int runWork(const QStringList& args);
 int runAnalyze(const QStringList& args);
 int runDesignCpg(const QStringList& args);
 int runLearn(const QStringList& args);
+int runZoo(const QStringList& args);
 int runExport(const QStringList& args);
 
 }  // namespace roombots::cli

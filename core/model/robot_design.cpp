@@ -27,6 +27,26 @@ Eigen::Isometry3d RootPose::toIsometry() const {
     return t;
 }
 
+RootPose RootPose::fromIsometry(const Eigen::Isometry3d& t) {
+    // R = Rz(yaw) Ry(pitch) Rx(roll)
+    const Eigen::Matrix3d r = t.linear();
+    RootPose p;
+    p.x = t.translation().x();
+    p.y = t.translation().y();
+    p.z = t.translation().z();
+    const double cosPitch = std::hypot(r(0, 0), r(1, 0));
+    p.pitch = std::atan2(-r(2, 0), cosPitch) / kDegToRad;
+    if (cosPitch > 1e-9) {
+        p.roll = std::atan2(r(2, 1), r(2, 2)) / kDegToRad;
+        p.yaw = std::atan2(r(1, 0), r(0, 0)) / kDegToRad;
+    } else {
+        // pitch +-90 degrees: only roll - yaw (or roll + yaw) is defined; yaw 0
+        p.roll = std::atan2(-r(1, 2), r(1, 1)) / kDegToRad;
+        p.yaw = 0;
+    }
+    return p;
+}
+
 RobotDesign::RobotDesign(const QString& rootId) {
     Module root;
     root.id = rootId;

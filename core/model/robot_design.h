@@ -47,6 +47,8 @@ struct RootPose {
     double roll = 0, pitch = 0, yaw = 0;
 
     Eigen::Isometry3d toIsometry() const;
+    /// The pose of a rigid transform (the inverse of toIsometry(), angles in degrees).
+    static RootPose fromIsometry(const Eigen::Isometry3d& t);
     friend bool operator==(const RootPose& a, const RootPose& b) {
         return a.x == b.x && a.y == b.y && a.z == b.z && a.roll == b.roll && a.pitch == b.pitch &&
                a.yaw == b.yaw;

@@ -1,9 +1,11 @@
-// `roombots learn` as a user runs it: a robot of three modules with no CPG learns to move
-// farther than its untuned designed CPG with a small budget; the result is a valid file that
-// walks as far; bad arguments get clear errors.
+// `roombots learn` and `roombots zoo` as a user runs them: a robot of three modules with no
+// CPG learns to move farther than its untuned designed CPG with a small budget; the result is
+// a valid file that walks as far; the zoo writes valid robots and overwrites nothing; bad
+// arguments get clear errors.
 #include "core/model/config_xml.h"
 #include "tests/support/support.h"
 
+#include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QTemporaryDir>
@@ -70,6 +72,54 @@ private Q_SLOTS:
         const QJsonObject c = QJsonDocument::fromJson(check.out).object();
         QCOMPARE(c.value(QStringLiteral("distance")).toDouble(), after);
         QVERIFY(c.value(QStringLiteral("rest_time")).toDouble() > 0);
+    }
+
+    void theZooWritesValidRobotsAndOverwritesNothing() {
+        QTemporaryDir dir;
+        const QString zoo = dir.filePath(QStringLiteral("zoo"));
+        const QStringList args = {
+            QStringLiteral("zoo"),    QStringLiteral("--count"), QStringLiteral("4"),
+            QStringLiteral("--seed"), QStringLiteral("9"),       QStringLiteral("--modules"),
+            QStringLiteral("3..6"),   QStringLiteral("-o"),      zoo,
+            QStringLiteral("--json")};
+        const Run r = cli(args);
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        const QJsonArray robots =
+            QJsonDocument::fromJson(r.out).object().value(QStringLiteral("robots")).toArray();
+        QCOMPARE(robots.size(), 4);
+        QStringList files;
+        for (const QJsonValue& v : robots) {
+            const QJsonObject o = v.toObject();
+            const int modules = o.value(QStringLiteral("modules")).toInt();
+            QVERIFY(modules >= 3 && modules <= 6);
+            QVERIFY(o.value(QStringLiteral("open_parameters")).toInt() <= 10);
+            files << o.value(QStringLiteral("file")).toString();
+        }
+        QCOMPARE(cli(QStringList{QStringLiteral("validate")} + files).exitCode, 0);
+        // the same seed, the same robots; an existing file is never overwritten
+        QFile first(files.first());
+        QVERIFY(first.open(QIODevice::ReadOnly));
+        const QByteArray before = first.readAll();
+        first.close();
+        const Run again = cli(args);
+        QCOMPARE(again.exitCode, 1);
+        QVERIFY2(again.err.contains(QStringLiteral("exists")), qPrintable(again.err));
+        QVERIFY(first.open(QIODevice::ReadOnly));
+        QCOMPARE(first.readAll(), before);
+        QStringList elsewhere = args;
+        elsewhere[8] = dir.filePath(QStringLiteral("zoo2"));
+        QCOMPARE(cli(elsewhere).exitCode, 0);
+        QFile copy(dir.filePath(QStringLiteral("zoo2/zoo-001.xml")));
+        QVERIFY(copy.open(QIODevice::ReadOnly));
+        QCOMPARE(copy.readAll(), before);
+
+        const Run range = cli({QStringLiteral("zoo"), QStringLiteral("--modules"),
+                               QStringLiteral("5..2"), QStringLiteral("-o"), zoo});
+        QCOMPARE(range.exitCode, 2);
+        QVERIFY2(range.err.contains(QStringLiteral("--modules")), qPrintable(range.err));
+        const Run noDir = cli({QStringLiteral("zoo")});
+        QCOMPARE(noDir.exitCode, 2);
+        QVERIFY2(noDir.err.contains(QStringLiteral("-o DIR")), qPrintable(noDir.err));
     }
 
     void badArgumentsAreSaidClearly() {

@@ -5,6 +5,8 @@
 #include "core/util/error.h"
 #include "sim/gait_evaluation.h"
 #include "sim/learning.h"
+#include "sim/simulation.h"
+#include "sim/zoo.h"
 #include "tests/support/support.h"
 
 #include <QtTest>
@@ -81,6 +83,28 @@ private Q_SLOTS:
             QVERIFY(r.restTime > 0);
         }
         QVERIFY(ready >= 10);
+    }
+
+    // zoo robots: as many modules as asked, valid, the same for the same seed, and at rest
+    // from their first step
+    void zooRobotsLieAtRest() {
+        for (quint64 seed : {1ULL, 2ULL, 3ULL, 4ULL}) {
+            const int modules = 3 + static_cast<int>(seed);
+            const model::RobotConfig a = sim::zooRobot(modules, seed);
+            QCOMPARE(a.design.moduleCount(), modules);
+            QVERIFY(a.design.check().ok());
+            QCOMPARE(model::writeConfig(a), model::writeConfig(sim::zooRobot(modules, seed)));
+            QVERIFY(model::writeConfig(a) != model::writeConfig(sim::zooRobot(modules, seed + 10)));
+            QVERIFY(std::abs(sim::lowestPoint(a.design) - 0.001) < 1e-9);
+            QVERIFY(a.simulation.settleAuto);
+            // settled: held still, it hardly moves
+            sim::Simulation s(a);
+            const Eigen::Vector3d start = s.centerOfMass();
+            sim::comeToRest(s);
+            QVERIFY2((s.centerOfMass() - start).norm() < 0.005,
+                     qPrintable(QString::number((s.centerOfMass() - start).norm())));
+        }
+        QVERIFY_EXCEPTION_THROWN(sim::zooRobot(0, 1), Error);
     }
 
     void badSettingsAreRefused() {

@@ -33,6 +33,28 @@ bool onLattice(double v) {
 class TestKinematics : public QObject {
     Q_OBJECT
 private Q_SLOTS:
+    // fromIsometry inverts toIsometry, also at the pitch of +-90 degrees
+    void rootPoseFromItsTransform() {
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<double> angle(-179, 179), place(-1, 1);
+        std::vector<RootPose> poses;
+        for (int i = 0; i < 200; ++i)
+            poses.push_back(
+                {place(rng), place(rng), place(rng), angle(rng), angle(rng) / 2, angle(rng)});
+        poses.push_back({0, 0, 0, 30, 90, 10});
+        poses.push_back({0, 0, 0, -20, -90, 40});
+        for (const RootPose& p : poses) {
+            const Eigen::Isometry3d t = p.toIsometry();
+            const Eigen::Isometry3d back = RootPose::fromIsometry(t).toIsometry();
+            QVERIFY2(back.isApprox(t, 1e-9),
+                     qPrintable(QStringLiteral("%1 %2 %3").arg(p.roll).arg(p.pitch).arg(p.yaw)));
+        }
+        const RootPose plain{1, 2, 3, 10, 20, 30};
+        const RootPose again = RootPose::fromIsometry(plain.toIsometry());
+        QVERIFY(std::abs(again.roll - 10) < 1e-9 && std::abs(again.pitch - 20) < 1e-9 &&
+                std::abs(again.yaw - 30) < 1e-9 && again.z == 3);
+    }
+
     void joinedFacesCoincide() {
         // every face pair and rotation: coincident centres, opposite normals
         std::mt19937 rng(3);
