@@ -1,5 +1,7 @@
 #include "widgets/design_editor.h"
 
+#include <QUndoStack>
+
 #include "core/model/cpg_edit.h"
 #include "core/symmetry/cpg_design.h"
 #include "core/symmetry/mirror.h"
@@ -143,6 +145,32 @@ model::EditResult DesignEditor::applyParameters(const Eigen::VectorXd& parameter
             return model::EditResult::done();
         },
         QString(), tr("Applied the best gait to the design."));
+}
+
+model::EditResult DesignEditor::applyLearned(const model::RobotConfig& learned) {
+    QUndoStack* stack = document_->undoStack();
+    stack->beginMacro(tr("Learn to walk"));
+    const model::EditResult r = document_->edit(tr("Learn to walk"), [&](model::RobotDesign& d) {
+        d = learned.design;
+        return model::EditResult::done();
+    });
+    QStringList problems;
+    if (r.ok())
+        problems = document_->editSimulation(learned.simulation);
+    stack->endMacro();
+    if (!r.ok() || !problems.isEmpty()) {
+        // (nothing half done stays: the macro is undone and dropped)
+        if (stack->count() > 0 && stack->text(stack->index() - 1) == tr("Learn to walk")) {
+            stack->undo();
+        }
+        const QString why = !r.ok() ? r.reason() : problems.join(QStringLiteral("; "));
+        Q_EMIT reported(tr("Cannot apply the learned gait: %1").arg(why), true);
+        return model::EditResult::refused(why);
+    }
+    Q_EMIT reported(tr("Applied the learned gait: its CPG, the robot on the ground, the distance "
+                       "measured from rest (one undo step)."),
+                    false);
+    return r;
 }
 
 // ---- copy, paste, mirror

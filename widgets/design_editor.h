@@ -46,6 +46,9 @@ public:
     /// Sets the configuration's open parameters (sim::parameterSpace order), e.g. the best
     /// point of an optimization.
     model::EditResult applyParameters(const Eigen::VectorXd& parameters);
+    /// Replaces the design and the simulation settings with those of learned (a robot made
+    /// ready to learn, sim::learningConfig(), with its learned gait): one undo step.
+    model::EditResult applyLearned(const model::RobotConfig& learned);
 
     // ---- copy, paste, mirror
 

@@ -9,6 +9,7 @@
 #include "core/util/files.h"
 #include "sim/export/exporters.h"
 #include "sim/gait_evaluation.h"
+#include "sim/learning.h"
 #include "widgets/assembly_view.h"
 #include "widgets/attach_panel.h"
 #include "widgets/cpg_editor.h"
@@ -122,6 +123,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
             &MainWindow::applyParameters);
     connect(optimization_, &OptimizationPanel::watchBestRequested, this,
             &MainWindow::watchParameters);
+    connect(optimization_, &OptimizationPanel::learnRequested, this, &MainWindow::learnToWalk);
+    connect(optimization_, &OptimizationPanel::learned, this, &MainWindow::applyLearned);
 
     // undo from any focus
     qApp->installEventFilter(this);
@@ -598,6 +601,42 @@ void MainWindow::mirrorSelected() {
 
 void MainWindow::applyParameters(const Eigen::VectorXd& parameters) {
     editor_->applyParameters(parameters);
+}
+
+void MainWindow::learnToWalk() {
+    // the robot made ready (designed CPG, on the ground, from rest), learned in the
+    // Optimization dock; the design changes only when it is done
+    symmetry::CpgDesign design;
+    model::RobotConfig prepared;
+    try {
+        prepared = sim::learningConfig(document_->config(), sim::LearnSettings{}, &design);
+    } catch (const Error& e) {
+        reportRefusal(tr("Cannot learn to walk"), e.message());
+        return;
+    }
+    if (!optimization_->startLearning(prepared, kLearnBudget)) {
+        reportRefusal(tr("Cannot learn to walk"), optimization_->lastError());
+        return;
+    }
+    optimizationDock_->show();
+    optimizationDock_->raise();
+    statusBar()->showMessage(
+        tr("Learning to walk: a CPG of %1 neurons (%2), %3 open parameters, %4 evaluations "
+           "from rest; the design changes when it is done (one undo step).")
+            .arg(prepared.design.network().neurons.size())
+            .arg(design.gait)
+            .arg(design.openParameterCount)
+            .arg(kLearnBudget));
+}
+
+void MainWindow::applyLearned(const model::RobotConfig& learned) {
+    if (!editor_->applyLearned(learned).ok())
+        return;
+    // and it walks
+    simulationDock_->show();
+    simulationDock_->raise();
+    simulation_->setSpeed(SimulationPanel::Speed::RealTime);
+    simulation_->play();
 }
 
 void MainWindow::watchParameters(const Eigen::VectorXd& parameters) {

@@ -146,6 +146,8 @@ private:
     void attachSelected();
     void applyParameters(const Eigen::VectorXd& parameters);
     void watchParameters(const Eigen::VectorXd& parameters);
+    void learnToWalk();
+    void applyLearned(const model::RobotConfig& learned);
     void reportRefusal(const QString& what, const QString& reason);
     void report(const QString& message, bool refused);
     void updateActions();

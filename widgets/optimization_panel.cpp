@@ -1,5 +1,6 @@
 #include "widgets/optimization_panel.h"
 
+#include "core/model/parameters.h"
 #include "core/util/error.h"
 #include "sim/gait_evaluation.h"
 #include "sim/optimization_session.h"
@@ -59,6 +60,12 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     stop_ = new QPushButton(tr("Stop"), this);
     resume_ = new QPushButton(tr("Resume"), this);
     resume_->setToolTip(tr("Go on with the run saved in the checkpoint file"));
+    learn_ = new QPushButton(tr("Learn to walk"), this);
+    learn_->setToolTip(
+        tr("Design a CPG from the structure (at most 10 open parameters), put the robot on "
+           "the ground, optimize its gait from rest (%1 evaluations), check it from 8 starts, "
+           "then apply it to the design as one undo step and play it")
+            .arg(kLearnBudget));
     connect_ = new QPushButton(tr("Connect"), this);
     connect_->setToolTip(tr("Watch the server's run (and contribute threads when checked)"));
     disconnect_ = new QPushButton(tr("Disconnect"), this);
@@ -74,6 +81,7 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     localRow->addWidget(startPause_);
     localRow->addWidget(stop_);
     localRow->addWidget(resume_);
+    localRow->addWidget(learn_);
     auto* serverButtons = new QWidget(this);
     auto* serverRow = new QHBoxLayout(serverButtons);
     serverRow->setContentsMargins(0, 0, 0, 0);
@@ -121,6 +129,7 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     });
     connect(stop_, &QPushButton::clicked, this, &OptimizationPanel::stop);
     connect(resume_, &QPushButton::clicked, this, &OptimizationPanel::resume);
+    connect(learn_, &QPushButton::clicked, this, &OptimizationPanel::learnRequested);
     connect(connect_, &QPushButton::clicked, this, &OptimizationPanel::connectToServer);
     connect(disconnect_, &QPushButton::clicked, this, &OptimizationPanel::disconnectFromServer);
     connect(server_, &ServerForm::contributeToggled, this, [this](bool on, int threads) {
@@ -269,6 +278,28 @@ bool OptimizationPanel::start() {
     }
 }
 
+bool OptimizationPanel::startLearning(const model::RobotConfig& prepared, qint64 budget) {
+    if (!canRunLocally())
+        return false;
+    try {
+        sim::SessionSettings s = local_->newRun();
+        s.iterations = 0;
+        s.budget = budget;
+        s.checkpointPath.clear();  // (a learning run is not one to resume)
+        auto session = std::make_unique<sim::OptimizationSession>(sim::gaitProblem(prepared), s);
+        clearCurve();
+        learning_ = prepared;
+        if (launch(std::move(session)))
+            return true;
+        learning_.reset();
+        return false;
+    } catch (const Error& e) {
+        learning_.reset();
+        fail(e.message());
+        return false;
+    }
+}
+
 bool OptimizationPanel::resume() {
     if (!canRunLocally())
         return false;
@@ -405,8 +436,17 @@ void OptimizationPanel::showResult(const sim::SessionResult& r) {
     else
         showProgress(progress_->text() + QStringLiteral(" \u2014 ") +
                      (cancelled_ ? tr("stopped") : tr("finished (%1)").arg(stopReason_)));
+    std::optional<model::RobotConfig> prepared = std::move(learning_);
+    learning_.reset();
     updateButtons();
     Q_EMIT runFinished(cancelled_);
+    if (prepared && !cancelled_ && r.error.isEmpty() && r.hasBest()) {
+        try {
+            Q_EMIT learned(model::withParameters(*prepared, r.run.bestParameters));
+        } catch (const Error& e) {
+            fail(e.message());
+        }
+    }
 }
 
 void OptimizationPanel::showStartsCheck(const QString& text) {
@@ -535,6 +575,7 @@ void OptimizationPanel::updateButtons() {
     const bool remote = isRemote();
     const bool pausing = isPauseRequested();
     start_->setEnabled(!running && !remote);
+    learn_->setEnabled(!running && !remote);
     resume_->setEnabled(!running && !remote && !checkpointEdit()->text().trimmed().isEmpty());
     stop_->setEnabled(running);
     pause_->setEnabled(running && session_->state() != sim::SessionState::Checking);
@@ -548,8 +589,9 @@ void OptimizationPanel::updateButtons() {
     // one source for the curve at a time
     mode_->setTabEnabled(0, !remote);
     mode_->setTabEnabled(1, !running);
-    apply_->setEnabled(bestX_.size() > 0);
-    watch_->setEnabled(bestX_.size() > 0);
+    // (a learning run's best belongs to the robot it prepared, not yet the design's)
+    apply_->setEnabled(bestX_.size() > 0 && !learning_);
+    watch_->setEnabled(bestX_.size() > 0 && !learning_);
 }
 
 }  // namespace roombots::widgets

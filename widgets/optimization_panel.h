@@ -56,6 +56,9 @@ enum class SessionState;
 
 namespace roombots::widgets {
 
+/// Evaluations of a Learn to walk run (as `roombots learn`'s default budget).
+inline constexpr int kLearnBudget = 300;
+
 class OptimizationPanel : public QWidget {
     Q_OBJECT
 public:
@@ -72,6 +75,13 @@ public:
     /// Starts a new run with the settings shown; false (with lastError()) when they are
     /// invalid, the configuration has no open parameters, or a run or connection is going on.
     bool start();
+    /// Learns a gait for prepared (a robot made ready to learn: sim::learningConfig()) with
+    /// the settings shown but at most budget evaluations and no checkpoint; when it ends
+    /// normally with a best gait, learned() carries prepared with it. False (with
+    /// lastError()) when a run or connection is going on or prepared has no open parameters.
+    bool startLearning(const model::RobotConfig& prepared, qint64 budget);
+    /// Whether the local run is a learning run (startLearning()).
+    bool isLearning() const { return learning_.has_value(); }
     /// Goes on with the run saved in the checkpoint file shown; false with lastError() when
     /// it cannot be read or was made for other parameters.
     bool resume();
@@ -182,6 +192,10 @@ Q_SIGNALS:
     void applyBestRequested(const Eigen::VectorXd& parameters);
     /// The user asked to watch the gait of the best parameters.
     void watchBestRequested(const Eigen::VectorXd& parameters);
+    /// The user asked to let the design learn to walk (Learn to walk).
+    void learnRequested();
+    /// A learning run ended with a best gait: the prepared robot with it.
+    void learned(const roombots::model::RobotConfig& config);
 
 private:
     bool launch(std::unique_ptr<sim::OptimizationSession> session);
@@ -201,6 +215,7 @@ private:
     void showProgress(const QString& text);
 
     model::RobotConfig config_;
+    std::optional<model::RobotConfig> learning_;  // the prepared robot of a learning run
     QStringList names_;
     Eigen::VectorXd bestX_;
     std::vector<optim::LogRow> rows_;
@@ -223,6 +238,7 @@ private:
     QPushButton* pause_ = nullptr;
     QPushButton* stop_ = nullptr;
     QPushButton* resume_ = nullptr;
+    QPushButton* learn_ = nullptr;
     QPushButton* apply_ = nullptr;
     QPushButton* watch_ = nullptr;
     QPushButton* connect_ = nullptr;

@@ -2,13 +2,17 @@
 // the new module's face and rotation, setting joints and rotations in the property panel,
 // undo/redo, saving, opening broken files and closing with unsaved changes.
 #include "core/model/config_xml.h"
+#include "core/model/parameters.h"
 #include "sim/export/exporters.h"
+#include "sim/optimization_session.h"
 #include "widgets/assembly_view.h"
 #include "widgets/attach_panel.h"
 #include "widgets/design_document.h"
 #include "widgets/main_window.h"
 #include "widgets/module_tree_model.h"
+#include "widgets/optimization_panel.h"
 #include "widgets/property_panel.h"
+#include "widgets/simulation_panel.h"
 #include "widgets/symmetry_panel.h"
 
 #include <QAction>
@@ -294,6 +298,58 @@ private Q_SLOTS:
         QVERIFY(shapeOf(saved.config->design) == shapeOf(quadruped()));
         QVERIFY(samePose(saved.config->design.rootPose(), quadruped().rootPose()));
         QCOMPARE(w.unsavedQuestions, 0);
+    }
+
+    // Learn to walk: one button, the run live in the Optimization dock, then the learned
+    // robot in the design as one undo step, playing
+    void learnsToWalkAsOneUndoStep() {
+        ScriptedWindow w;
+        model::RobotConfig three;
+        model::RobotDesign d(QStringLiteral("m0"));
+        d.addModule(QStringLiteral("m0"), model::Face::BpX, QStringLiteral("m1"), model::Face::AmX,
+                    0);
+        d.addModule(QStringLiteral("m1"), model::Face::BpX, QStringLiteral("m2"), model::Face::AmX,
+                    1);
+        model::RootPose high;
+        high.z = 0.3;
+        d.setRootPose(high);
+        three.design = d;
+        three.simulation.duration = 1;
+        w.document()->reset(three, QString());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        auto* panel = w.findChild<widgets::OptimizationPanel*>();
+        QVERIFY(panel);
+        QPushButton* learn = nullptr;
+        for (QPushButton* b : panel->findChildren<QPushButton*>())
+            if (b->text() == QLatin1String("Learn to walk"))
+                learn = b;
+        QVERIFY(learn && learn->isEnabled());
+        QSignalSpy rows(panel, &widgets::OptimizationPanel::iterationShown);
+        learn->click();
+        QVERIFY(panel->isLearning());
+        // the design is untouched while it learns
+        QCOMPARE(w.document()->undoStack()->count(), 0);
+        QTRY_VERIFY_WITH_TIMEOUT(w.document()->undoStack()->count() == 1, 180000);
+        QVERIFY(rows.count() > 0);
+        QCOMPARE(w.document()->undoStack()->text(0), QStringLiteral("Learn to walk"));
+        const model::RobotConfig& learned = w.document()->config();
+        QVERIFY(!learned.design.network().neurons.empty());
+        const int open = model::parameterSpace(learned).size();
+        QVERIFY(open >= 1 && open <= 10);
+        QVERIFY(learned.simulation.settleAuto);
+        QVERIFY(learned.design.rootPose().z < 0.3);
+        // the learned best, applied: the panel's best parameters are the design's now
+        QVERIFY(panel->session() && panel->session()->result() &&
+                panel->session()->result()->hasBest());
+        QCOMPARE(model::writeConfig(model::withParameters(
+                     learned, panel->session()->result()->run.bestParameters)),
+                 model::writeConfig(learned));
+        QTRY_VERIFY(w.simulationPanel()->isPlaying());
+        // one undo step back to the robot as it was
+        w.document()->undoStack()->undo();
+        QCOMPARE(w.document()->design(), d);
+        QVERIFY(w.document()->config().simulation == three.simulation);
     }
 
     void treeAndViewSelectTogether() {
