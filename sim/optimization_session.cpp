@@ -12,6 +12,7 @@
 #include <QThread>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 namespace roombots::sim {
@@ -154,10 +155,17 @@ SessionProgress OptimizationSession::progressOf(const optim::LogRow& row) const 
         p.evaluationsPerSecond =
             static_cast<double>(row.evaluations - evaluationsBefore_) / p.seconds;
     const qint64 done = row.iteration - iterationsBefore_;
-    if (p.plannedIterations > 0 && done > 0)
+    if (p.plannedIterations > 0 && done > 0) {
         p.secondsLeft =
             p.seconds / static_cast<double>(done) *
             static_cast<double>(std::max<qint64>(0, p.plannedIterations - row.iteration));
+    } else if (p.evaluationsPerSecond > 0 &&
+               optimizer_->settings().maxEvaluations < std::numeric_limits<int>::max()) {
+        // no iteration limit: the evaluation budget tells when it ends
+        const qint64 left =
+            std::max<qint64>(0, optimizer_->settings().maxEvaluations - row.evaluations);
+        p.secondsLeft = static_cast<double>(left) / p.evaluationsPerSecond;
+    }
     return p;
 }
 

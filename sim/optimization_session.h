@@ -96,8 +96,9 @@ struct SessionProgress {
     double seconds = 0;
     /// Evaluations of this session (not those of a resumed checkpoint) per second.
     double evaluationsPerSecond = 0;
-    /// Estimated time to the last iteration [s]; negative when unknown (no iteration limit, or
-    /// no iteration completed in this session yet).
+    /// Estimated time to the last iteration, or without an iteration limit to the end of the
+    /// evaluation budget [s]; negative when unknown (no limit, or nothing completed in this
+    /// session yet).
     double secondsLeft = -1;
     /// The iteration the run ends at (the optimizer's max_iterations), 0 when it has none.
     int plannedIterations = 0;

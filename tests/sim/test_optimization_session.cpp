@@ -159,6 +159,23 @@ private Q_SLOTS:
         QVERIFY(seen.front().secondsLeft > 0);
     }
 
+    // without an iteration limit the evaluation budget tells the time left
+    void aBudgetGivesTheTimeLeft() {
+        SessionSettings s = psoSettings(0, 1);
+        s.budget = 24;
+        OptimizationSession session(sphereProblem(), s);
+        std::vector<sim::SessionProgress> seen;
+        connect(&session, &OptimizationSession::iterationCompleted,
+                [&seen](const sim::SessionProgress& p) { seen.push_back(p); });
+        session.run();
+        QCOMPARE(seen.size(), size_t(4));
+        QCOMPARE(seen.front().plannedIterations, 0);
+        QVERIFY(seen.front().secondsLeft > 0);
+        // 18 evaluations left after the first 6, at the rate so far
+        QVERIFY(qAbs(seen.front().secondsLeft * seen.front().evaluationsPerSecond - 18) < 1e-6);
+        QCOMPARE(seen.back().secondsLeft, 0.0);
+    }
+
     // a pause holds (no iteration while it does), is left out of the session's time, and the
     // continued run ends as the unpaused one
     void pauseHoldsAndContinuesToTheSameRun() {
