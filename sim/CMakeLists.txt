@@ -17,6 +17,7 @@ target_sources(roombots_sim PRIVATE
   optimization_session.h optimization_session.cpp
   learning.h learning.cpp
   zoo.h zoo.cpp
+  online_learning.h online_learning.cpp
   remote_worker.h remote_worker.cpp
   remote_run.h remote_run.cpp
 )

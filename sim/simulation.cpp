@@ -356,6 +356,23 @@ void Simulation::step() {
     advance(true);
 }
 
+void Simulation::replaceCpg(const cpg::NetworkSpec& spec) {
+    if (bus_)
+        throw Error(QStringLiteral("the CPG of a distributed simulation cannot be replaced"));
+    auto next = std::make_unique<cpg::Network>(spec);
+    if (next->neuronCount() != network_->neuronCount())
+        throw Error(QStringLiteral("the new CPG has %1 neurons, the running one %2")
+                        .arg(next->neuronCount())
+                        .arg(network_->neuronCount()));
+    for (int i = 0; i < next->neuronCount(); ++i)
+        if (next->neuron(i).id != network_->neuron(i).id)
+            throw Error(QStringLiteral("the new CPG's neuron %1 is '%2', not '%3'")
+                            .arg(i)
+                            .arg(next->neuron(i).id, network_->neuron(i).id));
+    next->setStates(network_->states());
+    network_ = std::move(next);
+}
+
 void Simulation::hold() {
     advance(false);
 }

@@ -50,6 +50,11 @@ public:
     /// Advances one control step with the CPG paused: the servos keep their targets (the
     /// CPG's starting ones at first), the physics runs. Used to let a robot come to rest.
     void hold();
+    /// Goes on with the CPG of spec (new parameters for the same neurons, e.g. the next
+    /// candidate of online learning): every neuron keeps its state, so the amplitude and
+    /// offset filters (eq. 1.2-1.3) move the outputs smoothly to the new values. Throws
+    /// roombots::Error for an invalid spec, other neurons, or a distributed CPG.
+    void replaceCpg(const cpg::NetworkSpec& spec);
 
     /// Simulated time [s].
     double time() const { return time_; }

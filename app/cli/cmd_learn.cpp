@@ -10,6 +10,7 @@
 #include "core/util/error.h"
 #include "sim/convergence.h"
 #include "sim/learning.h"
+#include "sim/online_learning.h"
 #include "sim/optimization_session.h"
 
 #include <QElapsedTimer>
@@ -70,9 +71,25 @@ int runLearn(const QStringList& args) {
         QStringLiteral("json"),
         QStringLiteral("Print one JSON object: open_parameters, neurons, gait, reductions, "
                        "initial_distance and learned_distance (the mean over 8 starts [m], "
-                       "over the duration from rest), evaluations, wall_time [s], "
-                       "best_parameters, output."));
-    parser.addOptions({budget, gait, duration, maxOpen, algorithm, seed, threads, output, json});
+                       "over the duration from rest), evaluations, online (and "
+                       "online_simulated_time [s]), wall_time [s], best_parameters, output."));
+    const QCommandLineOption online(
+        QStringLiteral("online"),
+        QStringLiteral("Learn online, as on a physical robot: the candidates run back to back "
+                       "in one continuing simulation, never reset; each is measured over a "
+                       "window after a transition (the CPG's filters smooth the switch). The "
+                       "untuned and the learned gait are still measured offline, from rest."));
+    const QCommandLineOption window(
+        QStringLiteral("window"),
+        QStringLiteral("--online: seconds over which a candidate's distance is measured "
+                       "(default 6)."),
+        QStringLiteral("S"), QStringLiteral("6"));
+    const QCommandLineOption transition(
+        QStringLiteral("transition"),
+        QStringLiteral("--online: seconds from a candidate's switch to its window (default 2)."),
+        QStringLiteral("S"), QStringLiteral("2"));
+    parser.addOptions({budget, gait, duration, maxOpen, algorithm, seed, threads, online, window,
+                       transition, output, json});
     const int exit = parseOrExit(
         parser, args,
         QStringLiteral("Lets a robot learn to walk: puts it on the ground, designs its CPG from "
@@ -112,6 +129,13 @@ int runLearn(const QStringList& args) {
         err() << "--seed: expected an integer in [0, 2^64), got '" << parser.value(seed) << "'\n";
         ok = false;
     }
+    sim::OnlineSettings onlineSettings;
+    if ((parser.isSet(window) || parser.isSet(transition)) && !parser.isSet(online)) {
+        err() << "--window and --transition apply to --online only\n";
+        ok = false;
+    }
+    onlineSettings.window = numberOption(parser, QStringLiteral("window"), 0.1, 1e4, &ok);
+    onlineSettings.transition = numberOption(parser, QStringLiteral("transition"), 0, 1e4, &ok);
     if (!ok) {
         err() << "Run '" << args.value(0) << " --help' for usage.\n";
         return 2;
@@ -159,6 +183,15 @@ int runLearn(const QStringList& args) {
         err() << file << ": " << e.message() << "\n";
         return 2;
     }
+    // online: one continuing simulation in the driver's thread
+    const sim::OnlineEvaluator* onlineEvaluator = nullptr;
+    if (parser.isSet(online))
+        run->setEvaluatorFactory([&](sim::OptimizationProblem& p) {
+            auto e = std::make_unique<sim::OnlineEvaluator>(*p.config, onlineSettings);
+            onlineEvaluator = e.get();
+            return std::unique_ptr<optim::Evaluator>(std::move(e));
+        });
+    double onlineSeconds = 0;
     qint64 lastPrinted = -1000;
     QObject::connect(run.get(), &sim::OptimizationSession::iterationCompleted,
                      [&](const sim::SessionProgress& p) {
@@ -168,9 +201,15 @@ int runLearn(const QStringList& args) {
                          }
                      });
     QObject::connect(run.get(), &sim::OptimizationSession::stateChanged,
-                     [](sim::SessionState state) {
+                     [&](sim::SessionState state) {
                          if (state != sim::SessionState::Checking)
                              return;
+                         if (onlineEvaluator) {
+                             onlineSeconds = onlineEvaluator->simulatedTime();
+                             err() << "learned online in " << QString::number(onlineSeconds, 'f', 1)
+                                   << " s of continuous simulated time ("
+                                   << onlineEvaluator->restarts() << " restarts from rest)\n";
+                         }
                          err() << "checking the learned gait from " << kStarts << " starts\n";
                          err().flush();
                      });
@@ -196,6 +235,9 @@ int runLearn(const QStringList& args) {
         o[QStringLiteral("initial_distance")] = initial;
         o[QStringLiteral("learned_distance")] = learned;
         o[QStringLiteral("evaluations")] = result.run.evaluations;
+        o[QStringLiteral("online")] = parser.isSet(online);
+        if (parser.isSet(online))
+            o[QStringLiteral("online_simulated_time")] = onlineSeconds;
         o[QStringLiteral("wall_time")] = static_cast<double>(clock.elapsed()) / 1000.0;
         QJsonObject named;
         for (int i = 0; i < space.size() && i < result.run.bestParameters.size(); ++i)

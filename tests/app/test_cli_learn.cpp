@@ -74,6 +74,34 @@ private Q_SLOTS:
         QVERIFY(c.value(QStringLiteral("rest_time")).toDouble() > 0);
     }
 
+    // online: one continuing simulation, its time reported; the result checked offline
+    void learnsOnline() {
+        QTemporaryDir dir;
+        const QString in = threeModules(dir);
+        const QString learned = dir.filePath(QStringLiteral("online.xml"));
+        const Run r = cli(
+            {QStringLiteral("learn"), in, QStringLiteral("--online"), QStringLiteral("--budget"),
+             QStringLiteral("20"), QStringLiteral("--window"), QStringLiteral("1"),
+             QStringLiteral("--transition"), QStringLiteral("0.5"), QStringLiteral("--duration"),
+             QStringLiteral("2"), QStringLiteral("-o"), learned, QStringLiteral("--json")});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        const QJsonObject o = QJsonDocument::fromJson(r.out).object();
+        QVERIFY(o.value(QStringLiteral("online")).toBool());
+        // 20 candidates of 1.5 s after the rest (at most 3 s)
+        const double t = o.value(QStringLiteral("online_simulated_time")).toDouble();
+        QVERIFY2(t >= 30 && t <= 33.01, qPrintable(QString::number(t)));
+        QCOMPARE(o.value(QStringLiteral("evaluations")).toInt(), 20);
+        QVERIFY(o.value(QStringLiteral("learned_distance")).toDouble() >= 0);
+        QVERIFY2(r.err.contains(QStringLiteral("continuous simulated time")), qPrintable(r.err));
+        QCOMPARE(cli({QStringLiteral("validate"), learned}).exitCode, 0);
+
+        const Run offline =
+            cli({QStringLiteral("learn"), in, QStringLiteral("--window"), QStringLiteral("3")});
+        QCOMPARE(offline.exitCode, 2);
+        QVERIFY2(offline.err.contains(QStringLiteral("apply to --online only")),
+                 qPrintable(offline.err));
+    }
+
     void theZooWritesValidRobotsAndOverwritesNothing() {
         QTemporaryDir dir;
         const QString zoo = dir.filePath(QStringLiteral("zoo"));

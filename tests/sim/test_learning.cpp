@@ -1,10 +1,12 @@
 // Making any robot ready to learn (sim/learning.h): put on the ground, measured from rest,
 // its CPG designed with at most 10 open parameters, for random robots as for the examples.
+#include "core/cpg/network.h"
 #include "core/model/config_xml.h"
 #include "core/model/parameters.h"
 #include "core/util/error.h"
 #include "sim/gait_evaluation.h"
 #include "sim/learning.h"
+#include "sim/online_learning.h"
 #include "sim/simulation.h"
 #include "sim/zoo.h"
 #include "tests/support/support.h"
@@ -105,6 +107,79 @@ private Q_SLOTS:
                      qPrintable(QString::number((s.centerOfMass() - start).norm())));
         }
         QVERIFY_EXCEPTION_THROWN(sim::zooRobot(0, 1), Error);
+    }
+
+    // online: one continuing simulation; the times add up, the history matters, runs repeat
+    void onlineCandidatesRunBackToBack() {
+        model::RobotConfig config;
+        config.design = randomRobot(4, 7);
+        const model::RobotConfig ready = sim::learningConfig(config, {});
+        const optim::ParameterSpace space = model::parameterSpace(ready);
+        std::vector<optim::Candidate> candidates;
+        for (int k = 0; k < 4; ++k) {
+            Eigen::VectorXd x(space.size());
+            for (int i = 0; i < space.size(); ++i)
+                x[i] = space.lower()[i] + (space.upper()[i] - space.lower()[i]) * (0.2 + 0.2 * k);
+            candidates.push_back({static_cast<quint64>(k), x});
+        }
+        const sim::OnlineSettings times{1.0, 2.0};
+        auto run = [&](const std::vector<optim::Candidate>& order) -> std::vector<double> {
+            sim::OnlineEvaluator e(ready, times);
+            const double rest = e.simulatedTime();
+            e.submit(order);
+            if (e.outstanding() != 4)
+                qFatal("%d outstanding", e.outstanding());
+            std::vector<double> values(4);
+            for (const optim::EvaluationResult& r : e.collect(0)) {
+                if (!r.evaluation.ok)
+                    qFatal("%s", qPrintable(r.evaluation.error));
+                values[r.id] = r.evaluation.value;
+            }
+            // 4 candidates of 1 + 2 s after the rest, no reset in between
+            if (std::abs(e.simulatedTime() - rest - 12.0) > 1e-6)
+                qFatal("simulated %g s", e.simulatedTime() - rest);
+            return values;
+        };
+        const std::vector<double> a = run(candidates);
+        QCOMPARE(run(candidates), a);
+        // the same candidates in another order meet the robot in another state
+        std::vector<optim::Candidate> reversed(candidates.rbegin(), candidates.rend());
+        const std::vector<double> b = run(reversed);
+        QVERIFY(a != b);
+        QVERIFY_EXCEPTION_THROWN(sim::OnlineEvaluator(ready, {1.0, 0.0}), Error);
+    }
+
+    // the switch to a candidate's parameters is smooth: the filters move the servo targets,
+    // they do not jump
+    void theSwitchIsSmooth() {
+        const model::RobotConfig config = testing::loadExample(QStringLiteral("quadruped"));
+        sim::Simulation s(config);
+        for (int k = 0; k < 300; ++k)
+            s.step();
+        cpg::NetworkSpec next = config.design.network();
+        for (cpg::NeuronSpec& n : next.neurons) {
+            n.params[QStringLiteral("offset")].value += 30;
+            n.params[QStringLiteral("amplitude")].value += 20;
+        }
+        std::vector<double> before;
+        for (const sim::ServoState& servo : s.servos())
+            before.push_back(servo.target);
+        double largest = 0;
+        s.replaceCpg(next);
+        for (int k = 0; k < 200; ++k) {
+            s.step();
+            for (size_t j = 0; j < s.servos().size(); ++j) {
+                largest = std::max(largest, std::abs(s.servos()[j].target - before[j]));
+                before[j] = s.servos()[j].target;
+            }
+        }
+        // (a 30-degree jump would be 0.52 rad in one step)
+        QVERIFY2(largest < 0.1, qPrintable(QString::number(largest)));
+        // the neurons went on from where they were
+        QVERIFY(s.network().time() > 1.9 && s.network().time() < 2.1);
+        cpg::NetworkSpec other = next;
+        other.neurons.pop_back();
+        QVERIFY_EXCEPTION_THROWN(s.replaceCpg(other), Error);
     }
 
     void badSettingsAreRefused() {

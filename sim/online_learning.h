@@ -1,0 +1,60 @@
+#pragma once
+// Online learning, as on a physical robot (report chapter 4: a small search space is "a
+// pre-requisite for online learning"): the optimizer's candidates run back to back in one
+// continuing simulation that is never reset. Each candidate's parameters go into the running
+// CPG (its neurons keep their states, so the amplitude and offset filters of eq. 1.2-1.3
+// smooth the switch); after a transition time its fitness is the distance the robot covers in
+// the window that follows, objective 1 / (1 + D). The robot starts at rest; when the
+// simulation becomes unstable (a real robot would be picked up) the candidate fails and the
+// robot starts again from rest. Evaluations are serial and deterministic.
+
+#include "core/model/config.h"
+#include "core/optim/evaluator.h"
+#include "core/optim/parameter_space.h"
+
+#include <memory>
+#include <vector>
+
+namespace roombots::sim {
+
+class Simulation;
+
+/// The times of one online candidate [s].
+struct OnlineSettings {
+    double transition = 2.0;  ///< from the switch to the start of the window
+    double window = 6.0;      ///< the distance is measured over it
+};
+
+/// Evaluates candidates (the open parameters of config) online, in one continuing
+/// simulation, inside collect() (see the file comment).
+class OnlineEvaluator : public optim::Evaluator {
+public:
+    /// Throws roombots::Error for times that are not > 0 (transition >= 0), a configuration
+    /// without open parameters or one whose CPG does not build.
+    OnlineEvaluator(model::RobotConfig config, OnlineSettings settings);
+    ~OnlineEvaluator() override;
+
+    void submit(const std::vector<optim::Candidate>& candidates) override;
+    std::vector<optim::EvaluationResult> collect(int timeoutMs) override;
+    int outstanding() const override { return static_cast<int>(queue_.size()); }
+    int cancel() override;
+
+    /// Simulated time so far, rests included [s].
+    double simulatedTime() const;
+    /// Times the robot was put back at rest after an unstable simulation.
+    int restarts() const { return restarts_; }
+
+private:
+    void restart();
+    optim::Evaluation evaluate(const Eigen::VectorXd& x);
+
+    model::RobotConfig config_;
+    OnlineSettings settings_;
+    optim::ParameterSpace space_;
+    std::unique_ptr<Simulation> sim_;
+    std::vector<optim::Candidate> queue_;
+    double simulated_ = 0;  // of the simulations before this one [s]
+    int restarts_ = 0;
+};
+
+}  // namespace roombots::sim
