@@ -88,8 +88,13 @@ int runLearn(const QStringList& args) {
         QStringLiteral("transition"),
         QStringLiteral("--online: seconds from a candidate's switch to its window (default 2)."),
         QStringLiteral("S"), QStringLiteral("2"));
+    const QCommandLineOption prepareOnly(
+        QStringLiteral("prepare-only"),
+        QStringLiteral("Only make the robot ready (its CPG designed, on the ground, from rest) "
+                       "and write it to OUT.xml: then learn it with roombots optimize, serve "
+                       "(remote workers) or optimize --mpi."));
     parser.addOptions({budget, gait, duration, maxOpen, algorithm, seed, threads, online, window,
-                       transition, output, json});
+                       transition, prepareOnly, output, json});
     const int exit = parseOrExit(
         parser, args,
         QStringLiteral("Lets a robot learn to walk: puts it on the ground, designs its CPG from "
@@ -166,6 +171,27 @@ int runLearn(const QStringList& args) {
         err() << " (" << reductions.join(QStringLiteral("; ")) << ")";
     err() << "\n";
     err().flush();
+
+    if (parser.isSet(prepareOnly)) {
+        QString why;
+        if (!model::saveConfigFile(config, session.outputPath, &why)) {
+            err() << file << ": " << why << "\n";
+            return 1;
+        }
+        if (parser.isSet(json))
+            printJson({{QStringLiteral("config"), file},
+                       {QStringLiteral("open_parameters"), design.openParameterCount},
+                       {QStringLiteral("neurons"),
+                        static_cast<int>(config.design.network().neurons.size())},
+                       {QStringLiteral("gait"), design.gait},
+                       {QStringLiteral("reductions"), QJsonArray::fromStringList(reductions)},
+                       {QStringLiteral("output"), session.outputPath}});
+        else
+            out() << "written: " << session.outputPath << " (ready to learn: roombots optimize, "
+                  << "serve or optimize --mpi)\n";
+        out().flush();
+        return 0;
+    }
 
     // the untuned gait, then the search
     QElapsedTimer clock;

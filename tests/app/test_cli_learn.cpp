@@ -74,6 +74,35 @@ private Q_SLOTS:
         QVERIFY(c.value(QStringLiteral("rest_time")).toDouble() > 0);
     }
 
+    // --prepare-only: the robot made ready, for optimize, serve or --mpi to learn
+    void preparesForAnyBackEnd() {
+        QTemporaryDir dir;
+        const QString in = threeModules(dir);
+        const QString ready = dir.filePath(QStringLiteral("ready.xml"));
+        const Run r = cli({QStringLiteral("learn"), in, QStringLiteral("--prepare-only"),
+                           QStringLiteral("--duration"), QStringLiteral("2"), QStringLiteral("-o"),
+                           ready, QStringLiteral("--json")});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        const QJsonObject o = QJsonDocument::fromJson(r.out).object();
+        QVERIFY(o.value(QStringLiteral("open_parameters")).toInt() >= 1);
+        QVERIFY(!o.contains(QStringLiteral("learned_distance")));
+        QFile f(ready);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QByteArray text = f.readAll();
+        QVERIFY(text.contains("settle_time=\"auto\""));
+        QVERIFY(text.contains("duration=\"2\""));
+        const Run optimize =
+            cli({QStringLiteral("optimize"), ready, QStringLiteral("--iterations"),
+                 QStringLiteral("1"), QStringLiteral("--set"), QStringLiteral("swarm_size=6"),
+                 QStringLiteral("--check-starts"), QStringLiteral("0"), QStringLiteral("--json")});
+        QVERIFY2(optimize.exitCode == 0, qPrintable(optimize.err));
+        QCOMPARE(QJsonDocument::fromJson(optimize.out)
+                     .object()
+                     .value(QStringLiteral("evaluations"))
+                     .toInt(),
+                 6);
+    }
+
     // online: one continuing simulation, its time reported; the result checked offline
     void learnsOnline() {
         QTemporaryDir dir;
