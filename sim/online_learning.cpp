@@ -50,8 +50,11 @@ int OnlineEvaluator::cancel() {
 
 std::vector<optim::EvaluationResult> OnlineEvaluator::collect(int) {
     std::vector<optim::EvaluationResult> out;
-    for (const optim::Candidate& c : queue_)
+    for (const optim::Candidate& c : queue_) {
         out.push_back({c.id, evaluate(c.x)});
+        if (afterEach_)
+            afterEach_(simulatedTime(), restarts_);
+    }
     queue_.clear();
     return out;
 }

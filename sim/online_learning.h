@@ -12,6 +12,7 @@
 #include "core/optim/evaluator.h"
 #include "core/optim/parameter_space.h"
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -43,6 +44,11 @@ public:
     double simulatedTime() const;
     /// Times the robot was put back at rest after an unstable simulation.
     int restarts() const { return restarts_; }
+    /// Called after every candidate with simulatedTime() and restarts() (e.g. for a caller
+    /// that outlives the evaluator, as the command line does a session's).
+    void setAfterEach(std::function<void(double simulated, int restarts)> afterEach) {
+        afterEach_ = std::move(afterEach);
+    }
 
 private:
     void restart();
@@ -55,6 +61,7 @@ private:
     std::vector<optim::Candidate> queue_;
     double simulated_ = 0;  // of the simulations before this one [s]
     int restarts_ = 0;
+    std::function<void(double, int)> afterEach_;
 };
 
 }  // namespace roombots::sim

@@ -210,14 +210,18 @@ int runLearn(const QStringList& args) {
         return 2;
     }
     // online: one continuing simulation in the driver's thread
-    const sim::OnlineEvaluator* onlineEvaluator = nullptr;
+    // (the session drops its evaluator before the check: the times are kept here)
+    double onlineSeconds = 0;
+    int onlineRestarts = 0;
     if (parser.isSet(online))
         run->setEvaluatorFactory([&](sim::OptimizationProblem& p) {
             auto e = std::make_unique<sim::OnlineEvaluator>(*p.config, onlineSettings);
-            onlineEvaluator = e.get();
+            e->setAfterEach([&](double simulated, int restarts) {
+                onlineSeconds = simulated;
+                onlineRestarts = restarts;
+            });
             return std::unique_ptr<optim::Evaluator>(std::move(e));
         });
-    double onlineSeconds = 0;
     qint64 lastPrinted = -1000;
     QObject::connect(run.get(), &sim::OptimizationSession::iterationCompleted,
                      [&](const sim::SessionProgress& p) {
@@ -230,12 +234,10 @@ int runLearn(const QStringList& args) {
                      [&](sim::SessionState state) {
                          if (state != sim::SessionState::Checking)
                              return;
-                         if (onlineEvaluator) {
-                             onlineSeconds = onlineEvaluator->simulatedTime();
+                         if (parser.isSet(online))
                              err() << "learned online in " << QString::number(onlineSeconds, 'f', 1)
-                                   << " s of continuous simulated time ("
-                                   << onlineEvaluator->restarts() << " restarts from rest)\n";
-                         }
+                                   << " s of continuous simulated time (" << onlineRestarts
+                                   << " restarts from rest)\n";
                          err() << "checking the learned gait from " << kStarts << " starts\n";
                          err().flush();
                      });
