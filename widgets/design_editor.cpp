@@ -148,25 +148,23 @@ model::EditResult DesignEditor::applyParameters(const Eigen::VectorXd& parameter
 }
 
 model::EditResult DesignEditor::applyLearned(const model::RobotConfig& learned) {
+    // checked first, so that the two steps of the one undo step cannot be refused half way
+    model::EditResult r = learned.design.check();
+    const QStringList problems = model::simulationSettingsProblems(learned.simulation);
+    if (r.ok() && !problems.isEmpty())
+        r = model::EditResult::refused(problems.join(QStringLiteral("; ")));
+    if (!r.ok()) {
+        Q_EMIT reported(tr("Cannot apply the learned gait: %1").arg(r.reason()), true);
+        return r;
+    }
     QUndoStack* stack = document_->undoStack();
     stack->beginMacro(tr("Learn to walk"));
-    const model::EditResult r = document_->edit(tr("Learn to walk"), [&](model::RobotDesign& d) {
+    document_->edit(tr("Learn to walk"), [&](model::RobotDesign& d) {
         d = learned.design;
         return model::EditResult::done();
     });
-    QStringList problems;
-    if (r.ok())
-        problems = document_->editSimulation(learned.simulation);
+    document_->editSimulation(learned.simulation);
     stack->endMacro();
-    if (!r.ok() || !problems.isEmpty()) {
-        // (nothing half done stays: the macro is undone and dropped)
-        if (stack->count() > 0 && stack->text(stack->index() - 1) == tr("Learn to walk")) {
-            stack->undo();
-        }
-        const QString why = !r.ok() ? r.reason() : problems.join(QStringLiteral("; "));
-        Q_EMIT reported(tr("Cannot apply the learned gait: %1").arg(why), true);
-        return model::EditResult::refused(why);
-    }
     Q_EMIT reported(tr("Applied the learned gait: its CPG, the robot on the ground, the distance "
                        "measured from rest (one undo step)."),
                     false);
