@@ -1,14 +1,16 @@
-# roombots_sim: the ODE world built from a robot model. Knows no GUI.
+# roombots_sim: the physics (ODE and MuJoCo) of a robot model. Knows no GUI.
 add_library(roombots_sim STATIC)
 roombots_layer(roombots_sim sim)
 target_link_libraries(roombots_sim PUBLIC roombots_model roombots_optim roombots_net
-  roombots_symmetry PkgConfig::ODE)
+  roombots_symmetry PkgConfig::ODE roombots_mujoco)
 target_sources(roombots_sim PRIVATE
   ode_thread.h ode_thread.cpp
   part_geometry.h part_geometry.cpp
   roombot_geom.h roombot_geom.cpp
   physics_model.h physics_model.cpp
-  ode_world.h ode_world.cpp
+  physics_world.h
+  ode_world.h ode_world.cpp ode_engine.cpp
+  mujoco_engine.cpp
   warm_start.h warm_start.cpp
   simulation.h simulation.cpp
   gait_evaluation.h gait_evaluation.cpp

@@ -14,7 +14,9 @@ namespace roombots::sim {
 QString SolverSetting::label() const {
     return QStringLiteral("%1ms/%2")
         .arg(timeStep * 1000, 0, 'g', 6)
-        .arg(iterations ? QString::number(iterations) : QStringLiteral("LCP"));
+        .arg(engine == model::Engine::Mujoco ? QStringLiteral("MuJoCo")
+             : iterations                    ? QString::number(iterations)
+                                             : QStringLiteral("LCP"));
 }
 
 std::optional<QString> settingProblem(const SolverSetting& setting,
@@ -27,6 +29,11 @@ std::optional<QString> settingProblem(const SolverSetting& setting,
 }
 
 void applySetting(const SolverSetting& setting, model::SimulationSettings* s) {
+    s->engine = setting.engine;
+    if (setting.engine == model::Engine::Mujoco) {
+        s->mujocoTimeStep = setting.timeStep;
+        return;
+    }
     s->timeStep = setting.timeStep;
     s->solver = setting.iterations ? model::Solver::QuickStep : model::Solver::Exact;
     s->solverIterations = std::max(1, setting.iterations);
@@ -37,28 +44,46 @@ std::optional<SolverSetting> parseSolverSetting(const QString& text, QString* er
     bool okStep = false, okIterations = parts.size() == 2;
     const double ms = parts.value(0).toDouble(&okStep);
     const bool exact = parts.value(1).compare(QLatin1String("LCP"), Qt::CaseInsensitive) == 0;
-    const int iterations = exact ? 0 : parts.value(1).toInt(&okIterations);
+    const bool mujoco = parts.value(1).compare(QLatin1String("MuJoCo"), Qt::CaseInsensitive) == 0;
+    const int iterations = exact || mujoco ? 0 : parts.value(1).toInt(&okIterations);
     if (parts.size() != 2 || !okStep || !okIterations) {
-        *error = QStringLiteral("'%1': expected MS/ITERATIONS or MS/LCP, e.g. 1/40").arg(text);
+        *error = QStringLiteral("'%1': expected MS/ITERATIONS, MS/LCP or MS/MuJoCo, e.g. 1/40")
+                     .arg(text);
         return std::nullopt;
     }
     if (!(ms >= 1e-3 && ms <= 100)) {
         *error = QStringLiteral("'%1': the time step must be 0.001..100 ms").arg(text);
         return std::nullopt;
     }
-    if (!exact && (iterations < 1 || iterations > 100000)) {
+    if (!exact && !mujoco && (iterations < 1 || iterations > 100000)) {
         *error = QStringLiteral("'%1': the iterations must be 1..100000 (or LCP)").arg(text);
         return std::nullopt;
     }
-    return SolverSetting{ms / 1000, iterations};
+    return SolverSetting{ms / 1000, iterations,
+                         mujoco ? model::Engine::Mujoco : model::Engine::Ode};
+}
+
+model::RobotConfig otherEngine(const model::RobotConfig& config) {
+    model::RobotConfig c = config;
+    c.simulation.engine =
+        config.simulation.engine == model::Engine::Ode ? model::Engine::Mujoco : model::Engine::Ode;
+    return c;
 }
 
 SolverSetting settingOf(const model::SimulationSettings& s) {
+    if (s.engine == model::Engine::Mujoco)
+        return {s.mujocoTimeStep, 0, model::Engine::Mujoco};
     return {s.timeStep, s.solver == model::Solver::Exact ? 0 : s.solverIterations};
 }
 
 std::vector<SolverSetting> defaultStudySettings(const model::SimulationSettings& s) {
     const SolverSetting file = settingOf(s);
+    if (file.engine == model::Engine::Mujoco) {
+        std::vector<SolverSetting> out{file};
+        for (double f : {2.0, 4.0, 8.0})
+            out.push_back({file.timeStep / f, 0, model::Engine::Mujoco});
+        return out;
+    }
     if (!file.iterations)
         return {file, {file.timeStep / 2, 0}, {file.timeStep / 4, 0}};
     return {file,

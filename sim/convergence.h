@@ -18,20 +18,22 @@
 
 namespace roombots::sim {
 
-/// A time step and solver for the study.
+/// An engine, its time step and solver for the study.
 struct SolverSetting {
     double timeStep = 0.001;  ///< physics step [s]
-    int iterations = 40;      ///< QuickStep iterations; 0: ODE's exact LCP solver
+    int iterations = 40;      ///< QuickStep iterations; 0: ODE's exact LCP solver (or MuJoCo's)
+    model::Engine engine = model::Engine::Ode;
 
-    /// "1ms/40", or "0.5ms/LCP" for the exact solver.
+    /// "1ms/40", "0.5ms/LCP" for ODE's exact solver, "2ms/MuJoCo" for MuJoCo.
     QString label() const;
     friend bool operator==(const SolverSetting& a, const SolverSetting& b) {
-        return a.timeStep == b.timeStep && a.iterations == b.iterations;
+        return a.timeStep == b.timeStep && a.iterations == b.iterations && a.engine == b.engine;
     }
 };
 
-/// Parses "MS/ITERATIONS" or "MS/LCP" (a time step in milliseconds). Nothing, with *error
-/// saying what is wrong, for anything else.
+/// Parses "MS/ITERATIONS", "MS/LCP" (ODE) or "MS/MuJoCo" (a time step in milliseconds; the
+/// case of LCP and MuJoCo does not matter). Nothing, with *error saying what is wrong, for
+/// anything else.
 std::optional<SolverSetting> parseSolverSetting(const QString& text, QString* error);
 
 /// Why setting cannot run with s, or nothing: its time step must divide s's control step (the
@@ -39,7 +41,7 @@ std::optional<SolverSetting> parseSolverSetting(const QString& text, QString* er
 std::optional<QString> settingProblem(const SolverSetting& setting,
                                       const model::SimulationSettings& s);
 
-/// s with setting's time step and solver (its other settings kept).
+/// s with setting's engine, time step and solver (its other settings kept).
 void applySetting(const SolverSetting& setting, model::SimulationSettings* s);
 
 /// The setting of a configuration's simulation settings.
@@ -48,7 +50,8 @@ SolverSetting settingOf(const model::SimulationSettings& s);
 /// The settings a study checks by default: the file's, its step with four times the iterations,
 /// its step halved, and its step quartered with four times the iterations (the reference). The
 /// second tells the iterations' error from the time step's (ConvergenceVerdict). For the exact
-/// solver, which has no iterations: the file's, its step halved and quartered.
+/// solver, which has no iterations: the file's, its step halved and quartered. In MuJoCo
+/// (whose solver converges each step): the file's step, halved, quartered and an eighth.
 std::vector<SolverSetting> defaultStudySettings(const model::SimulationSettings& s);
 
 /// One setting's runs.
@@ -107,6 +110,9 @@ struct StartsCheck {
     /// failures and the first one's reason when some failed.
     QString summary() const;
 };
+
+/// config in the other engine (ODE for MuJoCo, MuJoCo for ODE), each engine at its own step.
+model::RobotConfig otherEngine(const model::RobotConfig& config);
 
 /// Runs config from starts (>= 1) turned 360/starts degrees apart on threads threads (the
 /// result does not depend on their number). Nothing when *stop turned true before the end.

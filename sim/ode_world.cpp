@@ -70,21 +70,10 @@ dBodyID createBody(dWorldID world, const BodyModel& bm, std::vector<dGeomID>* pa
 
 std::vector<std::pair<size_t, size_t>> proxyPairs(const std::vector<Proxy>& proxies,
                                                   const PhysicsModel& pm) {
-    // a part of one in the same body as a part of the other; this includes the two cubes of a
-    // connection, whose faces' parts it fuses
-    auto rigidlyApart = [&pm](const Proxy& p, const Proxy& q) {
-        for (int i = 0; i < 2; ++i)
-            for (int k = 0; k < 2; ++k)
-                if (pm.bodyOf(p.module, 2 * p.cube + i) == pm.bodyOf(q.module, 2 * q.cube + k))
-                    return true;
-        return false;
-    };
-    std::vector<std::pair<size_t, size_t>> pairs;
-    for (size_t a = 0; a < proxies.size(); ++a)
-        for (size_t b = a + 1; b < proxies.size(); ++b)
-            if (proxies[a].module != proxies[b].module && !rigidlyApart(proxies[a], proxies[b]))
-                pairs.emplace_back(a, b);
-    return pairs;
+    std::vector<std::pair<int, int>> cubes;
+    for (const Proxy& p : proxies)
+        cubes.emplace_back(p.module, p.cube);
+    return proxyPairs(cubes, pm);
 }
 
 dJointID createHinge(dWorldID world, const std::vector<dBodyID>& bodies, const JointModel& jm,

@@ -12,11 +12,6 @@
 
 namespace roombots::sim {
 
-/// Radius of a cube's proxy sphere for part-part collisions, centred on the cube: 1 mm inside
-/// the cube's faces, so cubes side by side on the lattice do not touch, and parts meet after at
-/// most ~7 mm of interpenetration (the part's radius is 0.061 m) [m].
-constexpr double kProxyRadius = 0.054;
-
 /// Depth a contact may reach before its spring pushes (ODE's contact surface layer) [m].
 constexpr double kContactSurfaceLayer = 1e-4;
 
@@ -41,11 +36,7 @@ ContactSoftness contactSoftness(const model::SimulationSettings& s);
 /// Gravity, joint ERP and CFM, QuickStep iterations and contact layer of s for world.
 void configureWorld(dWorldID world, const model::SimulationSettings& s);
 
-/// The collision proxy of one cube (parts 0-1 or 2-3 of a module): a sphere of kProxyRadius at
-/// the cube's centre. The joint between the cube's two parts turns about an axis through that
-/// centre, so the sphere is the same on either part's body; it is on the body of the cube's
-/// first part (0 or 2). One sphere per cube, not per part: two parts per cube gave four
-/// coincident contacts where two cubes touch.
+/// The ODE sphere of a cube's collision proxy (CubeProxy, sim/physics_model.h).
 struct Proxy {
     dGeomID geom = nullptr;
     int module = 0;  ///< module index in the design
@@ -66,9 +57,7 @@ Eigen::Matrix3d rotationFromOde(const dReal* r);
 dBodyID createBody(dWorldID world, const BodyModel& bm, std::vector<dGeomID>* parts,
                    std::vector<Proxy>* proxies);
 
-/// The pairs of proxies (indices into proxies) that may collide: cubes of different modules,
-/// not held rigidly apart (a part of one in the same body as a part of the other, as the two
-/// cubes of a connection are: their centres never move relative to each other).
+/// The pairs of proxies (indices into proxies) that may collide (proxyPairs of their cubes).
 std::vector<std::pair<size_t, size_t>> proxyPairs(const std::vector<Proxy>& proxies,
                                                   const PhysicsModel& pm);
 

@@ -252,9 +252,13 @@ SessionResult OptimizationSession::run() {
                 pauseRequested_ = false;
             }
             setState(SessionState::Checking);
+            const model::RobotConfig best =
+                model::withParameters(*problem_.config, result.run.bestParameters);
             result.starts =
-                checkFromStarts(model::withParameters(*problem_.config, result.run.bestParameters),
-                                settings_.checkStarts, checkThreads(), &stopRequested_);
+                checkFromStarts(best, settings_.checkStarts, checkThreads(), &stopRequested_);
+            if (settings_.checkOtherEngine && !stopRequested_)
+                result.otherEngine = checkFromStarts(otherEngine(best), settings_.checkStarts,
+                                                     checkThreads(), &stopRequested_);
         }
     } catch (const Error& e) {
         result.error = e.message();

@@ -77,6 +77,10 @@ struct SessionSettings {
     /// A robot's gait: once the run is over, simulate the best gait from this many starts
     /// turned 360/K degrees apart (checkFromStarts); 0: no check.
     int checkStarts = 8;
+    /// With checkStarts: check the best gait from the same starts in the other engine too
+    /// (SessionResult::otherEngine). A gait that walks in both is a better candidate for a
+    /// real robot than one that exploits one engine.
+    bool checkOtherEngine = false;
 };
 
 /// Where a session is.
@@ -109,6 +113,8 @@ struct SessionResult {
     optim::RunResult run;  ///< the driver's result (cancelled, stop reason, best point)
     /// A robot's gait, not cancelled, with a best point: the check from starts.
     std::optional<StartsCheck> starts;
+    /// With SessionSettings::checkOtherEngine: the same check in the other engine.
+    std::optional<StartsCheck> otherEngine;
     double wallTime = 0;  ///< the optimization's, without its pauses and the check [s]
     /// Why the run stopped before its end (a checkpoint, log or output file that cannot be
     /// written, an error of the back-end); empty when it ended normally or was stopped.

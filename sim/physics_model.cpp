@@ -122,4 +122,33 @@ int PhysicsModel::bodyOf(int module, int part) const {
     return bodyOfPart_[static_cast<size_t>(module)][static_cast<size_t>(part)];
 }
 
+std::vector<CubeProxy> cubeProxies(const PhysicsModel& pm) {
+    std::vector<CubeProxy> out;
+    for (size_t b = 0; b < pm.bodies.size(); ++b)
+        for (const PartRef& ref : pm.bodies[b].parts)
+            if (ref.part % 2 == 0)
+                out.push_back({ref.module, ref.part / 2, static_cast<int>(b),
+                               ref.offset * model::partShape(ref.part).centre});
+    return out;
+}
+
+std::vector<std::pair<size_t, size_t>> proxyPairs(const std::vector<std::pair<int, int>>& cubes,
+                                                  const PhysicsModel& pm) {
+    // a part of one in the same body as a part of the other; this includes the two cubes of a
+    // connection, whose faces' parts it fuses
+    auto rigidlyApart = [&pm](const std::pair<int, int>& p, const std::pair<int, int>& q) {
+        for (int i = 0; i < 2; ++i)
+            for (int k = 0; k < 2; ++k)
+                if (pm.bodyOf(p.first, 2 * p.second + i) == pm.bodyOf(q.first, 2 * q.second + k))
+                    return true;
+        return false;
+    };
+    std::vector<std::pair<size_t, size_t>> pairs;
+    for (size_t a = 0; a < cubes.size(); ++a)
+        for (size_t b = a + 1; b < cubes.size(); ++b)
+            if (cubes[a].first != cubes[b].first && !rigidlyApart(cubes[a], cubes[b]))
+                pairs.emplace_back(a, b);
+    return pairs;
+}
+
 }  // namespace roombots::sim

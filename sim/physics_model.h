@@ -61,4 +61,31 @@ private:
     std::vector<std::array<int, model::kPartCount>> bodyOfPart_;
 };
 
+/// Radius of a cube's proxy sphere for part-part collisions, centred on the cube: 1 mm inside
+/// the cube's faces, so cubes side by side on the lattice do not touch, and parts meet after at
+/// most ~7 mm of interpenetration (the part's radius is 0.061 m) [m].
+constexpr double kProxyRadius = 0.054;
+
+/// The collision proxy of one cube (parts 0-1 or 2-3 of a module) against other cubes, in
+/// every engine: a sphere of kProxyRadius at the cube's centre. The joint between the cube's
+/// two parts turns about an axis through that centre, so the sphere is the same on either
+/// part's body; it is on the body of the cube's first part (0 or 2). One sphere per cube, not
+/// per part: two parts per cube gave four coincident contacts where two cubes touch.
+struct CubeProxy {
+    int module = 0;          ///< module index in the design
+    int cube = 0;            ///< 0 (parts 0-1) or 1 (parts 2-3)
+    int body = 0;            ///< the body it is on
+    Eigen::Vector3d centre;  ///< in the body's frame [m]
+};
+
+/// Every cube's proxy, body by body in the order of their parts.
+std::vector<CubeProxy> cubeProxies(const PhysicsModel& pm);
+
+/// The pairs of cubes (module, cube: 0 or 1) that may collide, as indices into cubes: cubes
+/// of different modules, not held rigidly apart (a part of one in the same body as a part of
+/// the other, as the two cubes of a connection are: their centres never move relative to each
+/// other).
+std::vector<std::pair<size_t, size_t>> proxyPairs(const std::vector<std::pair<int, int>>& cubes,
+                                                  const PhysicsModel& pm);
+
 }  // namespace roombots::sim

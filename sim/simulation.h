@@ -1,11 +1,12 @@
 #pragma once
-// Simulation: one robot configuration running in its own ODE world (like MuJoCo's mjData for
-// an mjModel): the CPG at the control rate drives the servos, the physics steps in between.
-// One Simulation per evaluation, so evaluations run in parallel threads. step() is the one
-// entry point; everything else reads the state.
+// Simulation: one robot configuration running in its own world of its engine (ODE or
+// MuJoCo, sim/physics_world.h): the CPG at the control rate drives the servos, the physics
+// steps in between. One Simulation per evaluation, so evaluations run in parallel threads.
+// step() is the one entry point; everything else reads the state.
 
 #include "core/model/config.h"
 #include "sim/physics_model.h"
+#include "sim/physics_world.h"
 
 #include <QString>
 #include <memory>
@@ -19,15 +20,6 @@ class DistributedNetwork;
 
 namespace roombots::sim {
 
-/// One joint's servo: a P controller like Webots' (velocity = kp * error, clamped to the
-/// speed limit, torque limited by the hinge motor) or a PID.
-struct ServoState {
-    double target = 0;     ///< [rad]
-    double angle = 0;      ///< measured, unwrapped [rad]
-    double integral = 0;   ///< PID integral of the error [rad s]
-    double lastError = 0;  ///< [rad]
-};
-
 /// The joints (index 3 * module + joint) that config's simulation holds rigid: those no neuron
 /// drives, when its settings' idle_joints is "rigid"; none otherwise.
 std::vector<bool> rigidJoints(const model::RobotConfig& config);
@@ -39,7 +31,8 @@ std::unique_ptr<cpg::DistributedNetwork> distributedCpg(const model::RobotConfig
 
 class Simulation {
 public:
-    /// Builds the world for config; throws roombots::Error when the CPG is invalid.
+    /// Builds the world for config in its engine; throws roombots::Error when the CPG is
+    /// invalid or the engine cannot build the world.
     explicit Simulation(const model::RobotConfig& config);
     ~Simulation();
     Simulation(const Simulation&) = delete;
@@ -62,6 +55,8 @@ public:
     double controlStep() const { return physicsSteps_ * timeStep_; }
     /// Physics step [s].
     double timeStep() const { return timeStep_; }
+    /// The engine the world runs in.
+    model::Engine engine() const { return config_.simulation.engine; }
 
     const PhysicsModel& physicsModel() const { return model_; }
     const model::RobotConfig& config() const { return config_; }
@@ -103,11 +98,8 @@ public:
     void push(const Eigen::Vector3d& v);
 
 private:
-    void physicsStep();
     void advance(bool cpg);
     void stepCpg(double dt);
-    void updateServos(double dt);
-    void readJointAngles();
     void checkStability();
 
     model::RobotConfig config_;
@@ -116,13 +108,10 @@ private:
     std::unique_ptr<cpg::DistributedNetwork> bus_;  // with cpg="distributed"
     std::vector<int> neuronOfJoint_;                // neuron index per joint, -1 if none
 
-    struct Ode;
-    std::unique_ptr<Ode> ode_;
+    std::unique_ptr<PhysicsWorld> world_;
 
     std::vector<ServoState> servos_;
-    std::vector<double> rawAngles_;  // last hinge angles from ODE, for unwrapping
     double timeStep_ = 0.001;
-    bool exactSolver_ = false;
     int physicsSteps_ = 5;
     double time_ = 0;
     int lastContacts_ = 0;

@@ -124,6 +124,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(optimization_, &OptimizationPanel::watchBestRequested, this,
             &MainWindow::watchParameters);
     connect(optimization_, &OptimizationPanel::learnRequested, this, &MainWindow::learnToWalk);
+    connect(simulation_, &SimulationPanel::engineChosen, this, &MainWindow::chooseEngine);
+    connect(optimization_, &OptimizationPanel::engineChosen, this, &MainWindow::chooseEngine);
     connect(optimization_, &OptimizationPanel::learned, this, &MainWindow::applyLearned);
 
     // undo from any focus
@@ -463,6 +465,24 @@ void MainWindow::editSimulationSettings() {
         QMessageBox::warning(this, tr("Simulation Settings"), problems.join(QLatin1Char('\n')));
     else
         statusBar()->showMessage(tr("Simulation settings changed (Undo reverts them)."), 5000);
+}
+
+void MainWindow::chooseEngine(model::Engine engine) {
+    model::SimulationSettings s = document_->config().simulation;
+    if (s.engine == engine)
+        return;
+    s.engine = engine;
+    const QStringList problems = document_->editSimulation(s);
+    if (!problems.isEmpty()) {
+        // the panels show the design's engine again
+        simulation_->setConfig(document_->config());
+        optimization_->setConfig(document_->config());
+        QMessageBox::warning(this, tr("Engine"), problems.join(QLatin1Char('\n')));
+        return;
+    }
+    statusBar()->showMessage(tr("Simulations now run in %1 (Undo reverts it).")
+                                 .arg(engine == model::Engine::Mujoco ? tr("MuJoCo") : tr("ODE")),
+                             5000);
 }
 
 void MainWindow::designChanged() {

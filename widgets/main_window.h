@@ -84,6 +84,7 @@ public:
     /// Edit > Simulation Settings: the <simulation> settings in a dialog; OK changes them as
     /// one undo step.
     void editSimulationSettings();
+    void chooseEngine(roombots::model::Engine engine);
     /// Asks about unsaved changes when there are some; false when the user cancels.
     bool maybeSave();
 

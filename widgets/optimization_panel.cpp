@@ -8,6 +8,7 @@
 #include "widgets/objective_view.h"
 #include "widgets/optimization_forms.h"
 
+#include <QComboBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
@@ -82,6 +83,14 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     localRow->addWidget(stop_);
     localRow->addWidget(resume_);
     localRow->addWidget(learn_);
+    engine_ = new QComboBox(this);
+    engine_->setObjectName(QStringLiteral("optimizationEngine"));
+    engine_->addItem(tr("ODE"), static_cast<int>(model::Engine::Ode));
+    engine_->addItem(tr("MuJoCo"), static_cast<int>(model::Engine::Mujoco));
+    engine_->setToolTip(
+        tr("The physics engine the runs simulate in (a setting of the design: "
+           "Undo reverts it)"));
+    localRow->addWidget(engine_);
     auto* serverButtons = new QWidget(this);
     auto* serverRow = new QHBoxLayout(serverButtons);
     serverRow->setContentsMargins(0, 0, 0, 0);
@@ -130,6 +139,9 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     connect(stop_, &QPushButton::clicked, this, &OptimizationPanel::stop);
     connect(resume_, &QPushButton::clicked, this, &OptimizationPanel::resume);
     connect(learn_, &QPushButton::clicked, this, &OptimizationPanel::learnRequested);
+    connect(engine_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] {
+        emit engineChosen(static_cast<model::Engine>(engine_->currentData().toInt()));
+    });
     connect(connect_, &QPushButton::clicked, this, &OptimizationPanel::connectToServer);
     connect(disconnect_, &QPushButton::clicked, this, &OptimizationPanel::disconnectFromServer);
     connect(server_, &ServerForm::contributeToggled, this, [this](bool on, int threads) {
@@ -201,6 +213,11 @@ void OptimizationPanel::setConfig(const model::RobotConfig& config) {
     // the file's optimizer when it changes
     const bool newSpec = !(config.optimizer == config_.optimizer);
     config_ = config;
+    {
+        const QSignalBlocker blocker(engine_);
+        engine_->setCurrentIndex(
+            std::max(0, engine_->findData(static_cast<int>(config.simulation.engine))));
+    }
     if (newSpec && !isRunning())
         local_->setSpec(config.optimizer);
     // the last local run's results belong to other open parameters: they go
@@ -576,6 +593,7 @@ void OptimizationPanel::updateButtons() {
     const bool pausing = isPauseRequested();
     start_->setEnabled(!running && !remote);
     learn_->setEnabled(!running && !remote);
+    engine_->setEnabled(!running);
     resume_->setEnabled(!running && !remote && !checkpointEdit()->text().trimmed().isEmpty());
     stop_->setEnabled(running);
     pause_->setEnabled(running && session_->state() != sim::SessionState::Checking);

@@ -145,6 +145,7 @@ public:
     /// The widgets, for tests and keyboard users.
     QTabWidget* modeTabs() const { return mode_; }
     QComboBox* algorithmBox() const { return local_->algorithmBox(); }
+    QComboBox* engineBox() const { return engine_; }
     QSpinBox* iterationsBox() const { return local_->iterationsBox(); }
     QSpinBox* threadsBox() const { return local_->threadsBox(); }
     QSpinBox* seedBox() const { return local_->seedBox(); }
@@ -194,6 +195,8 @@ Q_SIGNALS:
     void watchBestRequested(const Eigen::VectorXd& parameters);
     /// The user asked to let the design learn to walk (Learn to walk).
     void learnRequested();
+    /// The user chose another engine for the design.
+    void engineChosen(roombots::model::Engine engine);
     /// A learning run ended with a best gait: the prepared robot with it.
     void learned(const roombots::model::RobotConfig& config);
 
@@ -238,6 +241,7 @@ private:
     QPushButton* pause_ = nullptr;
     QPushButton* stop_ = nullptr;
     QPushButton* resume_ = nullptr;
+    QComboBox* engine_ = nullptr;
     QPushButton* learn_ = nullptr;
     QPushButton* apply_ = nullptr;
     QPushButton* watch_ = nullptr;

@@ -53,6 +53,13 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
         box->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
     speed_->setMinimumContentsLength(8);
     joint_->setMinimumContentsLength(8);
+    engine_ = new QComboBox(this);
+    engine_->setObjectName(QStringLiteral("simulationEngine"));
+    engine_->addItem(tr("ODE"), static_cast<int>(model::Engine::Ode));
+    engine_->addItem(tr("MuJoCo"), static_cast<int>(model::Engine::Mujoco));
+    engine_->setToolTip(
+        tr("The physics engine of the design's simulations and optimizations "
+           "(a setting of the design: Undo reverts it)"));
     loop_ = new QCheckBox(tr("Loop"), this);
     loop_->setToolTip(tr("Start again from the design when the run reaches its duration"));
     status_ = new QLabel(this);
@@ -67,6 +74,7 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     controls->addWidget(speed_);
     controls->addWidget(new QLabel(tr("Joint:"), this));
     controls->addWidget(joint_, 1);
+    controls->addWidget(engine_);
     controls->addWidget(loop_);
     controls->addWidget(check_);
 
@@ -140,6 +148,9 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     connect(reset_, &QPushButton::clicked, this, &SimulationPanel::reset);
     connect(check_, &QPushButton::clicked, this,
             [this] { isCheckingConvergence() ? stopConvergenceCheck() : checkConvergence(); });
+    connect(engine_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] {
+        emit engineChosen(static_cast<model::Engine>(engine_->currentData().toInt()));
+    });
     connect(speed_, qOverload<int>(&QComboBox::currentIndexChanged), this,
             [this](int index) { setSpeed(static_cast<Speed>(index)); });
     connect(joint_, qOverload<int>(&QComboBox::currentIndexChanged), this,
@@ -231,6 +242,11 @@ void SimulationPanel::setConfig(const model::RobotConfig& config) {
     stopConvergenceCheck();
     convergenceReport_.clear();
     config_ = config;
+    {
+        const QSignalBlocker blocker(engine_);
+        engine_->setCurrentIndex(
+            std::max(0, engine_->findData(static_cast<int>(config.simulation.engine))));
+    }
     fillJointBox();
     reset();
 }

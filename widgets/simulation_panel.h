@@ -112,6 +112,7 @@ public:
     QPushButton* convergenceButton() const { return check_; }
     QComboBox* speedBox() const { return speed_; }
     QComboBox* jointBox() const { return joint_; }
+    QComboBox* engineBox() const { return engine_; }
     QCheckBox* loopBox() const { return loop_; }
 
 Q_SIGNALS:
@@ -119,6 +120,9 @@ Q_SIGNALS:
     void posesChanged(const std::vector<roombots::model::PartPoses>& poses);
     /// The view should show the design again (after a reset or a new configuration).
     void designShown();
+    /// The user chose another engine for the design (the panel's box shows the design's
+    /// engine again at the next setConfig()).
+    void engineChosen(roombots::model::Engine engine);
     /// The run reached the file's duration (time [s], distance covered [m]).
     void runEnded(double time, double distance);
     /// A convergence study finished (report: sim::convergenceReport) or was stopped (empty).
@@ -155,6 +159,7 @@ private:
     QPushButton* check_ = nullptr;
     QComboBox* speed_ = nullptr;
     QComboBox* joint_ = nullptr;
+    QComboBox* engine_ = nullptr;
     QCheckBox* loop_ = nullptr;
     QLabel* status_ = nullptr;
     QTimer* refresh_ = nullptr;

@@ -34,8 +34,19 @@ SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& set
            "gait and measure the distance from there: falling is not walking")
             .arg(model::kMaxRestTime));
     form_->addRow(tr("Start from rest"), fromRest_);
-    addNumber(tr("Time step [ms]"), &SimulationSettings::timeStep, 1e3, 0.01, 100, 3,
-              tr("Physics step; it must divide the control step"));
+    engine_ = new QComboBox(this);
+    engine_->setObjectName(QStringLiteral("engine"));
+    engine_->addItem(tr("ODE (the report's)"), static_cast<int>(model::Engine::Ode));
+    engine_->addItem(tr("MuJoCo"), static_cast<int>(model::Engine::Mujoco));
+    engine_->setCurrentIndex(std::max(0, engine_->findData(static_cast<int>(settings.engine))));
+    engine_->setToolTip(
+        tr("The physics engine of every simulation and optimization of this design. A gait "
+           "that walks in both engines is a better candidate for a real robot."));
+    form_->addRow(tr("Engine"), engine_);
+    addNumber(tr("ODE time step [ms]"), &SimulationSettings::timeStep, 1e3, 0.01, 100, 3,
+              tr("ODE's physics step; it must divide the control step"));
+    addNumber(tr("MuJoCo time step [ms]"), &SimulationSettings::mujocoTimeStep, 1e3, 0.01, 100, 3,
+              tr("MuJoCo's physics step; it must divide the control step"));
     addNumber(tr("Control step [ms]"), &SimulationSettings::controlStep, 1e3, 0.01, 1000, 3,
               tr("Period of the CPG and of the servo commands"));
 
@@ -43,7 +54,7 @@ SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& set
     solver_->addItem(tr("QuickStep (iterative)"), static_cast<int>(model::Solver::QuickStep));
     solver_->addItem(tr("Exact (ODE's LCP, slow)"), static_cast<int>(model::Solver::Exact));
     solver_->setCurrentIndex(std::max(0, solver_->findData(static_cast<int>(settings.solver))));
-    form_->addRow(tr("Solver"), solver_);
+    form_->addRow(tr("ODE solver"), solver_);
     iterations_ = new QSpinBox(this);
     iterations_->setRange(1, 10000);
     iterations_->setValue(settings.solverIterations);
@@ -113,6 +124,8 @@ SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& set
             &SimulationSettingsDialog::check);
     connect(cpg_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
             &SimulationSettingsDialog::check);
+    connect(engine_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+            &SimulationSettingsDialog::check);
     connect(fromRest_, &QCheckBox::toggled, this, &SimulationSettingsDialog::check);
     check();
 }
@@ -138,6 +151,7 @@ SimulationSettings SimulationSettingsDialog::settings() const {
         if (f.box->value() != f.shown)
             s.*f.member = f.box->value() / f.scale;
     }
+    s.engine = static_cast<model::Engine>(engine_->currentData().toInt());
     s.solver = static_cast<model::Solver>(solver_->currentData().toInt());
     s.solverIterations = iterations_->value();
     s.idleJoints = static_cast<model::IdleJoints>(idleJoints_->currentData().toInt());
@@ -160,8 +174,12 @@ QStringList SimulationSettingsDialog::problems() const {
 }
 
 void SimulationSettingsDialog::check() {
-    iterations_->setEnabled(solver_->currentData().toInt() ==
-                            static_cast<int>(model::Solver::QuickStep));
+    const bool ode = engine_->currentData().toInt() == static_cast<int>(model::Engine::Ode);
+    solver_->setEnabled(ode);
+    iterations_->setEnabled(ode && solver_->currentData().toInt() ==
+                                       static_cast<int>(model::Solver::QuickStep));
+    numberBox(&SimulationSettings::timeStep)->setEnabled(ode);
+    numberBox(&SimulationSettings::mujocoTimeStep)->setEnabled(!ode);
     const bool bus = cpg_->currentData().toInt() == static_cast<int>(model::CpgMode::Distributed);
     numberBox(&SimulationSettings::busDelay)->setEnabled(bus);
     numberBox(&SimulationSettings::busLoss)->setEnabled(bus);

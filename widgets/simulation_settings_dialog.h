@@ -47,6 +47,7 @@ private:
 
     model::SimulationSettings original_;
     std::vector<NumberField> numbers_;
+    QComboBox* engine_ = nullptr;
     QComboBox* solver_ = nullptr;
     QSpinBox* iterations_ = nullptr;
     QComboBox* idleJoints_ = nullptr;

@@ -86,4 +86,31 @@ int intOption(const QCommandLineParser& parser, const QString& name, int min, in
     return static_cast<int>(v);
 }
 
+QCommandLineOption engineOption() {
+    return QCommandLineOption(
+        QStringLiteral("engine"),
+        QStringLiteral("Physics engine: ode (the report's) or mujoco (its step is the "
+                       "file's mujoco_time_step, 0.5 ms by default). Default: the file's engine."),
+        QStringLiteral("NAME"));
+}
+
+bool applyEngineOption(const QCommandLineParser& parser, model::RobotConfig* config) {
+    if (!parser.isSet(QStringLiteral("engine")))
+        return true;
+    const QString name = parser.value(QStringLiteral("engine"));
+    const std::optional<model::Engine> engine = model::choiceFromName<model::Engine>(name);
+    if (!engine) {
+        err() << "--engine: expected one of " << model::choiceNames<model::Engine>().join(", ")
+              << ", got '" << name << "'\n";
+        return false;
+    }
+    config->simulation.engine = *engine;
+    const QStringList problems = model::simulationSettingsProblems(config->simulation);
+    if (!problems.isEmpty()) {
+        err() << "--engine " << name << ": " << problems.join(QStringLiteral("; ")) << "\n";
+        return false;
+    }
+    return true;
+}
+
 }  // namespace roombots::cli

@@ -1,6 +1,8 @@
 #pragma once
 // Small helpers shared by the subcommands: streams, argument parsing and JSON output.
 
+#include "core/model/config.h"
+
 #include <QCommandLineParser>
 #include <QJsonObject>
 #include <QTextStream>
@@ -27,5 +29,13 @@ void printJson(const QJsonObject& obj);
 double numberOption(const QCommandLineParser& parser, const QString& name, double min, double max,
                     bool* ok);
 int intOption(const QCommandLineParser& parser, const QString& name, int min, int max, bool* ok);
+
+/// --engine ode|mujoco: the physics engine every simulation of the command runs in, instead of
+/// the file's.
+QCommandLineOption engineOption();
+/// Applies --engine (when given) to config: the engine, keeping each engine's own time step.
+/// Prints what is wrong and returns false for an unknown engine or a control step the
+/// engine's time step does not divide.
+bool applyEngineOption(const QCommandLineParser& parser, model::RobotConfig* config);
 
 }  // namespace roombots::cli

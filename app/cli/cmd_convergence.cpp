@@ -29,7 +29,9 @@ int runConvergence(const QStringList& args) {
                        "for ODE's Dantzig solver, exact but for friction); the first is compared "
                        "with the last, the reference (default: the file's, its step with 4x the "
                        "iterations, its step halved, its step quartered with 4x the iterations; "
-                       "the second splits the error into the iterations' and the time step's)."),
+                       "the second splits the error into the iterations' and the time step's). "
+                       "MS/MuJoCo is a MuJoCo step (default with --engine mujoco: its step, "
+                       "halved, quartered and an eighth); settings of both engines may mix."),
         QStringLiteral("LIST"));
     const QCommandLineOption headings(
         QStringLiteral("headings"),
@@ -57,7 +59,8 @@ int runConvergence(const QStringList& args) {
                        "distances [m] (null: failed); with a setting at the first's step and "
                        "the reference's iterations, error_split: between (its label), "
                        "iterations and time_step (relative errors)."));
-    parser.addOptions({settings, headings, threads, duration, tolerance, json});
+    const QCommandLineOption engine = engineOption();
+    parser.addOptions({settings, headings, threads, duration, tolerance, engine, json});
     const int exit = parseOrExit(
         parser, args,
         QStringLiteral(
@@ -108,11 +111,13 @@ int runConvergence(const QStringList& args) {
     if (!ok)
         return 2;
     const QString file = parser.positionalArguments().first();
-    const model::ConfigReadResult cfg = model::readConfigFile(file);
+    model::ConfigReadResult cfg = model::readConfigFile(file);
     if (!cfg.config) {
         err() << cfg.errorText() << "\n";
         return 1;
     }
+    if (!applyEngineOption(parser, &*cfg.config))
+        return 2;
     if (chosen.empty())
         chosen = sim::defaultStudySettings(cfg.config->simulation);
     for (const sim::SolverSetting& s : chosen)

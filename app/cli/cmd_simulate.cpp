@@ -87,17 +87,18 @@ int runSimulate(const QStringList& args) {
         QStringLiteral("MS/IT"));
     const QCommandLineOption json(
         QStringLiteral("json"),
-        QStringLiteral("Print one JSON object: distance [m], speed [m/s], objective, "
-                       "duration [s], wall_time [s], real_time_factor, time_step [s], "
-                       "bodies, joints, contacts_mean, tracking_error_rms [rad], "
-                       "idle_deflection_max [rad] (the most a joint no neuron drives turned "
-                       "from its design angle, held by its servo), rest_time [s] (with "
-                       "settle_time=\"auto\": how long the robot took to come to rest before "
-                       "its gait), phase_error_rms [deg] (how far "
-                       "the links are from their phase biases over the second half, -1 when not "
-                       "measured), cpg, trials, trial_distances [m]; with a distributed CPG also "
-                       "bus_delay [s], bus_loss, bus_messages, bus_lost, bus_bytes, "
-                       "bus_link_age [s] (the mean age of the states the links read)."));
+        QStringLiteral(
+            "Print one JSON object: distance [m], speed [m/s], objective, "
+            "duration [s], wall_time [s], real_time_factor, time_step [s], "
+            "bodies, joints, contacts_mean, tracking_error_rms [rad], "
+            "idle_deflection_max [rad] (the most a joint no neuron drives turned "
+            "from its design angle, held by its servo), rest_time [s] (with "
+            "settle_time=\"auto\": how long the robot took to come to rest before "
+            "its gait), phase_error_rms [deg] (how far "
+            "the links are from their phase biases over the second half, -1 when not "
+            "measured), cpg, engine, trials, trial_distances [m]; with a distributed CPG also "
+            "bus_delay [s], bus_loss, bus_messages, bus_lost, bus_bytes, "
+            "bus_link_age [s] (the mean age of the states the links read)."));
     const QCommandLineOption cpgMode(
         QStringLiteral("cpg"),
         QStringLiteral("Where the CPG runs: central (one network) or distributed (every module "
@@ -119,8 +120,9 @@ int runSimulate(const QStringList& args) {
         QStringLiteral("Distributed CPG: the seed of the loss draws (implies --cpg "
                        "distributed)."),
         QStringLiteral("N"));
-    parser.addOptions(
-        {duration, trials, heading, setting, cpgMode, busDelay, busLoss, busSeed, trace, json});
+    const QCommandLineOption engine = engineOption();
+    parser.addOptions({duration, trials, heading, setting, engine, cpgMode, busDelay, busLoss,
+                       busSeed, trace, json});
     const int exit =
         parseOrExit(parser, args,
                     QStringLiteral("Simulates a configuration in ODE with its CPG and prints the "
@@ -176,6 +178,8 @@ int runSimulate(const QStringList& args) {
         err() << cfg.errorText() << "\n";
         return 1;
     }
+    if (!applyEngineOption(parser, &*cfg.config))
+        return 2;
     if (runs > 0)
         cfg.config->simulation.trials = runs;
     model::SimulationSettings& settings = cfg.config->simulation;
@@ -241,6 +245,7 @@ int runSimulate(const QStringList& args) {
         o[QStringLiteral("phase_error_rms")] = r.phaseErrorRms;
         o[QStringLiteral("rest_time")] = r.restTime;
         o[QStringLiteral("cpg")] = model::choiceName(settings.cpg);
+        o[QStringLiteral("engine")] = model::choiceName(settings.engine);
         if (bus) {
             o[QStringLiteral("bus_delay")] = settings.busDelay;
             o[QStringLiteral("bus_loss")] = settings.busLoss;
@@ -286,8 +291,9 @@ int runSimulate(const QStringList& args) {
               << QString::number(r.idleDeflectionMax, 'f', 3)
               << " rad from their design angles (idle_joints=\"rigid\" holds them exactly)\n";
     out() << "  wall time " << QString::number(r.wallTime, 'f', 3) << " s, "
-          << QString::number(r.realTimeFactor, 'f', 0) << "x real time, time step " << r.timeStep
-          << " s\n";
+          << QString::number(r.realTimeFactor, 'f', 0) << "x real time, "
+          << (settings.engine == model::Engine::Mujoco ? "MuJoCo" : "ODE") << ", time step "
+          << r.timeStep << " s\n";
     out().flush();
     return 0;
 }

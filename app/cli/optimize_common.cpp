@@ -62,6 +62,8 @@ std::optional<Problem> configProblem(const QString& path, const QCommandLinePars
     }
     Problem p;
     p.config = *r.config;
+    if (!applyEngineOption(parser, &*p.config))
+        return std::nullopt;
     try {
         p.space = model::parameterSpace(*p.config);
     } catch (const Error& e) {
@@ -148,6 +150,7 @@ sim::SessionSettings sessionSettings(const OptimizeOptions& o, const Problem& pr
     s.logPath = o.logPath;
     s.outputPath = outputPath;
     s.checkStarts = o.checkStarts;
+    s.checkOtherEngine = o.checkEngine;
     return s;
 }
 
@@ -178,6 +181,13 @@ void printResult(const OptimizeOptions& o, const Problem& problem, const Optimiz
     const std::optional<sim::StartsCheck>& starts = result.starts;
     const double wallTime = result.wallTime;
     const auto finite = [](double v) { return std::isfinite(v) ? QJsonValue(v) : QJsonValue(); };
+    const model::Engine engine =
+        problem.config ? problem.config->simulation.engine : model::Engine::Ode;
+    const auto engineName = [](model::Engine e) {
+        return e == model::Engine::Mujoco ? QStringLiteral("MuJoCo") : QStringLiteral("ODE");
+    };
+    const model::Engine other =
+        engine == model::Engine::Ode ? model::Engine::Mujoco : model::Engine::Ode;
     if (o.json) {
         QJsonObject obj = problem.description;
         obj[QStringLiteral("wall_time")] = wallTime;
@@ -204,7 +214,17 @@ void printResult(const OptimizeOptions& o, const Problem& problem, const Optimiz
                 distances.append(finite(d));
             check[QStringLiteral("distances")] = distances;
             check[QStringLiteral("depends_on_start")] = starts->dependsOnStart;
+            check[QStringLiteral("engine")] = model::choiceName(engine);
             obj[QStringLiteral("starts")] = check;
+        }
+        if (const std::optional<sim::StartsCheck>& o2 = result.otherEngine) {
+            QJsonObject check;
+            check[QStringLiteral("engine")] = model::choiceName(other);
+            check[QStringLiteral("mean")] = finite(o2->runs.mean);
+            check[QStringLiteral("min")] = finite(o2->min);
+            check[QStringLiteral("max")] = finite(o2->max);
+            check[QStringLiteral("failures")] = o2->runs.failures;
+            obj[QStringLiteral("other_engine")] = check;
         }
         QJsonArray x;
         for (Eigen::Index i = 0; i < r.bestParameters.size(); ++i)
@@ -233,7 +253,10 @@ void printResult(const OptimizeOptions& o, const Problem& problem, const Optimiz
     if (problem.config && r.bestValue > 0)
         out() << "best_distance: " << QString::number(1.0 / r.bestValue - 1.0, 'f', 4) << " m\n";
     if (starts) {
-        out() << starts->summary() << "\n";
+        out() << (result.otherEngine ? engineName(engine) + QStringLiteral(" ") : QString())
+              << starts->summary() << "\n";
+        if (result.otherEngine)
+            out() << engineName(other) << " " << result.otherEngine->summary() << "\n";
         if (starts->dependsOnStart)
             out() << "  its distance depends on its start: the best may be a lucky run. Compare "
                      "gaits by their mean over starts (trials in <simulation>) and check this "

@@ -36,8 +36,9 @@ struct OptimizeOptions {
     QString logPath;
     QString checkpointPath;
     QString resumePath;
-    SettingsMap settings;  // --set NAME=VALUE
-    int checkStarts = 8;   // CONFIG.xml: starts the best gait is checked from, 0 for none
+    SettingsMap settings;      // --set NAME=VALUE
+    int checkStarts = 8;       // CONFIG.xml: starts the best gait is checked from, 0 for none
+    bool checkEngine = false;  // and the same in the other engine
     // what the command line gave (with --resume: the budget extends the run; the algorithm,
     // seed and settings must be the checkpoint's)
     bool budgetGiven = false;
@@ -94,13 +95,20 @@ struct OptimizeParser {
                        "run of a gait whose distance depends on its start."),
         QStringLiteral("K"), QStringLiteral("8")};
 
+    QCommandLineOption engine = engineOption();
+    QCommandLineOption checkEngine{
+        QStringLiteral("check-engine"),
+        QStringLiteral("With CONFIG.xml: check the best gait from the same starts in the other "
+                       "engine too and print both distances. A gait that walks in both is a "
+                       "better candidate for a real robot than one exploiting an engine.")};
+
     /// false: no --threads option (the command says where evaluations run in its own way).
     bool withThreads = true;
 
     /// Adds the options to parser.
     void addTo(QCommandLineParser& parser) const {
-        parser.addOptions(
-            {algorithm, budget, seed, set, json, log, checkpoint, resume, checkStarts});
+        parser.addOptions({algorithm, budget, seed, set, json, log, checkpoint, resume, checkStarts,
+                           engine, checkEngine});
         if (withThreads)
             parser.addOption(threads);
     }
@@ -128,6 +136,11 @@ struct OptimizeParser {
         if (withThreads)
             o->threads = intOption(parser, QStringLiteral("threads"), 0, 1024, &ok);
         o->checkStarts = intOption(parser, QStringLiteral("check-starts"), 0, 360, &ok);
+        o->checkEngine = parser.isSet(checkEngine);
+        if (o->checkEngine && o->checkStarts == 0) {
+            err() << "--check-engine needs --check-starts above 0\n";
+            ok = false;
+        }
         o->json = parser.isSet(json);
         o->logPath = parser.value(log);
         o->checkpointPath = parser.value(checkpoint);

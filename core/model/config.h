@@ -24,6 +24,13 @@ enum class ServoController { P, Pid };
 /// others' states from messages over the module tree (cpg::DistributedNetwork).
 enum class CpgMode { Central, Distributed };
 
+/// The physics engine a simulation runs in: ODE (the report's, the default) or MuJoCo.
+enum class Engine { Ode, Mujoco };
+
+/// MuJoCo's default physics step [s]: the report's gaits walk within 5% of their distance at
+/// 0.25 ms there (docs/simulation.md, "Engines").
+constexpr double kMujocoTimeStep = 0.0005;
+
 /// The names of a closed choice in the configuration file and on the command line; the enums
 /// are converted to and from text there only.
 template <class E>
@@ -42,6 +49,11 @@ template <>
 struct Choices<CpgMode> {
     static constexpr std::pair<CpgMode, const char*> table[] = {
         {CpgMode::Central, "central"}, {CpgMode::Distributed, "distributed"}};
+};
+template <>
+struct Choices<Engine> {
+    static constexpr std::pair<Engine, const char*> table[] = {{Engine::Ode, "ode"},
+                                                               {Engine::Mujoco, "mujoco"}};
 };
 template <>
 struct Choices<ServoController> {
@@ -79,9 +91,12 @@ inline constexpr double kMaxRestTime = 3.0;
 
 /// Simulation settings. SI units: seconds, metres per second squared.
 struct SimulationSettings {
-    double duration = 30.0;     ///< simulated time of one evaluation [s]
-    double timeStep = 0.001;    ///< physics step [s]
-    double controlStep = 0.01;  ///< CPG and servo-command period [s]; a multiple of timeStep
+    double duration = 30.0;  ///< simulated time of one evaluation [s]
+    /// The engine every simulation of the file runs in (file: engine="ode" or "mujoco").
+    Engine engine = Engine::Ode;
+    double timeStep = 0.001;                  ///< ODE's physics step [s]
+    double mujocoTimeStep = kMujocoTimeStep;  ///< MuJoCo's physics step [s]
+    double controlStep = 0.01;  ///< CPG and servo-command period [s]; a multiple of the step
     double settleTime = 0.0;    ///< time before the distance is measured [s]
     /// Distance from rest (file: settle_time="auto", the default of a file that gives none):
     /// the robot first comes to rest on the ground with its servos holding the CPG's
@@ -110,7 +125,8 @@ struct SimulationSettings {
     int busSeed = 1;
 
     friend bool operator==(const SimulationSettings& a, const SimulationSettings& b) {
-        return a.duration == b.duration && a.timeStep == b.timeStep &&
+        return a.engine == b.engine && a.mujocoTimeStep == b.mujocoTimeStep &&
+               a.duration == b.duration && a.timeStep == b.timeStep &&
                a.controlStep == b.controlStep && a.settleTime == b.settleTime &&
                a.settleAuto == b.settleAuto && a.gravity == b.gravity && a.friction == b.friction &&
                a.solver == b.solver && a.solverIterations == b.solverIterations &&
@@ -127,6 +143,11 @@ inline bool controlStepFits(double controlStep, double timeStep) {
     return ratio >= 1 - 1e-9 && std::abs(ratio - std::round(ratio)) <= 1e-6;
 }
 
+/// The physics step of s's engine [s].
+inline double engineTimeStep(const SimulationSettings& s) {
+    return s.engine == Engine::Mujoco ? s.mujocoTimeStep : s.timeStep;
+}
+
 /// What is wrong with s beyond its single values' ranges, as the configuration file's rules
 /// say it, one phrase each ("settle_time must be less than duration"); empty when nothing is.
 inline QStringList simulationSettingsProblems(const SimulationSettings& s) {
@@ -137,6 +158,8 @@ inline QStringList simulationSettingsProblems(const SimulationSettings& s) {
         problems << QStringLiteral("settle_time must be less than duration");
     if (!controlStepFits(s.controlStep, s.timeStep))
         problems << QStringLiteral("control_step must be a whole multiple of time_step");
+    if (s.engine == Engine::Mujoco && !controlStepFits(s.controlStep, s.mujocoTimeStep))
+        problems << QStringLiteral("control_step must be a whole multiple of mujoco_time_step");
     if (s.cpg == CpgMode::Central && (s.busDelay != 0 || s.busLoss != 0 || s.busSeed != 1))
         problems << QStringLiteral(
             "bus_delay, bus_loss and bus_seed apply to cpg=\"distributed\" only");

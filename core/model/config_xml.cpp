@@ -688,10 +688,13 @@ struct Reader {
 
 void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     checkChildren(ctx, n, {});
-    Attributes a(ctx, n,
-                 {"duration", "time_step", "control_step", "settle_time", "gravity", "friction",
-                  "solver", "solver_iterations", "idle_joints", "contact_stiffness",
-                  "contact_damping", "trials", "cpg", "bus_delay", "bus_loss", "bus_seed"});
+    Attributes a(
+        ctx, n,
+        {"duration", "time_step", "control_step", "settle_time", "gravity", "friction", "solver",
+         "solver_iterations", "idle_joints", "contact_stiffness", "contact_damping", "trials",
+         "cpg", "bus_delay", "bus_loss", "bus_seed", "engine", "mujoco_time_step"});
+    s.engine = a.choice("engine", s.engine);
+    s.mujocoTimeStep = a.number("mujoco_time_step", s.mujocoTimeStep, 1e-5, 0.1);
     s.duration = a.number("duration", s.duration, 1e-3, 1e5);
     s.timeStep = a.number("time_step", s.timeStep, 1e-5, 0.1);
     s.controlStep = a.number("control_step", s.controlStep, 1e-5, 1.0);
@@ -1049,6 +1052,10 @@ QByteArray writeConfig(const RobotConfig& config) {
         w.writeAttribute(QStringLiteral("bus_loss"), num(s.busLoss));
         w.writeAttribute(QStringLiteral("bus_seed"), QString::number(s.busSeed));
     }
+    if (s.engine != Engine::Ode)
+        w.writeAttribute(QStringLiteral("engine"), choiceName(s.engine));
+    if (s.engine != Engine::Ode || s.mujocoTimeStep != kMujocoTimeStep)
+        w.writeAttribute(QStringLiteral("mujoco_time_step"), num(s.mujocoTimeStep));
     const ServoSettings& v = config.servo;
     w.writeEmptyElement(QStringLiteral("servo"));
     w.writeAttribute(QStringLiteral("controller"), choiceName(v.controller));

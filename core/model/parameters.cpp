@@ -147,7 +147,8 @@ optim::SettingsMap objectiveBinding(const RobotConfig& config) {
     optim::SettingsMap b;
     b[QStringLiteral("objective")] = QString::fromLatin1(hash.left(32));
     b[QStringLiteral("duration")] = formatSetting(sim.duration);
-    b[QStringLiteral("time_step")] = formatSetting(sim.timeStep);
+    b[QStringLiteral("engine")] = choiceName(sim.engine);
+    b[QStringLiteral("time_step")] = formatSetting(engineTimeStep(sim));
     b[QStringLiteral("control_step")] = formatSetting(sim.controlStep);
     b[QStringLiteral("settle_time")] =
         sim.settleAuto ? QStringLiteral("auto") : formatSetting(sim.settleTime);

@@ -1,9 +1,10 @@
-// MJCF writer: floor, nested bodies with hinges, position actuators for the servos.
+// MJCF writer: the model the MuJoCo engine simulates (floor, nested bodies with hinges, part
+// meshes and cube proxies, position actuators for the servos).
 #include "sim/export/exporters.h"
+#include "sim/simulation.h"
 
 #include <QXmlStreamWriter>
 #include <functional>
-#include <set>
 
 namespace roombots::sim {
 
@@ -25,15 +26,21 @@ QString quat(const Eigen::Matrix3d& r) {
 
 }  // namespace
 
+double mujocoServoGain(const model::ServoSettings& servo) {
+    return servo.kp > 0 ? servo.kp : 1.0;
+}
+
+double mujocoServoDamping(const model::ServoSettings& servo) {
+    return kMujocoServoStiffness * servo.maxTorque / servo.maxSpeed;
+}
+
 QByteArray exportMjcf(const model::RobotConfig& config) {
     const model::RobotDesign& design = config.design;
     const model::ServoSettings& servo = config.servo;
-    const PhysicsModel pm = PhysicsModel::build(design);
+    const model::SimulationSettings& sim = config.simulation;
+    const PhysicsModel pm = PhysicsModel::build(design, rigidJoints(config));
     const BodyTree tree = bodyTree(pm);
-    // the P velocity servo (v = kp e, |v| <= vmax, torque <= T) as a stiff velocity loop:
-    // torque = kv (kp e - qdot) with kv = T / vmax, i.e. a position actuator of gain kp kv
-    // clamped to T plus joint damping kv
-    const double kv = servo.maxTorque / servo.maxSpeed;
+    const double kv = mujocoServoDamping(servo), gain = mujocoServoGain(servo);
 
     QByteArray bytes;
     QXmlStreamWriter xml(&bytes);
@@ -42,44 +49,47 @@ QByteArray exportMjcf(const model::RobotConfig& config) {
     xml.writeStartDocument();
     xml.writeComment(
         QStringLiteral(
-            " Roombots robot '%1' exported by Roombots Studio (format mjcf).\n"
-            "     Units: metres, radians, kilograms, seconds. A body per rigid body of the "
-            "simulation\n"
-            "     (parts fused across connections), its frame at its centre of mass with axes "
-            "along\n"
-            "     the world's in the design's posture; the root body (a centre of the body tree) "
-            "is\n"
-            "     free. Hinge qpos is the Roombots joint angle (ref = the design's angle). Part\n"
-            "     geometry: the convex hull of points sampled on each part's surface (the part is\n"
-            "     convex); mass and inertia are the exact ones of the parts.\n"
-            "     Servos: the Roombots P servo (velocity = kp (target - angle), at most "
-            "max_speed,\n"
-            "     torque at most max_torque) becomes torque = kv (kp (target - angle) - "
-            "velocity),\n"
-            "     kv = max_torque / max_speed = %2 N m s/rad: a position actuator with gain kp kv "
-            "and\n"
-            "     forcerange +-max_torque, and joint damping kv. MJCF cannot express the speed "
-            "limit\n"
-            "     itself (the damping only makes max_speed the speed at which the actuator\n"
-            "     saturates), the integral and derivative terms of a PID servo, nor a torque "
-            "limit\n"
-            "     that covers the damping too. Contact softness is MuJoCo's default, not the\n"
-            "     configuration's spring and damper. ")
-            .arg(config.name)
-            .arg(num(kv)));
+            " Roombots robot '%1' exported by Roombots Studio (format mjcf): the model its\n"
+            "     MuJoCo engine simulates. Units: metres, radians, kilograms, seconds.\n"
+            "     A body per rigid body of the simulation (parts fused across connections and,\n"
+            "     with idle_joints=\"rigid\", across the joints no neuron drives), its frame at "
+            "its\n"
+            "     centre of mass with axes along the world's in the design's posture; the root "
+            "body\n"
+            "     (a centre of the body tree) is free. Hinge qpos is the Roombots joint angle\n"
+            "     (ref = the design's angle). Parts collide with the floor by their shape (the\n"
+            "     convex hull of points on each part's surface; the part is convex) and cubes of\n"
+            "     different modules with each other through proxy spheres (the explicit pairs);\n"
+            "     mass and inertia are the exact ones of the parts.\n"
+            "     Servos: torque = kv (v - velocity), at most max_torque, with v the Roombots\n"
+            "     servo's velocity command (kp (target - angle), at most max_speed): a position\n"
+            "     actuator with a velocity term, gain g kv (g = %2 /s), kv = %3 N m s/rad. The\n"
+            "     simulation sets each actuator's control to angle + v / g, so the setpoint moves\n"
+            "     toward the command at most max_speed; a control equal to the target gives the\n"
+            "     servo without its speed limit. ")
+            .arg(config.name, num(gain), num(kv)));
     xml.writeStartElement(QStringLiteral("mujoco"));
     xml.writeAttribute(QStringLiteral("model"),
                        config.name.isEmpty() ? QStringLiteral("roombots") : config.name);
     xml.writeEmptyElement(QStringLiteral("compiler"));
     xml.writeAttribute(QStringLiteral("angle"), QStringLiteral("radian"));
+    xml.writeAttribute(QStringLiteral("inertiafromgeom"), QStringLiteral("false"));
     xml.writeEmptyElement(QStringLiteral("option"));
-    xml.writeAttribute(QStringLiteral("timestep"), num(config.simulation.timeStep));
-    xml.writeAttribute(QStringLiteral("gravity"),
-                       QStringLiteral("0 0 ") + num(-config.simulation.gravity));
+    xml.writeAttribute(QStringLiteral("timestep"), num(sim.mujocoTimeStep));
+    xml.writeAttribute(QStringLiteral("gravity"), QStringLiteral("0 0 ") + num(-sim.gravity));
+    xml.writeAttribute(QStringLiteral("integrator"), QLatin1String(kMujocoIntegrator));
+    xml.writeAttribute(QStringLiteral("cone"), QLatin1String(kMujocoCone));
+    xml.writeEmptyElement(QStringLiteral("size"));
+    // room for every part on the ground and every cube against another
+    xml.writeAttribute(QStringLiteral("nconmax"),
+                       QString::number(64 + 8 * 4 * design.moduleCount()));
+    xml.writeAttribute(QStringLiteral("njmax"),
+                       QString::number(256 + 32 * 4 * design.moduleCount()));
     xml.writeStartElement(QStringLiteral("default"));
     xml.writeEmptyElement(QStringLiteral("geom"));
     xml.writeAttribute(QStringLiteral("friction"),
-                       num(config.simulation.friction) + QStringLiteral(" 0.005 0.0001"));
+                       num(sim.friction) + QStringLiteral(" 0.005 0.0001"));
+    xml.writeAttribute(QStringLiteral("solref"), QLatin1String(kMujocoContactSolref));
     xml.writeEndElement();  // default
 
     // one convex mesh per part kind, in the module's rest frame
@@ -99,11 +109,22 @@ QByteArray exportMjcf(const model::RobotConfig& config) {
     xml.writeAttribute(QStringLiteral("pos"), QStringLiteral("0 0 3"));
     xml.writeAttribute(QStringLiteral("dir"), QStringLiteral("0 0 -1"));
     xml.writeAttribute(QStringLiteral("directional"), QStringLiteral("true"));
+    // the floor touches the parts (contype 1 against their conaffinity 1), nothing else
     xml.writeEmptyElement(QStringLiteral("geom"));
     xml.writeAttribute(QStringLiteral("name"), QStringLiteral("floor"));
     xml.writeAttribute(QStringLiteral("type"), QStringLiteral("plane"));
     xml.writeAttribute(QStringLiteral("size"), QStringLiteral("0 0 0.05"));
+    xml.writeAttribute(QStringLiteral("contype"), QStringLiteral("1"));
+    xml.writeAttribute(QStringLiteral("conaffinity"), QStringLiteral("0"));
     xml.writeAttribute(QStringLiteral("rgba"), QStringLiteral("0.8 0.8 0.8 1"));
+
+    // the cube proxies of each body, and their names
+    const std::vector<CubeProxy> proxies = cubeProxies(pm);
+    auto proxyName = [&](const CubeProxy& p) {
+        return QStringLiteral("%1.C%2")
+            .arg(design.modules()[static_cast<size_t>(p.module)].id)
+            .arg(p.cube);
+    };
 
     // the bodies, nested along the tree
     std::function<void(int)> writeBody = [&](int b) {
@@ -131,7 +152,6 @@ QByteArray exportMjcf(const model::RobotConfig& config) {
             xml.writeAttribute(QStringLiteral("pos"), vec(jm.anchor - com));
             xml.writeAttribute(QStringLiteral("axis"), vec(treeJointAxis(pm, tree, j)));
             xml.writeAttribute(QStringLiteral("ref"), num(jm.initialAngle));
-            xml.writeAttribute(QStringLiteral("damping"), num(kv));
         }
         xml.writeEmptyElement(QStringLiteral("inertial"));
         xml.writeAttribute(QStringLiteral("pos"), QStringLiteral("0 0 0"));
@@ -151,9 +171,24 @@ QByteArray exportMjcf(const model::RobotConfig& config) {
             xml.writeAttribute(QStringLiteral("mesh"), QStringLiteral("part%1").arg(ref.part));
             xml.writeAttribute(QStringLiteral("pos"), vec(ref.offset.translation()));
             xml.writeAttribute(QStringLiteral("quat"), quat(ref.offset.linear()));
+            xml.writeAttribute(QStringLiteral("contype"), QStringLiteral("0"));
+            xml.writeAttribute(QStringLiteral("conaffinity"), QStringLiteral("1"));
             xml.writeAttribute(QStringLiteral("rgba"), ref.part < 2
                                                            ? QStringLiteral("0.9 0.5 0.1 1")
                                                            : QStringLiteral("0.2 0.4 0.8 1"));
+        }
+        for (const CubeProxy& p : proxies) {
+            if (p.body != b)
+                continue;
+            xml.writeEmptyElement(QStringLiteral("geom"));
+            xml.writeAttribute(QStringLiteral("name"), proxyName(p));
+            xml.writeAttribute(QStringLiteral("type"), QStringLiteral("sphere"));
+            xml.writeAttribute(QStringLiteral("size"), num(kProxyRadius));
+            xml.writeAttribute(QStringLiteral("pos"), vec(p.centre));
+            xml.writeAttribute(QStringLiteral("contype"), QStringLiteral("0"));
+            xml.writeAttribute(QStringLiteral("conaffinity"), QStringLiteral("0"));
+            xml.writeAttribute(QStringLiteral("group"), QStringLiteral("3"));
+            xml.writeAttribute(QStringLiteral("rgba"), QStringLiteral("0.5 0.5 0.5 0.2"));
         }
         for (int c : tree.children[static_cast<size_t>(b)])
             writeBody(c);
@@ -162,35 +197,42 @@ QByteArray exportMjcf(const model::RobotConfig& config) {
     writeBody(tree.root);
     xml.writeEndElement();  // worldbody
 
-    // parts of one module never collide (as in the simulation); parent-child pairs are
-    // already excluded by MuJoCo
-    std::set<std::pair<int, int>> excluded;
-    for (const BodyModel& a : pm.bodies)
-        for (const PartRef& ra : a.parts)
-            for (int k = 0; k < model::kPartCount; ++k) {
-                const int x = pm.bodyOf(ra.module, ra.part), y = pm.bodyOf(ra.module, k);
-                if (x != y && tree.parent[static_cast<size_t>(x)] != y &&
-                    tree.parent[static_cast<size_t>(y)] != x)
-                    excluded.insert({std::min(x, y), std::max(x, y)});
-            }
-    if (!excluded.empty()) {
+    // cubes of different modules, not held rigidly apart, against each other
+    std::vector<std::pair<int, int>> cubes;
+    for (const CubeProxy& p : proxies)
+        cubes.emplace_back(p.module, p.cube);
+    const std::vector<std::pair<size_t, size_t>> pairs = proxyPairs(cubes, pm);
+    if (!pairs.empty()) {
         xml.writeStartElement(QStringLiteral("contact"));
-        for (const auto& [x, y] : excluded) {
-            xml.writeEmptyElement(QStringLiteral("exclude"));
-            xml.writeAttribute(QStringLiteral("body1"), QStringLiteral("body%1").arg(x));
-            xml.writeAttribute(QStringLiteral("body2"), QStringLiteral("body%1").arg(y));
+        for (const auto& [x, y] : pairs) {
+            xml.writeEmptyElement(QStringLiteral("pair"));
+            xml.writeAttribute(QStringLiteral("geom1"), proxyName(proxies[x]));
+            xml.writeAttribute(QStringLiteral("geom2"), proxyName(proxies[y]));
+            xml.writeAttribute(QStringLiteral("condim"), QStringLiteral("3"));
+            xml.writeAttribute(QStringLiteral("friction"),
+                               num(sim.friction) + QLatin1Char(' ') + num(sim.friction) +
+                                   QStringLiteral(" 0.005 0.0001 0.0001"));
+            xml.writeAttribute(QStringLiteral("solref"), QLatin1String(kMujocoContactSolref));
         }
         xml.writeEndElement();  // contact
     }
 
-    // a position servo per Roombots joint, in joint order (3 * module + joint)
+    // a position servo per Roombots joint that turns, in joint order (3 * module + joint)
     xml.writeStartElement(QStringLiteral("actuator"));
-    for (const JointModel& jm : pm.joints) {
-        xml.writeEmptyElement(QStringLiteral("position"));
+    for (size_t j = 0; j < pm.joints.size(); ++j) {
+        if (!pm.isHinge(j))
+            continue;
+        const JointModel& jm = pm.joints[j];
+        // force = g kv (control - angle) - kv velocity, the whole of it within the torque limit
+        xml.writeEmptyElement(QStringLiteral("general"));
         const QString name = exportJointName(design, jm.module, jm.joint);
         xml.writeAttribute(QStringLiteral("name"), name);
         xml.writeAttribute(QStringLiteral("joint"), name);
-        xml.writeAttribute(QStringLiteral("kp"), num(servo.kp * kv));
+        xml.writeAttribute(QStringLiteral("gaintype"), QStringLiteral("fixed"));
+        xml.writeAttribute(QStringLiteral("biastype"), QStringLiteral("affine"));
+        xml.writeAttribute(QStringLiteral("gainprm"), num(gain * kv));
+        xml.writeAttribute(QStringLiteral("biasprm"),
+                           QStringLiteral("0 ") + num(-gain * kv) + QLatin1Char(' ') + num(-kv));
         xml.writeAttribute(QStringLiteral("forcelimited"), QStringLiteral("true"));
         xml.writeAttribute(QStringLiteral("forcerange"),
                            num(-servo.maxTorque) + QLatin1Char(' ') + num(servo.maxTorque));

@@ -62,6 +62,8 @@ BodyTree bodyTree(const PhysicsModel& model) {
     // adjacency: the joints touching each body
     std::vector<std::vector<int>> touching(static_cast<size_t>(n));
     for (size_t j = 0; j < model.joints.size(); ++j) {
+        if (!model.isHinge(j))
+            continue;  // rigid: its sides are one body
         const JointModel& jm = model.joints[j];
         touching[static_cast<size_t>(jm.body1)].push_back(static_cast<int>(j));
         touching[static_cast<size_t>(jm.body2)].push_back(static_cast<int>(j));

@@ -77,7 +77,25 @@ QString exportJointName(const model::RobotDesign& design, int module, int joint)
 QByteArray exportWebots(const model::RobotConfig& config);
 /// URDF robot: a link per body, a continuous joint per Roombots joint.
 QByteArray exportUrdf(const model::RobotConfig& config);
-/// MJCF model: floor, nested bodies, hinges, position actuators.
+/// MJCF model: floor, nested bodies, hinges, position actuators: the model MuJoCo simulates
+/// (the joints config holds rigid are no hinges; its mujoco_time_step is the time step).
 QByteArray exportMjcf(const model::RobotConfig& config);
+
+/// MuJoCo's integrator, friction cone and contact softness (solref) in the MJCF model,
+/// chosen by the engines' convergence study (docs/simulation.md, "Engines").
+constexpr const char* kMujocoIntegrator = "implicit";
+constexpr const char* kMujocoCone = "pyramidal";
+constexpr const char* kMujocoContactSolref = "0.02 1";
+/// The MuJoCo servo's velocity gain kv as a multiple of max_torque / max_speed (the gain at
+/// which a command of max_speed to a free joint saturates the torque). ODE's motor holds its
+/// velocity exactly up to the torque limit; in MuJoCo the gain's term is explicit, and a
+/// stiffer one needs a finer step (docs/simulation.md, "Engines").
+constexpr double kMujocoServoStiffness = 3.0;
+/// The MuJoCo servo: a position actuator with a velocity term, torque = gain kv (control -
+/// angle) - kv velocity, all of it within the torque limit, kv = mujocoServoDamping() [N m
+/// s/rad], gain = mujocoServoGain() [1/s]; the simulation sets its control to angle + v / gain
+/// for the servo's velocity command v.
+double mujocoServoGain(const model::ServoSettings& servo);
+double mujocoServoDamping(const model::ServoSettings& servo);
 
 }  // namespace roombots::sim

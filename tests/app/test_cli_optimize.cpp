@@ -22,6 +22,33 @@ Run cli(const QStringList& args) {
 class TestCliOptimize : public QObject {
     Q_OBJECT
 private Q_SLOTS:
+    // the best gait checked in both engines: each engine's distance, and MuJoCo's differs
+    void checkEngine() {
+        const QString file = roombots::testing::examplePath(QStringLiteral("single"));
+        const Run r = cli({file, "--budget", "2", "--check-starts", "2", "--check-engine",
+                           "--threads", "2", "--json"});
+        QCOMPARE(r.exitCode, 0);
+        const QJsonObject o = QJsonDocument::fromJson(r.out).object();
+        const QJsonObject own = o.value("starts").toObject();
+        const QJsonObject other = o.value("other_engine").toObject();
+        QCOMPARE(own.value("engine").toString(), QStringLiteral("ode"));
+        QCOMPARE(other.value("engine").toString(), QStringLiteral("mujoco"));
+        QVERIFY(other.value("mean").toDouble() > 0);
+        QVERIFY(other.value("mean").toDouble() != own.value("mean").toDouble());
+        // the other way round, and as text
+        const Run mj = cli({file, "--budget", "2", "--check-starts", "2", "--check-engine",
+                            "--engine", "mujoco", "--threads", "2"});
+        QCOMPARE(mj.exitCode, 0);
+        QVERIFY2(mj.outText().contains(QStringLiteral("MuJoCo from 2 starts")) &&
+                     mj.outText().contains(QStringLiteral("ODE from 2 starts")),
+                 qPrintable(mj.outText()));
+        // nothing to check in the other engine without starts
+        const Run none = cli({file, "--budget", "2", "--check-starts", "0", "--check-engine"});
+        QCOMPARE(none.exitCode, 2);
+        QVERIFY2(none.err.contains(QStringLiteral("--check-engine needs --check-starts")),
+                 qPrintable(none.err));
+    }
+
     void jsonResult() {
         const Run r = cli({"--function", "sphere", "--dimension", "5", "--budget", "3000",
                            "--algorithm", "cmaes", "--seed", "4", "--json"});

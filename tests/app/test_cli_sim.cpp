@@ -83,6 +83,40 @@ private Q_SLOTS:
         QVERIFY2(bad.err.contains(QStringLiteral("--trials")), qPrintable(bad.err));
     }
 
+    void simulateInMujoco() {
+        const Run r =
+            cli({QStringLiteral("simulate"), config("quadruped-optimized.xml"),
+                 QStringLiteral("--duration"), QStringLiteral("2"), QStringLiteral("--engine"),
+                 QStringLiteral("mujoco"), QStringLiteral("--json")});
+        QCOMPARE(r.exitCode, 0);
+        const QJsonObject o = QJsonDocument::fromJson(r.out).object();
+        QCOMPARE(o.value(QStringLiteral("engine")).toString(), QStringLiteral("mujoco"));
+        QCOMPARE(o.value(QStringLiteral("time_step")).toDouble(), 0.0005);
+        QVERIFY(o.value(QStringLiteral("distance")).toDouble() > 0);
+        const Run ode =
+            cli({QStringLiteral("simulate"), config("quadruped-optimized.xml"),
+                 QStringLiteral("--duration"), QStringLiteral("2"), QStringLiteral("--json")});
+        QCOMPARE(QJsonDocument::fromJson(ode.out).object().value(QStringLiteral("engine")),
+                 QJsonValue(QStringLiteral("ode")));
+        QVERIFY(QJsonDocument::fromJson(ode.out).object().value(QStringLiteral("distance")) !=
+                o.value(QStringLiteral("distance")));
+        // an unknown engine: refused, naming the known ones
+        const Run bad = cli({QStringLiteral("simulate"), config("single.xml"),
+                             QStringLiteral("--engine"), QStringLiteral("bullet")});
+        QCOMPARE(bad.exitCode, 2);
+        QVERIFY2(bad.err.contains(QStringLiteral("--engine: expected one of ode, mujoco")),
+                 qPrintable(bad.err));
+        // the convergence study of a MuJoCo step against a finer one
+        const Run study =
+            cli({QStringLiteral("convergence"), config("single.xml"), QStringLiteral("--engine"),
+                 QStringLiteral("mujoco"), QStringLiteral("--settings"),
+                 QStringLiteral("2/MuJoCo,1/MuJoCo"), QStringLiteral("--headings"),
+                 QStringLiteral("2"), QStringLiteral("--duration"), QStringLiteral("1")});
+        QCOMPARE(study.exitCode, 0);
+        QVERIFY2(study.outText().contains(QStringLiteral("2ms/MuJoCo")),
+                 qPrintable(study.outText()));
+    }
+
     void simulateADistributedCpg() {
         // every module its own neurons, over a bus with a delay and losses
         const Run r =

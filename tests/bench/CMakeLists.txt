@@ -45,18 +45,6 @@ add_executable(sim_convergence sim_convergence.cpp)
 target_link_libraries(sim_convergence PRIVATE roombots_sim)
 target_compile_definitions(sim_convergence PRIVATE ROOMBOTS_CONFIGS_DIR="${ROOMBOTS_CONFIGS_DIR}")
 
-# the exported MJCF in MuJoCo against our ODE simulation, when MuJoCo is installed
-find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
-find_library(MUJOCO_LIBRARY mujoco)
-if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
-  add_executable(bench_export_mujoco bench_export_mujoco.cpp)
-  target_include_directories(bench_export_mujoco PRIVATE ${MUJOCO_INCLUDE_DIR})
-  target_link_libraries(bench_export_mujoco PRIVATE roombots_sim ${MUJOCO_LIBRARY})
-  target_compile_definitions(bench_export_mujoco PRIVATE ROOMBOTS_CONFIGS_DIR="${ROOMBOTS_CONFIGS_DIR}")
-else()
-  message(STATUS "MuJoCo not found: bench_export_mujoco not built")
-endif()
-
 # the studio's GUI-thread stalls while a simulation or an optimization runs
 if(ROOMBOTS_BUILD_GUI)
   add_executable(bench_gui_stall bench_gui_stall.cpp)

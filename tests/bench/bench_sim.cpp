@@ -1,8 +1,11 @@
 // Simulation speed, printed as figures (never asserted):
 //   bench_sim            one 30-s quadruped evaluation on one core, side by side with a bare
-//                        ODE loop of the same bodies, joints and ground contacts; what a step
-//                        costs against the solver iterations; thread scaling
-//   bench_sim --pso      plus a seed-sized PSO run (20 particles x 50 iterations of 30 s)
+//                        ODE loop of the same bodies, joints and ground contacts, and with
+//                        MuJoCo; what a step costs against the solver iterations; thread
+//                        scaling in each engine
+//   bench_sim --pso [ode|mujoco|both]
+//                        plus a seed-sized PSO run (20 particles x 50 iterations of 30 s) in
+//                        MuJoCo, in ODE or in both (the default)
 #include "core/model/config_xml.h"
 #include "core/optim/factory.h"
 #include "core/optim/run.h"
@@ -214,9 +217,14 @@ int main(int argc, char** argv) {
     defaults.simulation.solverIterations = model::SimulationSettings().solverIterations;
     defaults.simulation.idleJoints = model::SimulationSettings().idleJoints;
 
-    // one evaluation vs the bare loop (and at the defaults), alternated, best of three each
-    double ours = 1e9, bare = 1e9, slow = 1e9;
-    double bareContacts = 0, ourContacts = 0, slowContacts = 0;
+    // the file's robot and gait in MuJoCo at its default step
+    model::RobotConfig mujoco = config;
+    mujoco.simulation.engine = model::Engine::Mujoco;
+
+    // one evaluation vs the bare loop (and at the defaults, and in MuJoCo), alternated, best of
+    // three each
+    double ours = 1e9, bare = 1e9, slow = 1e9, mj = 1e9;
+    double bareContacts = 0, ourContacts = 0, slowContacts = 0, mjContacts = 0;
     const std::vector<std::vector<double>> targets = servoTargets(config);
     for (int rep = 0; rep < 3; ++rep) {
         QElapsedTimer clock;
@@ -229,6 +237,10 @@ int main(int argc, char** argv) {
         const sim::GaitResult d = sim::evaluateGait(defaults);
         slow = std::min(slow, seconds(clock));
         slowContacts = d.contactsMean;
+        clock.restart();
+        const sim::GaitResult m = sim::evaluateGait(mujoco);
+        mj = std::min(mj, seconds(clock));
+        mjContacts = m.contactsMean;
     }
     std::printf("%-44s %10s %14s %10s\n", "one 30-s evaluation, one core", "wall [s]",
                 "real-time x", "contacts");
@@ -238,7 +250,10 @@ int main(int argc, char** argv) {
                 duration / bare, bareContacts);
     std::printf("%-44s %10.3f %14.0f %10.1f\n", "simulation at 1 ms / 40, idle joints servo", slow,
                 duration / slow, slowContacts);
+    std::printf("%-44s %10.3f %14.0f %10.1f\n", "MuJoCo at its default step (0.5 ms)", mj,
+                duration / mj, mjContacts);
     std::printf("speed-up of the file's settings over those defaults: %.2f\n", slow / ours);
+    std::printf("speed-up of MuJoCo over ODE at the file's settings: %.2f\n", ours / mj);
     std::printf("overhead ratio: %.2f\n\n", ours / bare);
 
     // what a step costs: the solver's iterations, and all the rest (ODE's other stages,
@@ -248,18 +263,27 @@ int main(int argc, char** argv) {
     stepCost(config, 2 * config.simulation.timeStep, {10, 20, 40, 80});
     std::printf("\n");
 
-    // thread scaling
-    const int n = 8;
-    const double one = evaluationsPerSecond(config, 1, n);
-    const double two = evaluationsPerSecond(config, 2, n);
-    std::printf(
-        "thread pool, %d evaluations: 1 thread %.2f eval/s, 2 threads %.2f eval/s, speed-up %.2f\n",
-        n, one, two, two / one);
+    // thread scaling, in each engine
+    for (const model::RobotConfig* c : {&config, static_cast<const model::RobotConfig*>(&mujoco)}) {
+        const int n = c == &config ? 8 : 16;
+        const double one = evaluationsPerSecond(*c, 1, n);
+        const double two = evaluationsPerSecond(*c, 2, n);
+        std::printf(
+            "%-6s thread pool, %d evaluations: 1 thread %.2f eval/s, 2 threads %.2f "
+            "eval/s, speed-up %.2f\n",
+            c == &config ? "ODE" : "MuJoCo", n, one, two, two / one);
+    }
 
-    // a seed-sized PSO run
-    if (argc > 1 && QByteArray(argv[1]) == "--pso") {
-        sim::GaitCalculator calc(config);
-        const optim::ParameterSpace space = model::parameterSpace(config);
+    // a seed-sized PSO run: --pso [ode|mujoco|both] (both by default)
+    const QByteArray which = argc > 2 ? QByteArray(argv[2]) : QByteArray("both");
+    for (const model::RobotConfig* c : {static_cast<const model::RobotConfig*>(&mujoco), &config}) {
+        if (argc < 2 || QByteArray(argv[1]) != "--pso")
+            break;
+        const bool isMujoco = c == &mujoco;
+        if (which != "both" && (which == "mujoco") != isMujoco)
+            continue;
+        sim::GaitCalculator calc(*c);
+        const optim::ParameterSpace space = model::parameterSpace(*c);
         optim::SettingsMap settings;
         settings[QStringLiteral("swarm_size")] = QStringLiteral("20");
         settings[QStringLiteral("max_iterations")] = QStringLiteral("50");
@@ -269,9 +293,10 @@ int main(int argc, char** argv) {
         clock.start();
         const optim::RunResult res = optim::runOptimization(*pso, pool, {}, {});
         std::printf(
-            "PSO 20 particles x 50 iterations of %g s on 2 threads: %.1f s wall, %lld evaluations, "
-            "best distance %.3f m\n",
-            duration, seconds(clock), (long long)res.evaluations, 1 / res.bestValue - 1);
+            "%-6s PSO 20 particles x 50 iterations of %g s on 2 threads: %.1f s wall, %lld "
+            "evaluations, best distance %.3f m\n",
+            isMujoco ? "MuJoCo" : "ODE", duration, seconds(clock), (long long)res.evaluations,
+            1 / res.bestValue - 1);
     }
     return 0;
 }

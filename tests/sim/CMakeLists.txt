@@ -6,17 +6,13 @@ roombots_add_test(test_learning SOURCES test_learning.cpp
   LIBS roombots_sim roombots_test_support LABELS sim)
 roombots_add_test(test_distributed_cpg SOURCES test_distributed_cpg.cpp
   LIBS roombots_sim roombots_test_support LABELS sim)
-# exporters; MuJoCo loading of the MJCF only where MuJoCo is installed (libmujoco-dev)
+# the MuJoCo engine
+roombots_add_test(test_mujoco_engine SOURCES test_mujoco_engine.cpp
+  LIBS roombots_sim roombots_test_support Qt5::Xml LABELS sim)
+# exporters, and the MJCF loaded by MuJoCo
 roombots_add_test(test_export SOURCES test_export.cpp LIBS roombots_sim Qt5::Xml LABELS sim)
-find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
-find_library(MUJOCO_LIBRARY mujoco)
-if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
-  roombots_add_test(test_export_mujoco SOURCES test_export_mujoco.cpp
-    LIBS roombots_sim ${MUJOCO_LIBRARY} LABELS sim)
-  target_include_directories(test_export_mujoco PRIVATE ${MUJOCO_INCLUDE_DIR})
-else()
-  message(STATUS "MuJoCo not found: test_export_mujoco not built (apt-get install libmujoco-dev)")
-endif()
+roombots_add_test(test_export_mujoco SOURCES test_export_mujoco.cpp
+  LIBS roombots_sim roombots_mujoco LABELS sim)
 roombots_add_test(test_optimization_session SOURCES test_optimization_session.cpp LIBS roombots_sim LABELS sim)
 # the golden trajectories: any change of the physics changes their hashes
 roombots_add_test(test_golden SOURCES test_golden.cpp LIBS roombots_sim LABELS sim)

@@ -6,6 +6,7 @@
 #include "core/util/error.h"
 #include "sim/export/exporters.h"
 #include "sim/part_geometry.h"
+#include "sim/simulation.h"
 
 #include <QDir>
 #include <QDomDocument>
@@ -379,16 +380,23 @@ private slots:
     void mjcf() {
         QFETCH(QString, file);
         const model::RobotConfig config = load(file);
+        // the model MuJoCo simulates: the joints held rigid are no hinges
+        const sim::PhysicsModel pm =
+            sim::PhysicsModel::build(config.design, sim::rigidJoints(config));
         QDomDocument doc;
         QVERIFY(doc.setContent(sim::exportRobot(config, sim::ExportFormat::Mjcf)));
-        QCOMPARE(doc.elementsByTagName(QStringLiteral("joint")).size(),
-                 model::jointCount(config.design));
-        QCOMPARE(doc.elementsByTagName(QStringLiteral("position")).size(),
-                 model::jointCount(config.design));
+        QCOMPARE(doc.elementsByTagName(QStringLiteral("joint")).size(), pm.hingeCount());
+        QCOMPARE(doc.elementsByTagName(QStringLiteral("general")).size(), pm.hingeCount());
         QCOMPARE(doc.elementsByTagName(QStringLiteral("freejoint")).size(), 1);
-        // the default geom, the floor and one per part
+        // the default geom, the floor, one per part and a proxy per cube
         QCOMPARE(doc.elementsByTagName(QStringLiteral("geom")).size(),
-                 2 + 4 * config.design.moduleCount());
+                 2 + 6 * config.design.moduleCount());
+        // a pair per pair of cubes that may collide, as in ODE
+        std::vector<std::pair<int, int>> cubes;
+        for (const sim::CubeProxy& p : sim::cubeProxies(pm))
+            cubes.emplace_back(p.module, p.cube);
+        QCOMPARE(doc.elementsByTagName(QStringLiteral("pair")).size(),
+                 static_cast<int>(sim::proxyPairs(cubes, pm).size()));
     }
 
 private:

@@ -1,8 +1,9 @@
-// MJCF export loaded by MuJoCo: for every example config the joint count, the total mass and
+// MJCF export loaded by MuJoCo: for every example config the hinge count, the total mass and
 // the world pose of every body at several joint configurations match our kinematics.
 #include "core/model/config_xml.h"
 #include "core/model/kinematics.h"
 #include "sim/export/exporters.h"
+#include "sim/simulation.h"
 
 #include <mujoco/mujoco.h>
 #include <QDir>
@@ -70,15 +71,15 @@ private slots:
         const model::ConfigReadResult r = model::readConfigFile(file);
         QVERIFY2(r.config, qPrintable(r.errorText()));
         const model::RobotDesign& design = r.config->design;
-        const sim::PhysicsModel pm = sim::PhysicsModel::build(design);
+        const sim::PhysicsModel pm = sim::PhysicsModel::build(design, sim::rigidJoints(*r.config));
         Loaded mj;
         loadMjcf(sim::exportRobot(*r.config, sim::ExportFormat::Mjcf), mj);
         QVERIFY2(mj.m, qPrintable(mj.error));
         const mjModel* m = mj.m;
 
-        // a free root and a hinge per Roombots joint; the robot's mass
-        QCOMPARE(m->njnt, model::jointCount(design) + 1);
-        QCOMPARE(m->nu, model::jointCount(design));
+        // a free root and a hinge per Roombots joint that turns; the robot's mass
+        QCOMPARE(m->njnt, pm.hingeCount() + 1);
+        QCOMPARE(m->nu, pm.hingeCount());
         QCOMPARE(m->nbody, static_cast<int>(pm.bodies.size()) + 1);
         double mass = 0;
         for (int b = 1; b < m->nbody; ++b)
@@ -93,10 +94,12 @@ private slots:
         double worstPosition = 0, worstRotation = 0;
         for (int trial = 0; trial < 5; ++trial) {
             model::JointAngles q = model::designJointAngles(design);
+            // (a rigid joint stays at its design angle)
             if (trial > 0)
-                for (auto& module : q)
-                    for (double& a : module)
-                        a = angle(rng);
+                for (size_t mi = 0; mi < q.size(); ++mi)
+                    for (size_t j = 0; j < q[mi].size(); ++j)
+                        if (pm.isHinge(mi * model::kJointCount + j))
+                            q[mi][j] = angle(rng);
             const std::vector<Eigen::Isometry3d> want = bodyPoses(design, pm, q);
             // qpos: the root body's pose, then each hinge at its Roombots angle
             const sim::BodyTree tree = sim::bodyTree(pm);

@@ -54,7 +54,7 @@ private Q_SLOTS:
     void dialogShowsAndChecksTheSettings() {
         const model::SimulationSettings file = quadruped().simulation;
         SimulationSettingsDialog dialog(file);
-        auto* step = field<QDoubleSpinBox>(&dialog, QStringLiteral("Time step [ms]"));
+        auto* step = field<QDoubleSpinBox>(&dialog, QStringLiteral("ODE time step [ms]"));
         auto* iterations = field<QSpinBox>(&dialog, QStringLiteral("Solver iterations"));
         auto* idle = field<QComboBox>(&dialog, QStringLiteral("Idle joints"));
         QVERIFY(step && iterations && idle);
@@ -87,9 +87,33 @@ private Q_SLOTS:
         field<QDoubleSpinBox>(&dialog, QStringLiteral("Settle time [s]"))->setValue(30);
         QVERIFY(!okButton(&dialog)->isEnabled());
         // the exact solver has no iterations
-        auto* solver = field<QComboBox>(&dialog, QStringLiteral("Solver"));
+        auto* solver = field<QComboBox>(&dialog, QStringLiteral("ODE solver"));
         solver->setCurrentIndex(solver->findData(int(model::Solver::Exact)));
         QVERIFY(!iterations->isEnabled());
+    }
+
+    void theEngineIsChosenWithItsStep() {
+        const model::SimulationSettings file = quadruped().simulation;
+        SimulationSettingsDialog dialog(file);
+        auto* engine = field<QComboBox>(&dialog, QStringLiteral("Engine"));
+        auto* odeStep = field<QDoubleSpinBox>(&dialog, QStringLiteral("ODE time step [ms]"));
+        auto* mjStep = field<QDoubleSpinBox>(&dialog, QStringLiteral("MuJoCo time step [ms]"));
+        auto* solver = field<QComboBox>(&dialog, QStringLiteral("ODE solver"));
+        QVERIFY(engine && odeStep && mjStep && solver);
+        QCOMPARE(engine->currentData().toInt(), int(model::Engine::Ode));
+        QVERIFY(odeStep->isEnabled() && !mjStep->isEnabled() && solver->isEnabled());
+        engine->setCurrentIndex(engine->findData(int(model::Engine::Mujoco)));
+        QVERIFY(!odeStep->isEnabled() && mjStep->isEnabled() && !solver->isEnabled());
+        QCOMPARE(mjStep->value(), model::kMujocoTimeStep * 1e3);
+        mjStep->setValue(3);  // does not divide the 10-ms control step
+        QVERIFY(!okButton(&dialog)->isEnabled());
+        QVERIFY(dialog.problems().join(' ').contains(QStringLiteral("mujoco_time_step")));
+        mjStep->setValue(1);
+        QVERIFY(okButton(&dialog)->isEnabled());
+        const model::SimulationSettings s = dialog.settings();
+        QCOMPARE(s.engine, model::Engine::Mujoco);
+        QCOMPARE(s.mujocoTimeStep, 0.001);
+        QCOMPARE(s.timeStep, file.timeStep);
     }
 
     void theCpgCanRunOnEveryModule() {
@@ -162,7 +186,7 @@ private Q_SLOTS:
         QTimer::singleShot(0, this, [&] {
             auto* dialog = qobject_cast<QDialog*>(QApplication::activeModalWidget());
             QVERIFY(dialog);
-            field<QDoubleSpinBox>(dialog, QStringLiteral("Time step [ms]"))->setValue(2);
+            field<QDoubleSpinBox>(dialog, QStringLiteral("ODE time step [ms]"))->setValue(2);
             field<QSpinBox>(dialog, QStringLiteral("Solver iterations"))->setValue(20);
             answered = true;
             okButton(dialog)->click();
@@ -184,7 +208,7 @@ private Q_SLOTS:
         QTimer::singleShot(0, this, [&] {
             auto* dialog = qobject_cast<QDialog*>(QApplication::activeModalWidget());
             QVERIFY(dialog);
-            field<QDoubleSpinBox>(dialog, QStringLiteral("Time step [ms]"))->setValue(5);
+            field<QDoubleSpinBox>(dialog, QStringLiteral("ODE time step [ms]"))->setValue(5);
             dialog->reject();
         });
         action->trigger();
