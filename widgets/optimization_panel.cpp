@@ -85,12 +85,14 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     localRow->addWidget(learn_);
     engine_ = new QComboBox(this);
     engine_->setObjectName(QStringLiteral("optimizationEngine"));
+    // (narrow docks: the box shrinks, its choices stay readable in the drop-down)
+    engine_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    engine_->setMinimumContentsLength(3);
     engine_->addItem(tr("ODE"), static_cast<int>(model::Engine::Ode));
     engine_->addItem(tr("MuJoCo"), static_cast<int>(model::Engine::Mujoco));
     engine_->setToolTip(
         tr("The physics engine the runs simulate in (a setting of the design: "
            "Undo reverts it)"));
-    localRow->addWidget(engine_);
     auto* serverButtons = new QWidget(this);
     auto* serverRow = new QHBoxLayout(serverButtons);
     serverRow->setContentsMargins(0, 0, 0, 0);
@@ -103,6 +105,10 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
     buttons->addWidget(runButtons_, 0, 0, 1, 2);
     buttons->addWidget(apply_, 1, 0);
     buttons->addWidget(watch_, 1, 1);
+    auto* engineRow = new QHBoxLayout;
+    engineRow->addWidget(new QLabel(tr("Engine:"), this));
+    engineRow->addWidget(engine_, 1);
+    buttons->addLayout(engineRow, 2, 0, 1, 2);
 
     // the chart and the best parameters
     results_ = new ObjectiveView(this);

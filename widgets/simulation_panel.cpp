@@ -55,6 +55,9 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     joint_->setMinimumContentsLength(8);
     engine_ = new QComboBox(this);
     engine_->setObjectName(QStringLiteral("simulationEngine"));
+    // (narrow docks: the box shrinks, its choices stay readable in the drop-down)
+    engine_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    engine_->setMinimumContentsLength(3);
     engine_->addItem(tr("ODE"), static_cast<int>(model::Engine::Ode));
     engine_->addItem(tr("MuJoCo"), static_cast<int>(model::Engine::Mujoco));
     engine_->setToolTip(
@@ -74,7 +77,6 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     controls->addWidget(speed_);
     controls->addWidget(new QLabel(tr("Joint:"), this));
     controls->addWidget(joint_, 1);
-    controls->addWidget(engine_);
     controls->addWidget(loop_);
     controls->addWidget(check_);
 
@@ -110,7 +112,12 @@ SimulationPanel::SimulationPanel(QWidget* parent) : QWidget(parent) {
     auto* layout = new QVBoxLayout(this);
     layout->addLayout(controls);
     layout->addLayout(charts, 1);
-    layout->addWidget(status_);
+    // the status line, and the engine beside it
+    auto* statusRow = new QHBoxLayout;
+    statusRow->addWidget(status_, 1);
+    statusRow->addWidget(new QLabel(tr("Engine:"), this));
+    statusRow->addWidget(engine_);
+    layout->addLayout(statusRow);
 
     // the worker in its thread, deleted there when the thread ends
     thread_ = new QThread(this);
