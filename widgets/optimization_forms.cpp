@@ -132,6 +132,8 @@ sim::SessionSettings LocalRunForm::newRun() const {
     s.seed = static_cast<quint64>(seed_->value());
     s.threads = threads_->value();
     s.checkpointPath = checkpoint_->text().trimmed();
+    // the best gait in both engines: one that walks in both suits a real robot better
+    s.checkOtherEngine = true;
     return s;
 }
 
@@ -140,6 +142,7 @@ sim::SessionSettings LocalRunForm::resumedRun() const {
     s.resumePath = checkpoint_->text().trimmed();
     s.checkpointPath = s.resumePath;
     s.threads = threads_->value();
+    s.checkOtherEngine = true;
     return s;
 }
 

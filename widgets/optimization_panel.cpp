@@ -447,12 +447,20 @@ void OptimizationPanel::showResult(const sim::SessionResult& r) {
     cancelled_ = r.run.cancelled;
     stopReason_ = r.run.stopReason;
     QString check;
+    const bool mujoco = config_.simulation.engine == model::Engine::Mujoco;
+    const QString engine = mujoco ? tr("MuJoCo") : tr("ODE");
     if (r.starts)
-        check = tr("Best gait %1").arg(r.starts->summary()) +
+        check = tr("Best gait in %1 %2").arg(engine, r.starts->summary()) +
                 (r.starts->dependsOnStart ? tr(" \u2014 its distance depends on its start: the "
                                                "best may be a lucky run (Check convergence "
                                                "tells more)")
                                           : QString());
+    if (r.starts && r.otherEngine)
+        check += tr("; in %1 %2")
+                     .arg(mujoco ? tr("ODE") : tr("MuJoCo"),
+                          r.otherEngine->runs.failures == 0
+                              ? tr("%1 m").arg(r.otherEngine->runs.mean, 0, 'f', 3)
+                              : r.otherEngine->summary());
     showStartsCheck(check);
     if (!r.error.isEmpty())
         fail(r.error);

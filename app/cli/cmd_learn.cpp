@@ -93,8 +93,9 @@ int runLearn(const QStringList& args) {
         QStringLiteral("Only make the robot ready (its CPG designed, on the ground, from rest) "
                        "and write it to OUT.xml: then learn it with roombots optimize, serve "
                        "(remote workers) or optimize --mpi."));
-    parser.addOptions({budget, gait, duration, maxOpen, algorithm, seed, threads, online, window,
-                       transition, prepareOnly, output, json});
+    const QCommandLineOption engine = engineOption();
+    parser.addOptions({budget, gait, duration, maxOpen, algorithm, seed, threads, engine, online,
+                       window, transition, prepareOnly, output, json});
     const int exit = parseOrExit(
         parser, args,
         QStringLiteral("Lets a robot learn to walk: puts it on the ground, designs its CPG from "
@@ -157,8 +158,11 @@ int runLearn(const QStringList& args) {
     }
     model::RobotConfig config;
     symmetry::CpgDesign design;
+    model::RobotConfig given = *read.config;
+    if (!applyEngineOption(parser, &given))
+        return 2;
     try {
-        config = sim::learningConfig(*read.config, learn, &design);
+        config = sim::learningConfig(given, learn, &design);
     } catch (const Error& e) {
         err() << file << ": " << e.message() << "\n";
         return 1;
@@ -257,6 +261,7 @@ int runLearn(const QStringList& args) {
         QJsonObject o;
         o[QStringLiteral("config")] = file;
         o[QStringLiteral("open_parameters")] = space.size();
+        o[QStringLiteral("engine")] = model::choiceName(config.simulation.engine);
         o[QStringLiteral("neurons")] = static_cast<int>(config.design.network().neurons.size());
         o[QStringLiteral("gait")] = design.gait;
         o[QStringLiteral("reductions")] = QJsonArray::fromStringList(reductions);

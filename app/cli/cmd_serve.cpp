@@ -157,7 +157,10 @@ int runServe(const QStringList& args) {
         err() << readError << "\n";
         return 1;
     }
-    const QByteArray config = *configBytes;
+    // with --engine the workers get the file as it runs here: in that engine
+    const QByteArray config = parser.isSet(QStringLiteral("engine"))
+                                  ? model::writeConfig(*problem->config)
+                                  : *configBytes;
 
     // the server as the evaluator, with its messages on stderr
     Backend backend;

@@ -29,7 +29,7 @@ enum class Engine { Ode, Mujoco };
 
 /// MuJoCo's default physics step [s]: the report's gaits walk within 5% of their distance at
 /// 0.25 ms there (docs/simulation.md, "Engines").
-constexpr double kMujocoTimeStep = 0.0005;
+constexpr double kMujocoTimeStep = 0.002;
 
 /// The names of a closed choice in the configuration file and on the command line; the enums
 /// are converted to and from text there only.

@@ -66,8 +66,9 @@ QByteArray exportMjcf(const model::RobotConfig& config) {
             "     actuator with a velocity term, gain g kv (g = %2 /s), kv = %3 N m s/rad. The\n"
             "     simulation sets each actuator's control to angle + v / g, so the setpoint moves\n"
             "     toward the command at most max_speed; a control equal to the target gives the\n"
-            "     servo without its speed limit. ")
-            .arg(config.name, num(gain), num(kv)));
+            "     servo without its speed limit. Each hinge has the servo's gearbox inertia as\n"
+            "     armature (%4 kg m^2). ")
+            .arg(config.name, num(gain), num(kv), num(kMujocoServoArmature)));
     xml.writeStartElement(QStringLiteral("mujoco"));
     xml.writeAttribute(QStringLiteral("model"),
                        config.name.isEmpty() ? QStringLiteral("roombots") : config.name);
@@ -152,6 +153,7 @@ QByteArray exportMjcf(const model::RobotConfig& config) {
             xml.writeAttribute(QStringLiteral("pos"), vec(jm.anchor - com));
             xml.writeAttribute(QStringLiteral("axis"), vec(treeJointAxis(pm, tree, j)));
             xml.writeAttribute(QStringLiteral("ref"), num(jm.initialAngle));
+            xml.writeAttribute(QStringLiteral("armature"), num(kMujocoServoArmature));
         }
         xml.writeEmptyElement(QStringLiteral("inertial"));
         xml.writeAttribute(QStringLiteral("pos"), QStringLiteral("0 0 0"));

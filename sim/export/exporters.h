@@ -83,14 +83,19 @@ QByteArray exportMjcf(const model::RobotConfig& config);
 
 /// MuJoCo's integrator, friction cone and contact softness (solref) in the MJCF model,
 /// chosen by the engines' convergence study (docs/simulation.md, "Engines").
-constexpr const char* kMujocoIntegrator = "implicit";
+constexpr const char* kMujocoIntegrator = "Euler";
 constexpr const char* kMujocoCone = "pyramidal";
 constexpr const char* kMujocoContactSolref = "0.02 1";
 /// The MuJoCo servo's velocity gain kv as a multiple of max_torque / max_speed (the gain at
 /// which a command of max_speed to a free joint saturates the torque). ODE's motor holds its
-/// velocity exactly up to the torque limit; in MuJoCo the gain's term is explicit, and a
-/// stiffer one needs a finer step (docs/simulation.md, "Engines").
+/// velocity exactly up to the torque limit (a constraint); MuJoCo integrates the gain's term
+/// explicitly, which the armature below keeps stable (docs/simulation.md, "Engines").
 constexpr double kMujocoServoStiffness = 3.0;
+/// The inertia of a servo's motor and gearbox as its joint feels it (MuJoCo's armature)
+/// [kg m^2]: a rotor of about 1e-7 kg m^2 behind a gear ratio of about 300 (not published for
+/// Roombots). Without it a hinge between two light parts (about 3e-4 kg m^2) makes any stiff
+/// servo too stiff for the step; with it the servo reaches its speed limit in about 5 ms.
+constexpr double kMujocoServoArmature = 0.01;
 /// The MuJoCo servo: a position actuator with a velocity term, torque = gain kv (control -
 /// angle) - kv velocity, all of it within the torque limit, kv = mujocoServoDamping() [N m
 /// s/rad], gain = mujocoServoGain() [1/s]; the simulation sets its control to angle + v / gain

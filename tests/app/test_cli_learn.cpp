@@ -74,6 +74,30 @@ private Q_SLOTS:
         QVERIFY(c.value(QStringLiteral("rest_time")).toDouble() > 0);
     }
 
+    // the same in MuJoCo: learned there, written for MuJoCo, walking there what was reported
+    void learnsInMujoco() {
+        QTemporaryDir dir;
+        const QString in = threeModules(dir);
+        const QString learned = dir.filePath(QStringLiteral("learned.xml"));
+        const Run r = cli({QStringLiteral("learn"), in, QStringLiteral("--budget"),
+                           QStringLiteral("30"), QStringLiteral("--duration"), QStringLiteral("4"),
+                           QStringLiteral("--engine"), QStringLiteral("mujoco"),
+                           QStringLiteral("-o"), learned, QStringLiteral("--json")});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        const QJsonObject o = QJsonDocument::fromJson(r.out).object();
+        QCOMPARE(o.value(QStringLiteral("engine")).toString(), QStringLiteral("mujoco"));
+        const double initial = o.value(QStringLiteral("initial_distance")).toDouble();
+        const double after = o.value(QStringLiteral("learned_distance")).toDouble();
+        QVERIFY2(after > initial,
+                 qPrintable(QStringLiteral("%1 m, untuned %2 m").arg(after).arg(initial)));
+        const Run check = cli({QStringLiteral("simulate"), learned, QStringLiteral("--trials"),
+                               QStringLiteral("8"), QStringLiteral("--json")});
+        QCOMPARE(check.exitCode, 0);
+        const QJsonObject c = QJsonDocument::fromJson(check.out).object();
+        QCOMPARE(c.value(QStringLiteral("engine")).toString(), QStringLiteral("mujoco"));
+        QCOMPARE(c.value(QStringLiteral("distance")).toDouble(), after);
+    }
+
     // --prepare-only: the robot made ready, for optimize, serve or --mpi to learn
     void preparesForAnyBackEnd() {
         QTemporaryDir dir;

@@ -57,12 +57,12 @@ QJsonObject resultOf(const QByteArray& out) {
     return o;
 }
 
-QJsonObject optimizeLocally(const QString& config, int iterations) {
+QJsonObject optimizeLocally(const QString& config, int iterations, const QStringList& extra = {}) {
     QProcess p;
     p.start(QStringLiteral(ROOMBOTS_CLI),
             QStringList{QStringLiteral("optimize"), config, QStringLiteral("--threads"),
                         QStringLiteral("1")} +
-                runArgs(iterations));
+                runArgs(iterations) + extra);
     p.waitForFinished(kSafetyMs);
     return resultOf(p.readAllStandardOutput());
 }
@@ -179,6 +179,26 @@ private Q_SLOTS:
         QVERIFY(b.finish());
         QCOMPARE(a.process.exitCode(), 0);
         QCOMPARE(b.process.exitCode(), 0);
+    }
+
+    // in MuJoCo: the workers simulate in the engine the server's problem names, and the run is
+    // the local one
+    void mujocoWorkersGiveTheLocalResult() {
+        QTemporaryDir dir;
+        const QString config = shortConfig(dir);
+        const QStringList engine{QStringLiteral("--engine"), QStringLiteral("mujoco")};
+        const QJsonObject local = optimizeLocally(config, 2, engine);
+        QCOMPARE(local.value(QStringLiteral("evaluations")).toInt(), 12);
+        QVERIFY(local.value(QStringLiteral("best_objective")) !=
+                optimizeLocally(config, 2).value(QStringLiteral("best_objective")));
+        Cli server, a;
+        const quint16 port = startServer(server, QStringList{config} + runArgs(2) + engine);
+        QVERIFY(port != 0);
+        startWorker(a, port);
+        QVERIFY(server.finish());
+        QCOMPARE(server.process.exitCode(), 0);
+        QCOMPARE(resultOf(server.process.readAllStandardOutput()), local);
+        QVERIFY(a.finish());
     }
 
     void killedWorkerJobsRunElsewhere() {

@@ -183,9 +183,9 @@ private Q_SLOTS:
         s.engine = model::Engine::Mujoco;
         const std::vector<sim::SolverSetting> d = sim::defaultStudySettings(s);
         QCOMPARE(d.size(), size_t(4));
-        QVERIFY((d[0] == sim::SolverSetting{0.0005, 0, model::Engine::Mujoco}));
-        QVERIFY((d[3] == sim::SolverSetting{0.0000625, 0, model::Engine::Mujoco}));
-        QCOMPARE(d[0].label(), QStringLiteral("0.5ms/MuJoCo"));
+        QVERIFY((d[0] == sim::SolverSetting{0.002, 0, model::Engine::Mujoco}));
+        QVERIFY((d[3] == sim::SolverSetting{0.00025, 0, model::Engine::Mujoco}));
+        QCOMPARE(d[0].label(), QStringLiteral("2ms/MuJoCo"));
         QString error;
         const auto parsed = sim::parseSolverSetting(QStringLiteral("0.5/mujoco"), &error);
         QVERIFY2(parsed, qPrintable(error));

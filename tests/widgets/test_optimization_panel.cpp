@@ -124,6 +124,13 @@ private Q_SLOTS:
                  qPrintable(opt->startsLabel()->text()));
         QCOMPARE(opt->startsLabel()->text().contains(QStringLiteral("depends on its start")),
                  check->dependsOnStart);
+        // and in the other engine, from the same starts
+        const auto other = sim::checkFromStarts(sim::otherEngine(bestConfig), 8, 1);
+        QVERIFY(other && other->runs.failures == 0);
+        QVERIFY2(opt->startsLabel()->text().startsWith(QStringLiteral("Best gait in ODE")) &&
+                     opt->startsLabel()->text().contains(
+                         QStringLiteral("; in MuJoCo %1 m").arg(other->runs.mean, 0, 'f', 3)),
+                 qPrintable(opt->startsLabel()->text()));
 
         // the best parameters in the table
         const int n = model::parameterSpace(w.document()->config()).size();
