@@ -4,6 +4,7 @@
 #include "sim/simulation.h"
 
 #include <QXmlStreamWriter>
+#include <algorithm>
 #include <functional>
 
 namespace roombots::sim {
@@ -82,10 +83,14 @@ QByteArray exportMjcf(const model::RobotConfig& config) {
     xml.writeAttribute(QStringLiteral("cone"), QLatin1String(kMujocoCone));
     xml.writeEmptyElement(QStringLiteral("size"));
     // room for every part on the ground and every cube against another
-    xml.writeAttribute(QStringLiteral("nconmax"),
-                       QString::number(64 + 8 * 4 * design.moduleCount()));
-    xml.writeAttribute(QStringLiteral("njmax"),
-                       QString::number(256 + 32 * 4 * design.moduleCount()));
+    const int nconmax = 64 + 8 * 4 * design.moduleCount(), njmax = 4 * nconmax;
+    xml.writeAttribute(QStringLiteral("nconmax"), QString::number(nconmax));
+    xml.writeAttribute(QStringLiteral("njmax"), QString::number(njmax));
+    // the solver's scratch space: twenty times the constraint rows by the degrees of freedom (the
+    // default, 4 million numbers for a quadruped, cost a fifth of an evaluation to clear)
+    const int nv = 6 + pm.hingeCount();
+    xml.writeAttribute(QStringLiteral("nstack"),
+                       QString::number(std::max(200000, 20 * njmax * nv)));
     xml.writeStartElement(QStringLiteral("default"));
     xml.writeEmptyElement(QStringLiteral("geom"));
     xml.writeAttribute(QStringLiteral("friction"),

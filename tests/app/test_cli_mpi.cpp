@@ -233,6 +233,26 @@ private Q_SLOTS:
 #endif
     }
 
+    // in MuJoCo: every rank simulates in the engine the command line names
+    void mujocoGaitGivesTheLocalResult() {
+#ifndef ROOMBOTS_HAVE_MPI
+        QSKIP("this build has no MPI support");
+#else
+        QTemporaryDir dir;
+        const QString config = shortQuadruped(dir.path());
+        const QStringList engine{"--engine", "mujoco"};
+        const Run local =
+            optimizeLocally(gaitArgs(config, 2) + engine + QStringList{"--threads", "1"});
+        QCOMPARE(local.exitCode, 0);
+        const Run ode = optimizeLocally(gaitArgs(config, 2) + QStringList{"--threads", "1"});
+        QVERIFY(resultOf(local.out).value("best_objective") !=
+                resultOf(ode.out).value("best_objective"));
+        const Run mpi = run(kMpirun, mpirunArgs(2, gaitArgs(config, 2) + engine));
+        QVERIFY2(mpi.exitCode == 0 && !mpi.crashed, qPrintable(mpi.err));
+        QCOMPARE(resultOf(mpi.out), resultOf(local.out));
+#endif
+    }
+
     // a rank killed mid-run ends the job (Open MPI aborts it); so does killing mpirun. The
     // checkpoint of rank 0 survives and --resume reaches the uninterrupted result.
     void killedJobResumesFromItsCheckpoint_data() {
