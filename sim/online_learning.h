@@ -22,8 +22,11 @@ class Simulation;
 
 /// The times of one online candidate [s].
 struct OnlineSettings {
-    double transition = 2.0;  ///< from the switch to the start of the window
-    double window = 6.0;      ///< the distance is measured over it
+    /// From the switch to the start of the window: long enough for the robot to leave the
+    /// predecessor's stride (4 s found better gaits than 2 s at the same simulated time,
+    /// docs/simulation.md).
+    double transition = 4.0;
+    double window = 4.0;  ///< the distance is measured over it
 };
 
 /// Evaluates candidates (the open parameters of config) online, in one continuing

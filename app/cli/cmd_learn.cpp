@@ -82,12 +82,13 @@ int runLearn(const QStringList& args) {
     const QCommandLineOption window(
         QStringLiteral("window"),
         QStringLiteral("--online: seconds over which a candidate's distance is measured "
-                       "(default 6)."),
-        QStringLiteral("S"), QStringLiteral("6"));
+                       "(default 4)."),
+        QStringLiteral("S"), QStringLiteral("4"));
     const QCommandLineOption transition(
         QStringLiteral("transition"),
-        QStringLiteral("--online: seconds from a candidate's switch to its window (default 2)."),
-        QStringLiteral("S"), QStringLiteral("2"));
+        QStringLiteral("--online: seconds from a candidate's switch to its window (default 4: "
+                       "the robot leaves its predecessor's stride first)."),
+        QStringLiteral("S"), QStringLiteral("4"));
     const QCommandLineOption prepareOnly(
         QStringLiteral("prepare-only"),
         QStringLiteral("Only make the robot ready (its CPG designed, on the ground, from rest) "
