@@ -11,6 +11,7 @@ target_sources(roombots_cli PRIVATE
   cli/cmd_convergence.cpp
   cli/cmd_optimize.cpp
   cli/optimize_common.h cli/optimize_common.cpp
+  cli/serve_common.h cli/serve_common.cpp
   cli/cmd_serve.cpp
   cli/cmd_work.cpp
   cli/cmd_analyze.cpp

@@ -4,6 +4,7 @@
 #include "app/cli/cli_util.h"
 #include "app/cli/commands.h"
 #include "app/cli/optimize_common.h"
+#include "app/cli/serve_common.h"
 #include "core/model/config_xml.h"
 #include "core/model/parameters.h"
 #include "core/optim/factory.h"
@@ -95,8 +96,17 @@ int runLearn(const QStringList& args) {
                        "and write it to OUT.xml: then learn it with roombots optimize, serve "
                        "(remote workers) or optimize --mpi."));
     const QCommandLineOption engine = engineOption();
-    parser.addOptions({budget, gait, duration, maxOpen, algorithm, seed, threads, engine, online,
-                       window, transition, prepareOnly, output, json});
+    const QCommandLineOption serve(
+        QStringLiteral("serve"),
+        QStringLiteral("Learn with remote workers: serve the evaluations as 'roombots serve' "
+                       "does, to 'roombots work HOST:PORT' (its options --port, --bind, "
+                       "--token-file, --local-threads, --verify and the time-outs apply); the "
+                       "same seed gives the same gait as without. The checks from 8 starts run "
+                       "here, on --threads."));
+    const ServerOptions network;
+    network.addTo(parser);
+    parser.addOptions({budget, gait, duration, maxOpen, algorithm, seed, threads, engine, serve,
+                       online, window, transition, prepareOnly, output, json});
     const int exit = parseOrExit(
         parser, args,
         QStringLiteral("Lets a robot learn to walk: puts it on the ground, designs its CPG from "
@@ -140,6 +150,30 @@ int runLearn(const QStringList& args) {
     if ((parser.isSet(window) || parser.isSet(transition)) && !parser.isSet(online)) {
         err() << "--window and --transition apply to --online only\n";
         ok = false;
+    }
+    ServerSetup setup;
+    const QStringList networkOptions{QStringLiteral("port"),
+                                     QStringLiteral("bind"),
+                                     QStringLiteral("token-file"),
+                                     QStringLiteral("local-threads"),
+                                     QStringLiteral("job-timeout"),
+                                     QStringLiteral("peer-timeout"),
+                                     QStringLiteral("handshake-timeout"),
+                                     QStringLiteral("verify")};
+    if (parser.isSet(serve)) {
+        if (parser.isSet(online) || parser.isSet(prepareOnly)) {
+            err() << "--serve learns offline: not with --online or --prepare-only\n";
+            ok = false;
+        } else if (!network.read(args.value(0), parser, &setup)) {
+            ok = false;
+        }
+    } else {
+        for (const QString& name : networkOptions)
+            if (parser.isSet(name)) {
+                err() << "--" << name << " applies to --serve only\n";
+                ok = false;
+                break;
+            }
     }
     onlineSettings.window = numberOption(parser, QStringLiteral("window"), 0.1, 1e4, &ok);
     onlineSettings.transition = numberOption(parser, QStringLiteral("transition"), 0, 1e4, &ok);
@@ -213,6 +247,12 @@ int runLearn(const QStringList& args) {
     } catch (const Error& e) {
         err() << file << ": " << e.message() << "\n";
         return 2;
+    }
+    // with workers: the ready robot goes to them, the server drives the search
+    if (parser.isSet(serve)) {
+        const Backend backend = serverBackend(args.value(0), model::writeConfig(config), setup);
+        run->setEvaluatorFactory(backend.makeEvaluator);
+        run->setDriver(backend.run);
     }
     // online: one continuing simulation in the driver's thread
     // (the session drops its evaluator before the check: the times are kept here)

@@ -201,6 +201,49 @@ private Q_SLOTS:
         QVERIFY(a.finish());
     }
 
+    // roombots learn --serve: the robot made ready here, learned by a worker; the same gait as
+    // learned locally
+    void learnWithAWorkerGivesTheLocalGait() {
+        QTemporaryDir dir;
+        const QString config = shortConfig(dir);
+        const QStringList args{QStringLiteral("learn"),      config,
+                               QStringLiteral("--budget"),   QStringLiteral("12"),
+                               QStringLiteral("--duration"), QStringLiteral("2"),
+                               QStringLiteral("--threads"),  QStringLiteral("1"),
+                               QStringLiteral("--json")};
+        QProcess local;
+        local.start(
+            QStringLiteral(ROOMBOTS_CLI),
+            args + QStringList{QStringLiteral("-o"), dir.filePath(QStringLiteral("a.xml"))});
+        QVERIFY(local.waitForFinished(kSafetyMs));
+        QCOMPARE(local.exitCode(), 0);
+        QJsonObject expected = resultOf(local.readAllStandardOutput());
+        Cli server, a;
+        server.start(args + QStringList{QStringLiteral("-o"), dir.filePath(QStringLiteral("b.xml")),
+                                        QStringLiteral("--serve"), QStringLiteral("--port"),
+                                        QStringLiteral("0")});
+        const QRegularExpressionMatch m =
+            server.waitFor(QStringLiteral("listening on 127\\.0\\.0\\.1:(\\d+)"));
+        QVERIFY(m.hasMatch());
+        startWorker(a, static_cast<quint16>(m.captured(1).toUInt()));
+        QVERIFY(server.finish());
+        QCOMPARE(server.process.exitCode(), 0);
+        QJsonObject got = resultOf(server.process.readAllStandardOutput());
+        QVERIFY(server.err.contains(QStringLiteral("joined")));
+        for (QJsonObject* o : {&expected, &got})
+            o->remove(QStringLiteral("output"));
+        QCOMPARE(got, expected);
+        QVERIFY(a.finish());
+        // network options without --serve: said
+        QProcess bad;
+        bad.start(QStringLiteral(ROOMBOTS_CLI),
+                  QStringList{QStringLiteral("learn"), config, QStringLiteral("--port"),
+                              QStringLiteral("7000")});
+        QVERIFY(bad.waitForFinished(kSafetyMs));
+        QCOMPARE(bad.exitCode(), 2);
+        QVERIFY(bad.readAllStandardError().contains("--port applies to --serve only"));
+    }
+
     void killedWorkerJobsRunElsewhere() {
         QTemporaryDir dir;
         const QString config = shortConfig(dir);
