@@ -5,18 +5,25 @@
 #include "app/cli/commands.h"
 #include "app/cli/optimize_common.h"
 #include "app/cli/serve_common.h"
+#ifdef ROOMBOTS_HAVE_MPI
+#include "app/cli/mpi_evaluator.h"
+#endif
 #include "core/model/config_xml.h"
 #include "core/model/parameters.h"
 #include "core/optim/factory.h"
 #include "core/util/error.h"
 #include "sim/convergence.h"
+#include "sim/gait_evaluation.h"
 #include "sim/learning.h"
 #include "sim/online_learning.h"
 #include "sim/optimization_session.h"
 
+#include <QCryptographicHash>
 #include <QElapsedTimer>
+#include <QFile>
 #include <QFileInfo>
 #include <QJsonArray>
+#include <thread>
 
 namespace roombots::cli {
 
@@ -105,8 +112,14 @@ int runLearn(const QStringList& args) {
                        "here, on --threads."));
     const ServerOptions network;
     network.addTo(parser);
+    const QCommandLineOption mpi(
+        QStringLiteral("mpi"),
+        QStringLiteral("Learn as one MPI job: mpirun -n N roombots learn FILE ... --mpi. Every "
+                       "rank makes the same robot ready; rank 0 optimizes, checks and writes, "
+                       "ranks 1..N-1 evaluate on --threads threads each (default 1). The same "
+                       "seed gives the same gait as without."));
     parser.addOptions({budget, gait, duration, maxOpen, algorithm, seed, threads, engine, serve,
-                       online, window, transition, prepareOnly, output, json});
+                       mpi, online, window, transition, prepareOnly, output, json});
     const int exit = parseOrExit(
         parser, args,
         QStringLiteral("Lets a robot learn to walk: puts it on the ground, designs its CPG from "
@@ -160,6 +173,20 @@ int runLearn(const QStringList& args) {
                                      QStringLiteral("peer-timeout"),
                                      QStringLiteral("handshake-timeout"),
                                      QStringLiteral("verify")};
+    if (parser.isSet(mpi) &&
+        (parser.isSet(serve) || parser.isSet(online) || parser.isSet(prepareOnly))) {
+        err() << "--mpi learns offline on its ranks: not with --serve, --online or "
+                 "--prepare-only\n";
+        ok = false;
+    }
+#ifndef ROOMBOTS_HAVE_MPI
+    if (parser.isSet(mpi)) {
+        err() << "--mpi: this build has no MPI support (install libopenmpi-dev and rebuild)\n";
+        ok = false;
+    }
+#endif
+    if (parser.isSet(mpi) && !parser.isSet(threads))
+        session.threads = 1;
     if (parser.isSet(serve)) {
         if (parser.isSet(online) || parser.isSet(prepareOnly)) {
             err() << "--serve learns offline: not with --online or --prepare-only\n";
@@ -185,23 +212,71 @@ int runLearn(const QStringList& args) {
     session.outputPath = parser.isSet(output) ? parser.value(output) : defaultOutput(file);
     session.checkStarts = kStarts;
 
-    // the robot made ready: on the ground, from rest, its CPG designed
-    const model::ConfigReadResult read = model::readConfigFile(file);
-    if (!read.config) {
-        err() << read.errorText() << "\n";
-        return 1;
+#ifdef ROOMBOTS_HAVE_MPI
+    // --mpi: this process is one rank; the others hold their messages until they know whether
+    // rank 0 has them too
+    std::unique_ptr<MpiSession> ranks;
+    QString held;
+    if (parser.isSet(mpi)) {
+        ranks = std::make_unique<MpiSession>();
+        if (ranks->rank() > 0) {
+            err().flush();
+            err().setString(&held, QIODevice::WriteOnly);
+        }
     }
+#endif
+    // the robot made ready: on the ground, from rest, its CPG designed
     model::RobotConfig config;
     symmetry::CpgDesign design;
-    model::RobotConfig given = *read.config;
-    if (!applyEngineOption(parser, &given))
-        return 2;
-    try {
-        config = sim::learningConfig(given, learn, &design);
-    } catch (const Error& e) {
-        err() << file << ": " << e.message() << "\n";
-        return 1;
+    const int prepared = [&] {
+        const model::ConfigReadResult read = model::readConfigFile(file);
+        if (!read.config) {
+            err() << read.errorText() << "\n";
+            return 1;
+        }
+        model::RobotConfig given = *read.config;
+        if (!applyEngineOption(parser, &given))
+            return 2;
+        try {
+            config = sim::learningConfig(given, learn, &design);
+        } catch (const Error& e) {
+            err() << file << ": " << e.message() << "\n";
+            return 1;
+        }
+        return 0;
+    }();
+#ifdef ROOMBOTS_HAVE_MPI
+    if (ranks) {
+        // nobody starts unless everybody can, with the same robot
+        const int threadCount =
+            session.threads > 0
+                ? session.threads
+                : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+        const QByteArray hash = prepared ? QByteArray()
+                                         : QCryptographicHash::hash(model::writeConfig(config),
+                                                                    QCryptographicHash::Sha256);
+        int rankZeroCode = 0;
+        const int code = ranks->agree(args.value(0), prepared, hash, threadCount, &rankZeroCode);
+        if (ranks->rank() > 0) {
+            err().flush();
+            static QFile standardError;
+            standardError.open(stderr, QIODevice::WriteOnly | QIODevice::Unbuffered);
+            err().setDevice(&standardError);
+            if (rankZeroCode == 0 && prepared != 0)
+                for (const QString& line : held.split(QLatin1Char('\n'), Qt::SkipEmptyParts))
+                    err() << "rank " << ranks->rank() << ": " << line << "\n";
+            err().flush();
+        }
+        if (code != 0)
+            return code;
+        if (ranks->rank() > 0) {
+            sim::GaitCalculator calculator(config);
+            return serveMpiJobs(*ranks, calculator, threadCount);
+        }
     }
+#endif
+    if (prepared != 0)
+        return prepared;
     const QStringList reductions = symmetry::reductionSteps().mid(0, design.reduction);
     err() << file << ": " << config.design.network().neurons.size() << " neurons, "
           << design.legs.size() << (design.chain ? " chain" : " legs") << ", gait " << design.gait
@@ -248,6 +323,18 @@ int runLearn(const QStringList& args) {
         err() << file << ": " << e.message() << "\n";
         return 2;
     }
+#ifdef ROOMBOTS_HAVE_MPI
+    // an MPI job of several ranks: they evaluate
+    if (ranks && ranks->size() > 1) {
+        MpiSession* job = ranks.get();
+        run->setEvaluatorFactory(
+            [job](sim::OptimizationProblem&) -> std::unique_ptr<optim::Evaluator> {
+                return std::make_unique<MpiEvaluator>(*job);
+            });
+        err() << args.value(0) << ": MPI job of " << ranks->size()
+              << " ranks: rank 0 learns, the others evaluate\n";
+    }
+#endif
     // with workers: the ready robot goes to them, the server drives the search
     if (parser.isSet(serve)) {
         const Backend backend = serverBackend(args.value(0), model::writeConfig(config), setup);

@@ -253,6 +253,36 @@ private Q_SLOTS:
 #endif
     }
 
+    // roombots learn --mpi: every rank makes the robot ready, the others evaluate; the gait
+    // learned locally
+    void learnGivesTheLocalGait() {
+#ifndef ROOMBOTS_HAVE_MPI
+        QSKIP("this build has no MPI support");
+#else
+        QTemporaryDir dir;
+        const QStringList args{QStringLiteral(ROOMBOTS_CONFIGS_DIR "/single.xml"),
+                               "--budget",
+                               "12",
+                               "--duration",
+                               "2",
+                               "--json"};
+        const Run local = run(QStringLiteral(ROOMBOTS_CLI),
+                              QStringList{"learn"} + args +
+                                  QStringList{"--threads", "1", "-o", dir.filePath("a.xml")});
+        QCOMPARE(local.exitCode, 0);
+        const Run mpi =
+            run(kMpirun, QStringList{"--oversubscribe", "-n", "2", ROOMBOTS_CLI, "learn"} + args +
+                             QStringList{"-o", dir.filePath("b.xml"), "--mpi"});
+        QVERIFY2(mpi.exitCode == 0 && !mpi.crashed, qPrintable(mpi.err));
+        QJsonObject a = resultOf(local.out), b = resultOf(mpi.out);
+        a.remove(QStringLiteral("output"));
+        b.remove(QStringLiteral("output"));
+        QCOMPARE(b, a);
+        QVERIFY(mpi.err.contains(QStringLiteral("MPI job of 2 ranks")));
+        QVERIFY(QFile::exists(dir.filePath("b.xml")));
+#endif
+    }
+
     // a rank killed mid-run ends the job (Open MPI aborts it); so does killing mpirun. The
     // checkpoint of rank 0 survives and --resume reaches the uninterrupted result.
     void killedJobResumesFromItsCheckpoint_data() {
