@@ -416,11 +416,21 @@ void SimulationPanel::refresh() {
 }
 
 void SimulationPanel::updateStatus() {
-    QString text = last_ ? tr("t = %1 s of %2 s, distance %3 m")
-                               .arg(last_->time, 0, 'f', 2)
-                               .arg(config_.simulation.duration, 0, 'g', 4)
-                               .arg(last_->distance, 0, 'f', 3)
-                         : tr("t = 0 s");
+    // the gait's time: with a start from rest, counted from the moment the robot rested
+    QString text;
+    if (!last_)
+        text = tr("t = 0 s");
+    else if (last_->gaitStart < 0)
+        text = tr("coming to rest: %1 s (the gait and its distance start once it rests)")
+                   .arg(last_->time, 0, 'f', 2);
+    else
+        text = tr("t = %1 s of %2 s, distance %3 m")
+                   .arg(last_->time - last_->gaitStart, 0, 'f', 2)
+                   .arg(config_.simulation.duration, 0, 'g', 4)
+                   .arg(last_->distance, 0, 'f', 3) +
+               (last_->gaitStart > 0
+                    ? tr(" (after %1 s coming to rest)").arg(last_->gaitStart, 0, 'f', 2)
+                    : QString());
     if (atEnd_)
         text += tr(" \u2014 finished: the run reached its duration (Play starts again)");
     if (!lastError_.isEmpty())

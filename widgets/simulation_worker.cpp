@@ -50,6 +50,7 @@ void SimulationWorker::load(const model::RobotConfig& config) {
     startCom_ = simulation_->centerOfMass();
     duration_ = config.simulation.duration;
     rest_.reset(config.simulation.settleAuto ? new sim::RestDetector : nullptr);
+    gaitStart_ = rest_ ? -1.0 : 0.0;
     send(true);
 }
 
@@ -137,6 +138,7 @@ void SimulationWorker::advance() {
             rest_.reset();
             startCom_ = simulation_->centerOfMass();
             duration_ += simulation_->time();
+            gaitStart_ = simulation_->time();
         }
     } else {
         simulation_->step();
@@ -172,6 +174,7 @@ void SimulationWorker::send(bool force) {
     snap.centerOfMass = s.centerOfMass();
     snap.distance = rest_ ? 0.0 : horizontal(snap.centerOfMass, startCom_);
     snap.steps = steps_;
+    snap.gaitStart = gaitStart_;
     snap.samples = std::move(pending_);
     pending_.clear();
     if (s.instability())

@@ -42,6 +42,9 @@ struct SimulationSnapshot {
     Eigen::Vector3d centerOfMass = Eigen::Vector3d::Zero();  ///< [m]
     double distance = 0;  ///< horizontal distance of the centre of mass from its start [m]
     qint64 steps = 0;     ///< control steps done since the simulation was built
+    /// When the gait started [s]: 0, or with settle_time="auto" the time the robot came to
+    /// rest; -1 while it is still coming to rest.
+    double gaitStart = 0;
     std::vector<TraceSample> samples;  ///< one per control step since the last snapshot
     QString instability;               ///< why the simulation stopped being physical, if it did
 };
@@ -97,6 +100,7 @@ private:
     std::unique_ptr<sim::RestDetector> rest_;
     qint64 steps_ = 0;
     Eigen::Vector3d startCom_ = Eigen::Vector3d::Zero();
+    double gaitStart_ = 0;  // see SimulationSnapshot::gaitStart
     std::vector<TraceSample> pending_;
     std::atomic<int> inFlight_{0};
 };

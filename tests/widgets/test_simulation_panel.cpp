@@ -108,6 +108,28 @@ private Q_SLOTS:
         QCOMPARE(sim->lastSnapshot()->time, 0.0);
     }
 
+    // measured from rest: the status counts the gait's time, and says how long the rest took
+    void runFromRestCountsTheGaitsTime() {
+        auto r = model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml"));
+        QVERIFY(r.config);
+        r.config->simulation.duration = 1.0;
+        r.config->simulation.settleAuto = true;
+        SimulationPanel sim;
+        sim.setConfig(*r.config);
+        QSignalSpy ended(&sim, &SimulationPanel::runEnded);
+        sim.setSpeed(SimulationPanel::Speed::Fastest);
+        sim.play();
+        QTRY_COMPARE_WITH_TIMEOUT(ended.count(), 1, 60000);
+        const double rest = sim.lastSnapshot()->gaitStart;
+        QVERIFY2(rest > 0 && rest <= model::kMaxRestTime, qPrintable(QString::number(rest)));
+        QVERIFY(qAbs(sim.lastSnapshot()->time - rest - 1.0) < 1e-6);
+        const auto* status = sim.findChild<QLabel*>(QStringLiteral("simulationStatus"));
+        QVERIFY2(status->text().startsWith(QStringLiteral("t = 1.00 s of 1 s")) &&
+                     status->text().contains(
+                         QStringLiteral("after %1 s coming to rest").arg(rest, 0, 'f', 2)),
+                 qPrintable(status->text()));
+    }
+
     // as fast as possible the run stops at the file's duration and says so; Play starts it
     // again from the design; with Loop it starts again by itself
     void runStopsAtItsDuration() {
