@@ -68,6 +68,8 @@ class MujocoWorld final : public PhysicsWorld {
 public:
     MujocoWorld(const PhysicsModel& model, const model::RobotConfig& config);
     ~MujocoWorld() override { mj_deleteData(d_); }
+    MujocoWorld(const MujocoWorld&) = delete;
+    MujocoWorld& operator=(const MujocoWorld&) = delete;
 
     void step(std::vector<ServoState>& servos) override;
     int contactCount() const override { return lastContacts_; }
@@ -95,9 +97,7 @@ MujocoWorld::MujocoWorld(const PhysicsModel& model, const model::RobotConfig& co
     : servo_(config.servo), gain_(mujocoServoGain(config.servo)) {
     model_ = compiledModel(exportMjcf(config));
     m_ = model_.get();
-    d_ = mj_makeData(m_);
-    if (!d_)
-        throw Error(QStringLiteral("MuJoCo cannot allocate the robot's data"));
+    // (the names first: a constructor that throws runs no destructor)
     auto id = [this](mjtObj type, const QString& name) {
         const int i = mj_name2id(m_, type, name.toUtf8().constData());
         if (i < 0)
@@ -117,6 +117,9 @@ MujocoWorld::MujocoWorld(const PhysicsModel& model, const model::RobotConfig& co
         qposAdr_[j] = m_->jnt_qposadr[id(mjOBJ_JOINT, name)];
         actuator_[j] = id(mjOBJ_ACTUATOR, name);
     }
+    d_ = mj_makeData(m_);
+    if (!d_)
+        throw Error(QStringLiteral("MuJoCo cannot allocate the robot's data"));
     mj_forward(m_, d_);
 }
 
