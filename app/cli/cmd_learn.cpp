@@ -165,14 +165,6 @@ int runLearn(const QStringList& args) {
         ok = false;
     }
     ServerSetup setup;
-    const QStringList networkOptions{QStringLiteral("port"),
-                                     QStringLiteral("bind"),
-                                     QStringLiteral("token-file"),
-                                     QStringLiteral("local-threads"),
-                                     QStringLiteral("job-timeout"),
-                                     QStringLiteral("peer-timeout"),
-                                     QStringLiteral("handshake-timeout"),
-                                     QStringLiteral("verify")};
     if (parser.isSet(mpi) &&
         (parser.isSet(serve) || parser.isSet(online) || parser.isSet(prepareOnly))) {
         err() << "--mpi learns offline on its ranks: not with --serve, --online or "
@@ -195,12 +187,10 @@ int runLearn(const QStringList& args) {
             ok = false;
         }
     } else {
-        for (const QString& name : networkOptions)
-            if (parser.isSet(name)) {
-                err() << "--" << name << " applies to --serve only\n";
-                ok = false;
-                break;
-            }
+        if (const QString given = network.firstGiven(parser); !given.isEmpty()) {
+            err() << "--" << given << " applies to --serve only\n";
+            ok = false;
+        }
     }
     onlineSettings.window = numberOption(parser, QStringLiteral("window"), 0.1, 1e4, &ok);
     onlineSettings.transition = numberOption(parser, QStringLiteral("transition"), 0, 1e4, &ok);

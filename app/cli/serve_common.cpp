@@ -62,6 +62,14 @@ void ServerOptions::addTo(QCommandLineParser& parser) const {
         {port, bind, tokenFile, localThreads, jobTimeout, peerTimeout, handshakeTimeout, verify});
 }
 
+QString ServerOptions::firstGiven(const QCommandLineParser& parser) const {
+    for (const QCommandLineOption* o : {&port, &bind, &tokenFile, &localThreads, &jobTimeout,
+                                        &peerTimeout, &handshakeTimeout, &verify})
+        if (parser.isSet(*o))
+            return o->names().first();
+    return QString();
+}
+
 bool ServerOptions::read(const QString& command, const QCommandLineParser& parser,
                          ServerSetup* out) const {
     bool ok = true;

@@ -32,6 +32,8 @@ struct ServerOptions {
         handshakeTimeout, verify;
 
     void addTo(QCommandLineParser& parser) const;
+    /// The name of the first of these options parser was given, or an empty string.
+    QString firstGiven(const QCommandLineParser& parser) const;
     /// Reads the options and the token (this user's, made on first use, unless --token-file);
     /// prints what is wrong as "<command>: ..." and returns false.
     bool read(const QString& command, const QCommandLineParser& parser, ServerSetup* out) const;
