@@ -29,8 +29,6 @@ namespace roombots::cli {
 
 namespace {
 
-constexpr int kStarts = 8;  // the untuned and the learned gait are measured from these
-
 QString defaultOutput(const QString& file) {
     return QFileInfo(file).completeBaseName() + QStringLiteral("-learned.xml");
 }
@@ -42,9 +40,34 @@ int runLearn(const QStringList& args) {
     parser.addPositionalArgument(QStringLiteral("file"),
                                  QStringLiteral("The robot (a configuration file)."),
                                  QStringLiteral("FILE"));
-    const QCommandLineOption budget(QStringLiteral("budget"),
-                                    QStringLiteral("Objective evaluations at most (default 300)."),
-                                    QStringLiteral("EVALS"), QStringLiteral("300"));
+    // the optimizer's options as roombots optimize has them, with a learning run's budget
+    OptimizeParser opts;
+    opts.budget = QCommandLineOption(QStringLiteral("budget"),
+                                     QStringLiteral("Objective evaluations at most (default 300)."),
+                                     QStringLiteral("EVALS"), QStringLiteral("300"));
+    opts.checkStarts = QCommandLineOption(
+        QStringLiteral("check-starts"),
+        QStringLiteral("Measure the untuned and the learned gait from K starts turned 360/K "
+                       "degrees apart (default 8)."),
+        QStringLiteral("K"), QStringLiteral("8"));
+    opts.resume = QCommandLineOption(
+        QStringLiteral("resume"),
+        QStringLiteral("Continue the learning run saved in FILE (by --checkpoint) of the same "
+                       "robot made ready with the same --gait, --max-open, --duration and "
+                       "engine (anything else is refused, naming what differs); the algorithm, "
+                       "its settings and the seed come from FILE, --budget raises its budget."),
+        QStringLiteral("FILE"));
+    opts.checkEngine = QCommandLineOption(
+        QStringLiteral("check-engine"),
+        QStringLiteral("Measure the learned gait from the same starts in the other engine too "
+                       "and print both distances."));
+    opts.json = QCommandLineOption(
+        QStringLiteral("json"),
+        QStringLiteral("Print one JSON object: open_parameters, neurons, gait, reductions, "
+                       "initial_distance and learned_distance (the mean over the starts [m], "
+                       "over the duration from rest), evaluations, online (and "
+                       "online_simulated_time [s]), wall_time [s], best_parameters, output "
+                       "(and other_engine with --check-engine)."));
     const QCommandLineOption gait(
         QStringLiteral("gait"),
         QStringLiteral("Inter-leg coupling of the designed CPG: auto (by the number of legs), "
@@ -59,28 +82,11 @@ int runLearn(const QStringList& args) {
         QStringLiteral("max-open"),
         QStringLiteral("At most N open parameters (default 10; see roombots design-cpg)."),
         QStringLiteral("N"), QStringLiteral("10"));
-    const QCommandLineOption algorithm(
-        QStringLiteral("algorithm"),
-        QStringLiteral("Optimizer: pso (default), cmaes, powell or random."),
-        QStringLiteral("NAME"), QStringLiteral("pso"));
-    const QCommandLineOption seed(QStringLiteral("seed"),
-                                  QStringLiteral("Seed of the optimizer (default 1): the same "
-                                                 "seed, the same run, with any --threads."),
-                                  QStringLiteral("S"), QStringLiteral("1"));
-    const QCommandLineOption threads(QStringLiteral("threads"),
-                                     QStringLiteral("Evaluation threads (default: one per core)."),
-                                     QStringLiteral("N"), QStringLiteral("0"));
     const QCommandLineOption output(
         QStringList{QStringLiteral("o"), QStringLiteral("output")},
         QStringLiteral("Write the robot with its learned gait to OUT.xml (default: "
                        "FILE's name with -learned.xml, in the current folder)."),
         QStringLiteral("OUT.xml"));
-    const QCommandLineOption json(
-        QStringLiteral("json"),
-        QStringLiteral("Print one JSON object: open_parameters, neurons, gait, reductions, "
-                       "initial_distance and learned_distance (the mean over 8 starts [m], "
-                       "over the duration from rest), evaluations, online (and "
-                       "online_simulated_time [s]), wall_time [s], best_parameters, output."));
     const QCommandLineOption online(
         QStringLiteral("online"),
         QStringLiteral("Learn online, as on a physical robot: the candidates run back to back "
@@ -102,7 +108,6 @@ int runLearn(const QStringList& args) {
         QStringLiteral("Only make the robot ready (its CPG designed, on the ground, from rest) "
                        "and write it to OUT.xml: then learn it with roombots optimize, serve "
                        "(remote workers) or optimize --mpi."));
-    const QCommandLineOption engine = engineOption();
     const QCommandLineOption serve(
         QStringLiteral("serve"),
         QStringLiteral("Learn with remote workers: serve the evaluations as 'roombots serve' "
@@ -111,15 +116,16 @@ int runLearn(const QStringList& args) {
                        "same seed gives the same gait as without. The checks from 8 starts run "
                        "here, on --threads."));
     const ServerOptions network;
-    network.addTo(parser);
     const QCommandLineOption mpi(
         QStringLiteral("mpi"),
         QStringLiteral("Learn as one MPI job: mpirun -n N roombots learn FILE ... --mpi. Every "
                        "rank makes the same robot ready; rank 0 optimizes, checks and writes, "
                        "ranks 1..N-1 evaluate on --threads threads each (default 1). The same "
                        "seed gives the same gait as without."));
-    parser.addOptions({budget, gait, duration, maxOpen, algorithm, seed, threads, engine, serve,
-                       mpi, online, window, transition, prepareOnly, output, json});
+    opts.addTo(parser);
+    parser.addOptions(
+        {gait, duration, maxOpen, serve, mpi, online, window, transition, prepareOnly, output});
+    network.addTo(parser);
     const int exit = parseOrExit(
         parser, args,
         QStringLiteral("Lets a robot learn to walk: puts it on the ground, designs its CPG from "
@@ -127,7 +133,9 @@ int runLearn(const QStringList& args) {
                        "parameters, at most 10 open), measures the untuned gait from 8 starts, "
                        "optimizes it within the budget with the distance measured from rest, "
                        "checks the best gait from the same 8 starts and writes the robot with "
-                       "it. Progress on stderr, as roombots optimize."));
+                       "it. Progress on stderr, as roombots optimize; the optimizer's options "
+                       "are those of roombots optimize (the file's <optimizer> is not used).\n\n") +
+            settingsHelp());
     if (exit >= 0)
         return exit;
     if (!expectOneFile(parser, args))
@@ -143,23 +151,21 @@ int runLearn(const QStringList& args) {
     learn.maxOpenParameters = intOption(parser, QStringLiteral("max-open"), 1, 1000, &ok);
     if (parser.isSet(duration))
         learn.duration = numberOption(parser, QStringLiteral("duration"), 0.1, 1e5, &ok);
-    sim::SessionSettings session;
-    session.algorithm = parser.value(algorithm);
-    if (!optim::algorithmNames().contains(session.algorithm)) {
-        err() << "--algorithm: expected one of " << optim::algorithmNames().join(", ") << ", got '"
-              << session.algorithm << "'\n";
+    OptimizeOptions options;
+    if (!opts.read(parser, &options))
+        ok = false;
+    if (options.checkStarts == 0) {
+        err() << "--check-starts: learn measures its gaits from at least 1 start\n";
         ok = false;
     }
-    session.budget =
-        intOption(parser, QStringLiteral("budget"), 1, std::numeric_limits<int>::max(), &ok);
-    session.threads = intOption(parser, QStringLiteral("threads"), 0, 1024, &ok);
-    bool seedOk = false;
-    session.seed = parser.value(seed).toULongLong(&seedOk);
-    if (!seedOk) {
-        err() << "--seed: expected an integer in [0, 2^64), got '" << parser.value(seed) << "'\n";
-        ok = false;
-    }
+    const bool json = options.json;
+    sim::SessionSettings session = sessionSettings(options, Problem{}, QString());
     sim::OnlineSettings onlineSettings;
+    if (parser.isSet(online) && (parser.isSet(opts.checkpoint) || parser.isSet(opts.resume))) {
+        err() << "--online continues one simulation from candidate to candidate: such a run "
+                 "cannot be resumed (no --checkpoint or --resume)\n";
+        ok = false;
+    }
     if ((parser.isSet(window) || parser.isSet(transition)) && !parser.isSet(online)) {
         err() << "--window and --transition apply to --online only\n";
         ok = false;
@@ -177,7 +183,7 @@ int runLearn(const QStringList& args) {
         ok = false;
     }
 #endif
-    if (parser.isSet(mpi) && !parser.isSet(threads))
+    if (parser.isSet(mpi) && !parser.isSet(opts.threads))
         session.threads = 1;
     if (parser.isSet(serve)) {
         if (parser.isSet(online) || parser.isSet(prepareOnly)) {
@@ -200,7 +206,7 @@ int runLearn(const QStringList& args) {
     }
     const QString file = parser.positionalArguments().first();
     session.outputPath = parser.isSet(output) ? parser.value(output) : defaultOutput(file);
-    session.checkStarts = kStarts;
+    const int starts = session.checkStarts;
 
 #ifdef ROOMBOTS_HAVE_MPI
     // --mpi: this process is one rank; the others hold their messages until they know whether
@@ -282,7 +288,7 @@ int runLearn(const QStringList& args) {
             err() << file << ": " << why << "\n";
             return 1;
         }
-        if (parser.isSet(json))
+        if (json)
             printJson({{QStringLiteral("config"), file},
                        {QStringLiteral("open_parameters"), design.openParameterCount},
                        {QStringLiteral("neurons"),
@@ -297,15 +303,9 @@ int runLearn(const QStringList& args) {
         return 0;
     }
 
-    // the untuned gait, then the search
+    // the search (its settings and checkpoint checked first), the untuned gait, then the run
     QElapsedTimer clock;
     clock.start();
-    const std::optional<sim::StartsCheck> untuned =
-        sim::checkFromStarts(config, kStarts, session.threads);
-    const double initial = untuned ? untuned->runs.mean : 0.0;
-    if (untuned)
-        err() << "untuned gait " << untuned->summary() << "\n";
-    err().flush();
     std::unique_ptr<sim::OptimizationSession> run;
     try {
         run = std::make_unique<sim::OptimizationSession>(sim::gaitProblem(config), session);
@@ -313,6 +313,12 @@ int runLearn(const QStringList& args) {
         err() << file << ": " << e.message() << "\n";
         return 2;
     }
+    const std::optional<sim::StartsCheck> untuned =
+        sim::checkFromStarts(config, starts, session.threads);
+    const double initial = untuned ? untuned->runs.mean : 0.0;
+    if (untuned)
+        err() << "untuned gait " << untuned->summary() << "\n";
+    err().flush();
 #ifdef ROOMBOTS_HAVE_MPI
     // an MPI job of several ranks: they evaluate
     if (ranks && ranks->size() > 1) {
@@ -360,7 +366,7 @@ int runLearn(const QStringList& args) {
                              err() << "learned online in " << QString::number(onlineSeconds, 'f', 1)
                                    << " s of continuous simulated time (" << onlineRestarts
                                    << " restarts from rest)\n";
-                         err() << "checking the learned gait from " << kStarts << " starts\n";
+                         err() << "checking the learned gait from " << starts << " starts\n";
                          err().flush();
                      });
     const sim::SessionResult result = run->run();
@@ -375,7 +381,7 @@ int runLearn(const QStringList& args) {
     const double learned = result.starts->runs.mean;
     const optim::ParameterSpace space = model::parameterSpace(config);
 
-    if (parser.isSet(json)) {
+    if (json) {
         QJsonObject o;
         o[QStringLiteral("config")] = file;
         o[QStringLiteral("open_parameters")] = space.size();
@@ -395,14 +401,23 @@ int runLearn(const QStringList& args) {
             named[space.dimension(i).name] = result.run.bestParameters[i];
         o[QStringLiteral("best_parameters")] = named;
         o[QStringLiteral("output")] = session.outputPath;
+        if (const std::optional<sim::StartsCheck>& other = result.otherEngine)
+            o[QStringLiteral("other_engine")] =
+                QJsonObject{{QStringLiteral("engine"),
+                             model::choiceName(sim::otherEngine(config).simulation.engine)},
+                            {QStringLiteral("learned_distance"), other->runs.mean},
+                            {QStringLiteral("failures"), other->runs.failures}};
         printJson(o);
         return 0;
     }
     out() << file << ": learned to walk " << QString::number(learned, 'f', 3)
-          << " m from rest (mean of " << kStarts << " starts), untuned "
+          << " m from rest (mean of " << starts << " starts), untuned "
           << QString::number(initial, 'f', 3) << " m\n"
-          << "  " << result.starts->summary() << "\n"
-          << "  " << space.size() << " open parameters, " << result.run.evaluations
+          << "  " << result.starts->summary() << "\n";
+    if (const std::optional<sim::StartsCheck>& other = result.otherEngine)
+        out() << "  in " << (config.simulation.engine == model::Engine::Ode ? "MuJoCo" : "ODE")
+              << ": " << other->summary() << "\n";
+    out() << "  " << space.size() << " open parameters, " << result.run.evaluations
           << " evaluations, " << QString::number(clock.elapsed() / 1000.0, 'f', 1) << " s\n";
     for (int i = 0; i < space.size() && i < result.run.bestParameters.size(); ++i)
         out() << "  " << space.dimension(i).name << " = "

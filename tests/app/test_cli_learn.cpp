@@ -127,6 +127,75 @@ private Q_SLOTS:
                  6);
     }
 
+    // the optimizer's options of roombots optimize: a setting, the log, a checkpoint that
+    // resumes to the same gait, the check in the other engine; an online run refuses them
+    void takesTheOptimizersOptions() {
+        QTemporaryDir dir;
+        const QString in = threeModules(dir);
+        const QString log = dir.filePath(QStringLiteral("run.csv"));
+        const QString checkpoint = dir.filePath(QStringLiteral("run.ckpt"));
+        const QStringList common{QStringLiteral("learn"),      in,
+                                 QStringLiteral("--duration"), QStringLiteral("2"),
+                                 QStringLiteral("--set"),      QStringLiteral("swarm_size=5"),
+                                 QStringLiteral("--json")};
+        // the whole run, and the same run stopped at 10 evaluations and resumed to 20
+        const Run whole =
+            cli(common + QStringList{QStringLiteral("--budget"), QStringLiteral("20"),
+                                     QStringLiteral("--check-engine"), QStringLiteral("-o"),
+                                     dir.filePath(QStringLiteral("whole.xml"))});
+        QVERIFY2(whole.exitCode == 0, qPrintable(whole.err));
+        const Run first =
+            cli(common + QStringList{QStringLiteral("--budget"), QStringLiteral("10"),
+                                     QStringLiteral("--log"), log, QStringLiteral("--checkpoint"),
+                                     checkpoint, QStringLiteral("-o"),
+                                     dir.filePath(QStringLiteral("first.xml"))});
+        QVERIFY2(first.exitCode == 0, qPrintable(first.err));
+        // swarm_size=5: two iterations of five, one log line each
+        QFile csv(log);
+        QVERIFY(csv.open(QIODevice::ReadOnly));
+        const QList<QByteArray> lines = csv.readAll().trimmed().split('\n');
+        QCOMPARE(lines.size(), 3);
+        QVERIFY(lines[0].startsWith("iteration,evaluations,best"));
+        QVERIFY(lines[2].startsWith("2,10,"));
+        const Run resumed =
+            cli(common + QStringList{QStringLiteral("--budget"), QStringLiteral("20"),
+                                     QStringLiteral("--resume"), checkpoint, QStringLiteral("-o"),
+                                     dir.filePath(QStringLiteral("resumed.xml"))});
+        QVERIFY2(resumed.exitCode == 0, qPrintable(resumed.err));
+        const QJsonObject w = QJsonDocument::fromJson(whole.out).object();
+        const QJsonObject r = QJsonDocument::fromJson(resumed.out).object();
+        QCOMPARE(r.value(QStringLiteral("evaluations")).toInt(), 20);
+        QCOMPARE(r.value(QStringLiteral("best_parameters")),
+                 w.value(QStringLiteral("best_parameters")));
+        QCOMPARE(r.value(QStringLiteral("learned_distance")).toDouble(),
+                 w.value(QStringLiteral("learned_distance")).toDouble());
+        // the learned gait measured in MuJoCo too
+        const QJsonObject other = w.value(QStringLiteral("other_engine")).toObject();
+        QCOMPARE(other.value(QStringLiteral("engine")).toString(), QStringLiteral("mujoco"));
+        QVERIFY(other.value(QStringLiteral("learned_distance")).toDouble() > 0);
+        QVERIFY(!r.contains(QStringLiteral("other_engine")));
+
+        // a checkpoint of another learning run (another duration) is refused before any work
+        const Run other2 = cli({QStringLiteral("learn"), in, QStringLiteral("--duration"),
+                                QStringLiteral("3"), QStringLiteral("--resume"), checkpoint});
+        QCOMPARE(other2.exitCode, 2);
+        QVERIFY2(other2.err.contains(QStringLiteral("duration 2 -> 3")), qPrintable(other2.err));
+        QVERIFY2(!other2.err.contains(QStringLiteral("untuned gait")), qPrintable(other2.err));
+        const Run setting =
+            cli({QStringLiteral("learn"), in, QStringLiteral("--set"), QStringLiteral("swarm=4")});
+        QCOMPARE(setting.exitCode, 2);
+        QVERIFY2(setting.err.contains(QStringLiteral("unknown setting 'swarm'")),
+                 qPrintable(setting.err));
+        const Run online = cli({QStringLiteral("learn"), in, QStringLiteral("--online"),
+                                QStringLiteral("--checkpoint"), checkpoint});
+        QCOMPARE(online.exitCode, 2);
+        QVERIFY2(online.err.contains(QStringLiteral("cannot be resumed")), qPrintable(online.err));
+        const Run none = cli(
+            {QStringLiteral("learn"), in, QStringLiteral("--check-starts"), QStringLiteral("0")});
+        QCOMPARE(none.exitCode, 2);
+        QVERIFY2(none.err.contains(QStringLiteral("--check-starts")), qPrintable(none.err));
+    }
+
     // online: one continuing simulation, its time reported; the result checked offline
     void learnsOnline() {
         QTemporaryDir dir;
