@@ -132,6 +132,24 @@ std::optional<QString> RemoteRun::unusableFor(const model::RobotConfig& design) 
     }
 }
 
+namespace {
+
+// the same modules connected the same way (their names, joint positions, the pose and the CPG
+// aside: what `roombots learn` keeps of a robot)
+bool sameAssembly(const model::RobotDesign& a, const model::RobotDesign& b) {
+    return std::equal(a.modules().begin(), a.modules().end(), b.modules().begin(),
+                      b.modules().end(), [](const model::Module& x, const model::Module& y) {
+                          return x.id == y.id && x.connection == y.connection;
+                      });
+}
+
+}  // namespace
+
+bool RemoteRun::learnsGaitOf(const model::RobotConfig& design) const {
+    return config_ && sameAssembly(config_->design, design.design) &&
+           unusableFor(design).has_value();
+}
+
 void RemoteRun::onConnected() {
     connectedMs_ = clock_.elapsed();
     // the run's open parameters, from the config the server sent

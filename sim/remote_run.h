@@ -101,6 +101,10 @@ public:
     /// Why the run's best parameters cannot be set into design (its config cannot be read
     /// here, or it optimizes other open parameters), or nothing when they can.
     std::optional<QString> unusableFor(const model::RobotConfig& design) const;
+    /// Whether the run learns a gait for design's robot with a CPG of its own (the same
+    /// modules, other open parameters: `roombots learn FILE --serve` of the design's file).
+    /// Its best parameters then belong to config(), which replaces the design's CPG whole.
+    bool learnsGaitOf(const model::RobotConfig& design) const;
 
 Q_SIGNALS:
     /// The observer was let in; rows follow.

@@ -123,6 +123,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
             &MainWindow::applyParameters);
     connect(optimization_, &OptimizationPanel::watchBestRequested, this,
             &MainWindow::watchParameters);
+    connect(optimization_, &OptimizationPanel::watchRobotRequested, this, &MainWindow::watchRobot);
     connect(optimization_, &OptimizationPanel::learnRequested, this, &MainWindow::learnToWalk);
     connect(simulation_, &SimulationPanel::engineChosen, this, &MainWindow::chooseEngine);
     connect(optimization_, &OptimizationPanel::engineChosen, this, &MainWindow::chooseEngine);
@@ -667,11 +668,14 @@ void MainWindow::watchParameters(const Eigen::VectorXd& parameters) {
             reportRefusal(tr("Cannot watch the best gait"), tr("the open parameters changed"));
             return;
         }
-        simulation_->setConfig(model::withParameters(config, parameters));
+        watchRobot(model::withParameters(config, parameters));
     } catch (const Error& e) {
         reportRefusal(tr("Cannot watch the best gait"), e.message());
-        return;
     }
+}
+
+void MainWindow::watchRobot(const model::RobotConfig& config) {
+    simulation_->setConfig(config);
     simulationDock_->show();
     simulationDock_->raise();
     // a gait is watched at its own pace

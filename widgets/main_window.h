@@ -147,6 +147,8 @@ private:
     void attachSelected();
     void applyParameters(const Eigen::VectorXd& parameters);
     void watchParameters(const Eigen::VectorXd& parameters);
+    /// Plays config (a gait to watch) in the simulation view at real time.
+    void watchRobot(const model::RobotConfig& config);
     void learnToWalk();
     void applyLearned(const model::RobotConfig& learned);
     void reportRefusal(const QString& what, const QString& reason);

@@ -158,11 +158,19 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
         updateButtons();
     });
     connect(apply_, &QPushButton::clicked, this, [this] {
-        if (bestX_.size() > 0 && bestFitsDesign())
+        if (bestX_.size() == 0)
+            return;
+        if (const std::optional<model::RobotConfig> robot = serversLearnedRobot())
+            Q_EMIT learned(*robot);
+        else if (bestFitsDesign())
             Q_EMIT applyBestRequested(bestX_);
     });
     connect(watch_, &QPushButton::clicked, this, [this] {
-        if (bestX_.size() > 0 && bestFitsDesign())
+        if (bestX_.size() == 0)
+            return;
+        if (const std::optional<model::RobotConfig> robot = serversLearnedRobot())
+            Q_EMIT watchRobotRequested(*robot);
+        else if (bestFitsDesign())
             Q_EMIT watchBestRequested(bestX_);
     });
 
@@ -175,7 +183,11 @@ OptimizationPanel::OptimizationPanel(QWidget* parent) : QWidget(parent) {
                 ? (names_.size() == 1 ? tr(" (1 open parameter)")
                                       : tr(" (%1 open parameters)").arg(names_.size()))
                 : QString();
-        showProgress(tr("Watching the run of %1%2\u2026").arg(remote_->address(), parameters));
+        showProgress(tr("Watching the run of %1%2\u2026").arg(remote_->address(), parameters) +
+                     (remote_->learnsGaitOf(config_)
+                          ? tr(" It learns a gait for this robot with a CPG of its own: Apply "
+                               "best takes that CPG and gait into the design.")
+                          : QString()));
         updateButtons();
         Q_EMIT remoteConnected();
     });
@@ -592,6 +604,17 @@ void OptimizationPanel::disconnectFromServer() {
 
 // ------------------------------------------------------------------------------------------------
 // the best parameters and the buttons
+
+std::optional<model::RobotConfig> OptimizationPanel::serversLearnedRobot() {
+    if (!remoteRows_ || !remote_->learnsGaitOf(config_))
+        return std::nullopt;
+    try {
+        return model::withParameters(*remote_->config(), bestX_);
+    } catch (const Error& e) {
+        fail(e.message());
+        return std::nullopt;
+    }
+}
 
 bool OptimizationPanel::bestFitsDesign() {
     // a server's run: only for a design with the same open parameters

@@ -14,7 +14,9 @@
 //
 // Either way: the best and mean objective per iteration (Qt Charts), evaluations per second,
 // the time left and the best parameters. "Apply best" and "Watch best gait" hand the best
-// parameters out (a server's only when its config has the design's open parameters).
+// parameters out (a server's only when its config has the design's open parameters). A
+// server's run that learns a gait for the design's robot with a CPG of its own (`roombots
+// learn FILE --serve`) hands out its robot with the best gait instead, as a learning run does.
 
 #include "core/model/config.h"
 #include "core/net/protocol.h"
@@ -193,11 +195,15 @@ Q_SIGNALS:
     void applyBestRequested(const Eigen::VectorXd& parameters);
     /// The user asked to watch the gait of the best parameters.
     void watchBestRequested(const Eigen::VectorXd& parameters);
+    /// The user asked to watch a server's learned robot (the design's robot with the server's
+    /// CPG and best gait).
+    void watchRobotRequested(const roombots::model::RobotConfig& config);
     /// The user asked to let the design learn to walk (Learn to walk).
     void learnRequested();
     /// The user chose another engine for the design.
     void engineChosen(roombots::model::Engine engine);
-    /// A learning run ended with a best gait: the prepared robot with it.
+    /// A learning run ended with a best gait: the prepared robot with it. Also "Apply best"
+    /// of a server's run that learns a gait for the design's robot.
     void learned(const roombots::model::RobotConfig& config);
 
 private:
@@ -210,6 +216,9 @@ private:
     void showSessionState(sim::SessionState state);
     void showResult(const sim::SessionResult& result);
     void showStartsCheck(const QString& text);
+    /// The server's robot with its best gait, when the server's run learns one for the
+    /// design's robot (RemoteRun::learnsGaitOf()).
+    std::optional<model::RobotConfig> serversLearnedRobot();
     bool bestFitsDesign();
     void updateButtons();
     void fail(const QString& message);

@@ -2,7 +2,8 @@
 // it: watching the run live while contributing a thread gives the server's best objective; an
 // observer joining late gets the earlier iterations first; a wrong token, a refused connection
 // and a lost server are shown and leave the panel usable; a server's best parameters apply
-// only to a design with the same open parameters. Also the objective of a server's config
+// only to a design with the same open parameters, or whole to the design whose robot a
+// `roombots learn --serve` run learns for. Also the objective of a server's config
 // bytes, which the studio's worker and `roombots work` share.
 #include "core/model/config_xml.h"
 #include "core/util/error.h"
@@ -75,11 +76,13 @@ struct Server {
             process.waitForFinished(kSafetyMs);
         }
     }
-    // starts serve CONFIG ARGS on a free port; returns the port it listens on (0: failed)
-    quint16 start(const QString& config, const QStringList& args) {
+    // starts COMMAND CONFIG ARGS (serve, or learn --serve) on a free port; returns the port
+    // it listens on (0: failed)
+    quint16 start(const QString& config, const QStringList& args,
+                  const QString& command = QStringLiteral("serve")) {
         process.start(QStringLiteral(ROOMBOTS_CLI),
-                      QStringList{QStringLiteral("serve"), config, QStringLiteral("--port"),
-                                  QStringLiteral("0"), QStringLiteral("--json")} +
+                      QStringList{command, config, QStringLiteral("--port"), QStringLiteral("0"),
+                                  QStringLiteral("--json")} +
                           args);
         const QRegularExpression re(QStringLiteral("listening on 127\\.0\\.0\\.1:(\\d+)"));
         QElapsedTimer t;
@@ -254,6 +257,55 @@ private Q_SLOTS:
         QVERIFY2(opt->lastError().contains(QStringLiteral("other open parameters")),
                  qPrintable(opt->lastError()));
         QCOMPARE(w.document()->undoStack()->count(), 0);
+    }
+
+    // `roombots learn FILE --serve` of the design's file: the run's open parameters are those
+    // of the CPG it designed, not the design's; its robot with the best gait is watched and
+    // applied whole, as one undo step (as Learn to walk applies its robot)
+    void serversLearningRunAppliesItsRobot() {
+        QTemporaryDir dir;
+        const QString config = shortQuadruped(dir);
+        const QString written = dir.filePath(QStringLiteral("learned.xml"));
+        Server server;
+        const quint16 port = server.start(
+            config,
+            {QStringLiteral("--serve"), QStringLiteral("--local-threads"), QStringLiteral("1"),
+             QStringLiteral("--budget"), QStringLiteral("10"), QStringLiteral("--set"),
+             QStringLiteral("swarm_size=5"), QStringLiteral("--duration"), QStringLiteral("2"),
+             QStringLiteral("--check-starts"), QStringLiteral("1"), QStringLiteral("-o"), written},
+            QStringLiteral("learn"));
+        QVERIFY2(port != 0, qPrintable(server.err));
+
+        MainWindow w;
+        OptimizationPanel* opt = setUp(w, config, port);
+        const QStringList designs = model::parameterSpace(w.document()->config()).names();
+        QSignalSpy finished(opt, &OptimizationPanel::remoteFinished);
+        QVERIFY2(opt->connectToServer(), qPrintable(opt->lastError()));
+        QTRY_VERIFY_WITH_TIMEOUT(opt->isWatching(), kSafetyMs);
+        QVERIFY2(
+            opt->progressLabel()->text().contains(QStringLiteral("learns a gait for this robot")),
+            qPrintable(opt->progressLabel()->text()));
+        QVERIFY(opt->parameterNames() != designs);
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kSafetyMs);
+        QCOMPARE(server.result().value(QStringLiteral("evaluations")).toInt(), 10);
+        QCOMPARE(server.process.exitCode(), 0);
+        const auto learned = model::readConfigFile(written);
+        QVERIFY(learned.config);
+
+        // watched: the server's robot with its best gait plays
+        opt->watchButton()->click();
+        QVERIFY(w.simulationPanel()->config().design == learned.config->design);
+        QTRY_VERIFY_WITH_TIMEOUT(w.simulationPanel()->isPlaying(), kSafetyMs);
+        w.simulationPanel()->pause();
+        QCOMPARE(w.document()->undoStack()->count(), 0);
+
+        // applied: the design takes the server's CPG and gait, as one undo step
+        opt->applyButton()->click();
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+        QVERIFY(w.document()->config().design == learned.config->design);
+        QCOMPARE(model::parameterSpace(w.document()->config()).names(), opt->parameterNames());
+        w.document()->undoStack()->undo();
+        QCOMPARE(model::parameterSpace(w.document()->config()).names(), designs);
     }
 
     // a wrong token, a refused connection, bad input: shown, and the panel stays usable
