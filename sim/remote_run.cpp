@@ -171,7 +171,9 @@ void RemoteRun::onRow(const optim::LogRow& row) {
     rows_.push_back(row);
     RemoteProgress p;
     p.row = row;
-    p.plannedIterations = config_ ? config_->optimizer.iterations : 0;
+    const net::RunLimits limits = observer_ ? observer_->limits() : net::RunLimits();
+    p.plannedIterations = static_cast<int>(limits.iterations);
+    p.plannedEvaluations = limits.evaluations;
     const qint64 now = clock_.elapsed();
     const bool burst = now - lastRowMs_ < kBurstMs;
     lastRowMs_ = now;
@@ -186,9 +188,14 @@ void RemoteRun::onRow(const optim::LogRow& row) {
         if (seconds > 0) {
             p.evaluationsPerSecond =
                 static_cast<double>(row.evaluations - rateReference_->evaluations) / seconds;
-            if (p.plannedIterations > row.iteration && done > 0)
-                p.secondsLeft = seconds / static_cast<double>(done) *
-                                static_cast<double>(p.plannedIterations - row.iteration);
+            if (p.plannedIterations > 0 && done > 0)
+                p.secondsLeft =
+                    seconds / static_cast<double>(done) *
+                    static_cast<double>(std::max<qint64>(0, p.plannedIterations - row.iteration));
+            else if (p.plannedEvaluations > 0 && p.evaluationsPerSecond > 0)
+                p.secondsLeft = static_cast<double>(
+                                    std::max<qint64>(0, p.plannedEvaluations - row.evaluations)) /
+                                p.evaluationsPerSecond;
         }
     }
     Q_EMIT progressed(p);

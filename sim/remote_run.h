@@ -52,10 +52,11 @@ struct RemoteProgress {
     /// observer joined); the rate and time left are measured over live rows only.
     bool live = false;
     double evaluationsPerSecond = -1;  ///< negative while unknown
-    /// Time to the file's number of iterations [s], negative while unknown; the server does
-    /// not announce how long it runs, so this assumes it keeps its file's iterations.
+    /// Time to the end of the run [s] (its iteration limit, else its evaluation budget, as
+    /// the server announced them), negative while unknown.
     double secondsLeft = -1;
-    int plannedIterations = 0;  ///< the file's iterations, 0 when its config is unreadable
+    int plannedIterations = 0;      ///< the run's iteration limit, 0 for none
+    qint64 plannedEvaluations = 0;  ///< the run's evaluation budget, 0 for none
 };
 
 class RemoteRun : public QObject {

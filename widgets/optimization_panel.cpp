@@ -587,9 +587,12 @@ void OptimizationPanel::showRemoteProgress(const sim::RemoteProgress& p) {
     if (p.evaluationsPerSecond >= 0)
         text += tr(" \u2014 %1 evaluations/s").arg(p.evaluationsPerSecond, 0, 'f', 1);
     if (p.secondsLeft >= 0)
-        text += tr(", ETA %1 if %2 iterations")
-                    .arg(formatDuration(p.secondsLeft))
-                    .arg(p.plannedIterations);
+        text += p.plannedIterations > 0 ? tr(", ETA %1 (%2 iterations)")
+                                              .arg(formatDuration(p.secondsLeft))
+                                              .arg(p.plannedIterations)
+                                        : tr(", ETA %1 (%2 evaluations)")
+                                              .arg(formatDuration(p.secondsLeft))
+                                              .arg(p.plannedEvaluations);
     showProgress(text);
 }
 

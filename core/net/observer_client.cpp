@@ -77,6 +77,11 @@ void ObserverClient::onMessage(const Message& m) {
             config_ = m.config;
             Q_EMIT connected();
             return;
+        case MessageType::Limits:
+            if (!welcomed_)
+                break;
+            limits_ = m.limits;
+            return;
         case MessageType::Progress:
             if (!welcomed_)
                 break;

@@ -45,6 +45,8 @@ public:
     const std::vector<optim::LogRow>& rows() const { return rows_; }
     /// The run's config bytes as the server sent them (empty before connected()).
     const QByteArray& config() const { return config_; }
+    /// How long the run goes, as the server last said (no limits before it did).
+    const RunLimits& limits() const { return limits_; }
 
 Q_SIGNALS:
     /// Authenticated; rows follow.
@@ -65,6 +67,7 @@ private:
     Connection* connection_ = nullptr;
     QByteArray serverNonce_, clientNonce_;
     QByteArray config_;
+    RunLimits limits_;
     std::vector<optim::LogRow> rows_;
     QTimer watchdog_;
     bool welcomed_ = false;

@@ -113,6 +113,7 @@ public:
     std::vector<quint64> cancel();
     void publish(const optim::LogRow& row);
     void finish(const RunSummary& summary, int flushMs);
+    void setRunLimits(const RunLimits& l);
 
     quint16 port() const { return listener_.serverPort(); }
     int workerCount() const;
@@ -163,6 +164,7 @@ private:
     Mailbox& mailbox_;
     QByteArray config_;
     QByteArray configHash_;
+    RunLimits limits_;
     ServerSettings settings_;
     QTcpServer listener_;
     QTimer housekeepingTimer_;
@@ -297,6 +299,10 @@ void OptimizerServer::publish(const optim::LogRow& row) {
         hub, [hub, row] { hub->publish(row); }, Qt::QueuedConnection);
 }
 
+void OptimizerServer::setRunLimits(const RunLimits& limits) {
+    onNetwork([&] { hub_->setRunLimits(limits); });
+}
+
 void OptimizerServer::finish(const RunSummary& summary, int flushMs) {
     finished_ = true;
     onNetwork([&] { hub_->finish(summary, flushMs); });
@@ -367,6 +373,14 @@ std::vector<quint64> OptimizerServer::Hub::cancel() {
     }
     queue_.clear();
     return dropped;
+}
+
+void OptimizerServer::Hub::setRunLimits(const RunLimits& l) {
+    limits_ = l;
+    const Message m = limits(l);
+    for (const auto& p : peers_)
+        if (p->authenticated && p->role == Role::Observer)
+            p->connection->send(m);
 }
 
 void OptimizerServer::Hub::publish(const optim::LogRow& row) {
@@ -500,6 +514,7 @@ void OptimizerServer::Hub::authenticate(Peer* peer, const Message& m) {
                                    settings_.heartbeatMs));
     if (peer->role == Role::Observer) {
         ++stats_.observersJoined;
+        peer->connection->send(limits(limits_));
         for (const optim::LogRow& row : history_)
             peer->connection->send(progress(row));
     }
@@ -801,7 +816,12 @@ void OptimizerServer::Hub::housekeeping() {
 optim::RunResult serveOptimization(optim::Optimizer& optimizer, OptimizerServer& server,
                                    const optim::RunCallbacks& callbacks,
                                    const optim::RunOptions& options) {
-    // observers joining a resumed run see its earlier rows too
+    // observers learn how long the run goes, and those joining a resumed run see its earlier
+    // rows too
+    const optim::OptimizerSettings& limits = optimizer.settings();
+    server.setRunLimits({limits.maxIterations, limits.maxEvaluations < optim::kMaxEvaluationsLimit
+                                                   ? limits.maxEvaluations
+                                                   : 0});
     for (const optim::LogRow& row : optimizer.log())
         server.publish(row);
     optim::RunCallbacks withProgress = callbacks;

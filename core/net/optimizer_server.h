@@ -123,6 +123,9 @@ public:
     int outstanding() const override;
     int cancel() override;
 
+    /// How long the run goes, told to every client that joins from now on (serveOptimization()
+    /// sets the optimizer's).
+    void setRunLimits(const RunLimits& limits);
     /// Sends row to the observers (and keeps it for observers that join later).
     void publish(const optim::LogRow& row);
     /// Announces the end of the run to every client, flushes (waiting up to flushMs) and

@@ -152,6 +152,12 @@ Message refused(const QString& reason) {
     return m;
 }
 
+Message limits(const RunLimits& l) {
+    Message m = ofType(MessageType::Limits);
+    m.limits = l;
+    return m;
+}
+
 // ------------------------------------------------------------------------------------------------
 // encoding
 
@@ -203,6 +209,9 @@ QByteArray encodeFrame(const Message& m, FrameCipher* cipher) {
             case MessageType::Refused:
                 writeText(out, m.reason);
                 break;
+            case MessageType::Limits:
+                out << m.limits.iterations << m.limits.evaluations;
+                break;
         }
     }
     // length prefix, then the payload, sealed or clear
@@ -251,6 +260,10 @@ std::optional<Message> decodePayload(const QByteArray& payload, QString* why) {
         case MessageType::Welcome:
             in >> m.heartbeatMs;
             ok = readBlob(in, &m.proof) && readBlob(in, &m.configHash) && readBlob(in, &m.config);
+            break;
+        case MessageType::Limits:
+            in >> m.limits.iterations >> m.limits.evaluations;
+            ok = m.limits.iterations >= 0 && m.limits.evaluations >= 0;
             break;
         case MessageType::Job:
             in >> m.id;

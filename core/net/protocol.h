@@ -17,7 +17,7 @@
 namespace roombots::net {
 
 /// The protocol version this build speaks; a peer speaking another one is refused.
-constexpr quint16 kProtocolVersion = 1;
+constexpr quint16 kProtocolVersion = 2;
 /// Every frame payload starts with this magic ("RBNP").
 constexpr quint32 kFrameMagic = 0x52424e50;
 /// Default largest accepted frame payload [bytes].
@@ -39,6 +39,7 @@ enum class MessageType : quint8 {
     Progress = 8,     ///< server -> observer: one log row
     Finished = 9,     ///< server -> client: the run is over
     Refused = 10,     ///< server -> client: why the connection is closed
+    Limits = 11,      ///< server -> observer: how long the run goes
 };
 
 /// What a client connects as.
@@ -52,6 +53,17 @@ struct RunSummary {
     QString stopReason;                                          ///< optimizer's reason
     qint64 evaluations = 0;                                      ///< evaluations processed
     double bestValue = std::numeric_limits<double>::infinity();  ///< best objective value
+};
+
+/// How long a run goes (0: no such limit), as the server tells its observers so that they can
+/// say when it ends.
+struct RunLimits {
+    qint64 iterations = 0;   ///< the optimizer's iteration limit
+    qint64 evaluations = 0;  ///< its evaluation budget (of the whole run, a resumed one's too)
+
+    friend bool operator==(const RunLimits& a, const RunLimits& b) {
+        return a.iterations == b.iterations && a.evaluations == b.evaluations;
+    }
 };
 
 /// One decoded frame. Only the fields of its type are meaningful; the others keep their
@@ -74,6 +86,7 @@ struct Message {
     // progress (Progress, Finished, Refused)
     optim::LogRow row;   ///< Progress
     RunSummary summary;  ///< Finished
+    RunLimits limits;    ///< Limits
     QString reason;      ///< Refused: a message for the user
 };
 
@@ -90,6 +103,7 @@ Message pong();
 Message progress(const optim::LogRow& row);
 Message finished(const RunSummary& summary);
 Message refused(const QString& reason);
+Message limits(const RunLimits& limits);
 
 class FrameCipher;
 

@@ -240,8 +240,11 @@ private Q_SLOTS:
         QCOMPARE(opt->remoteSummary()->bestValue,
                  result.value(QStringLiteral("best_objective")).toDouble());
         QCOMPARE(opt->jobsContributed(), qint64(0));
-        // live rows came with the evaluation rate
+        // live rows came with the evaluation rate and the time left to the run's 10 iterations
+        // (the server's --iterations, not the file's 50)
         QVERIFY2(texts.last().contains(QStringLiteral("evaluations/s")), qPrintable(texts.last()));
+        QVERIFY2(texts.last().contains(QStringLiteral("(10 iterations)")),
+                 qPrintable(texts.last()));
 
         // another design: the server's best is refused with a message
         const auto single =
@@ -270,7 +273,7 @@ private Q_SLOTS:
         const quint16 port = server.start(
             config,
             {QStringLiteral("--serve"), QStringLiteral("--local-threads"), QStringLiteral("1"),
-             QStringLiteral("--budget"), QStringLiteral("10"), QStringLiteral("--set"),
+             QStringLiteral("--budget"), QStringLiteral("20"), QStringLiteral("--set"),
              QStringLiteral("swarm_size=5"), QStringLiteral("--duration"), QStringLiteral("2"),
              QStringLiteral("--check-starts"), QStringLiteral("1"), QStringLiteral("-o"), written},
             QStringLiteral("learn"));
@@ -280,6 +283,9 @@ private Q_SLOTS:
         OptimizationPanel* opt = setUp(w, config, port);
         const QStringList designs = model::parameterSpace(w.document()->config()).names();
         QSignalSpy finished(opt, &OptimizationPanel::remoteFinished);
+        QStringList texts;
+        connect(opt, &OptimizationPanel::iterationShown,
+                [&texts, opt] { texts << opt->progressLabel()->text(); });
         QVERIFY2(opt->connectToServer(), qPrintable(opt->lastError()));
         QTRY_VERIFY_WITH_TIMEOUT(opt->isWatching(), kSafetyMs);
         QVERIFY2(
@@ -287,7 +293,10 @@ private Q_SLOTS:
             qPrintable(opt->progressLabel()->text()));
         QVERIFY(opt->parameterNames() != designs);
         QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kSafetyMs);
-        QCOMPARE(server.result().value(QStringLiteral("evaluations")).toInt(), 10);
+        QCOMPARE(server.result().value(QStringLiteral("evaluations")).toInt(), 20);
+        // the time left is the budget's: a learning run has no iteration limit
+        QVERIFY2(texts.last().contains(QStringLiteral("(20 evaluations)")),
+                 qPrintable(texts.join(QLatin1Char('\n'))));
         QCOMPARE(server.process.exitCode(), 0);
         const auto learned = model::readConfigFile(written);
         QVERIFY(learned.config);

@@ -625,9 +625,12 @@ private Q_SLOTS:
         observer.connectToServer();
         QTRY_COMPARE(connected.count(), 1);
         QCOMPARE(observer.config(), kConfig);
+        QVERIFY(observer.limits() == RunLimits());
         auto optimizer = makeRun();
         const optim::RunResult r = serve(*optimizer, server);
         QTRY_COMPARE(finished.count(), 1);
+        // the run's limits came once it started: no iteration limit, 160 evaluations
+        QVERIFY(observer.limits() == (RunLimits{0, 160}));
         QCOMPARE(observer.rows().size(), optimizer->log().size());
         QVERIFY(!optimizer->log().empty());
         for (size_t i = 0; i < observer.rows().size(); ++i)

@@ -83,6 +83,9 @@ private Q_SLOTS:
         QCOMPARE(f.summary.evaluations, qint64(60));
         QCOMPARE(f.summary.bestValue, 0.125);
         QCOMPARE(roundTrip(refused("no")).reason, QStringLiteral("no"));
+        const Message l = roundTrip(limits({50, (qint64(1) << 40)}));
+        QCOMPARE(l.type, MessageType::Limits);
+        QVERIFY(l.limits == (RunLimits{50, qint64(1) << 40}));
         QCOMPARE(roundTrip(ping()).type, MessageType::Ping);
         QCOMPARE(roundTrip(pong()).type, MessageType::Pong);
     }
@@ -138,6 +141,10 @@ private Q_SLOTS:
         QByteArray lyingText =
             payloadOf(encodeFrame(refused("x"))).left(7) + lengthPrefix(1u << 30);
         QVERIFY(!decodePayload(lyingText, &why));
+        // limits below 0
+        QVERIFY(decodePayload(payloadOf(encodeFrame(limits({0, 10}))), &why));
+        QVERIFY(!decodePayload(payloadOf(encodeFrame(limits({-1, 10}))), &why));
+        QVERIFY(!decodePayload(payloadOf(encodeFrame(limits({5, -10}))), &why));
         // a reader turns them into an error
         FrameReader reader;
         reader.append(lengthPrefix(5) + "abcde");
