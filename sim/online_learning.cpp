@@ -5,7 +5,9 @@
 #include "sim/gait_evaluation.h"
 #include "sim/simulation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace roombots::sim {
 
@@ -17,6 +19,9 @@ OnlineEvaluator::OnlineEvaluator(model::RobotConfig config, OnlineSettings setti
                                    "transition >= 0 s, got %1 s and %2 s")
                         .arg(settings_.window)
                         .arg(settings_.transition));
+    if (settings_.windows < 1)
+        throw Error(QStringLiteral("online learning: at least 1 window per candidate, got %1")
+                        .arg(settings_.windows));
     space_ = model::parameterSpace(config_);
     if (space_.size() == 0)
         throw Error(QStringLiteral("the configuration has no open parameters to optimize"));
@@ -69,12 +74,16 @@ optim::Evaluation OnlineEvaluator::evaluate(const Eigen::VectorXd& x) {
         const int window = std::max(1, static_cast<int>(std::lround(settings_.window / dt)));
         for (int k = 0; k < transition && !sim_->instability(); ++k)
             sim_->step();
-        const Eigen::Vector3d start = sim_->centerOfMass();
-        for (int k = 0; k < window && !sim_->instability(); ++k)
-            sim_->step();
-        if (sim_->instability())
-            return optim::Evaluation::failure(*sim_->instability());
-        const double d = (sim_->centerOfMass() - start).head<2>().norm();
+        // the shortest of the windows: a gait must keep its pace, not have one lucky stretch
+        double d = std::numeric_limits<double>::infinity();
+        for (int w = 0; w < settings_.windows; ++w) {
+            const Eigen::Vector3d start = sim_->centerOfMass();
+            for (int k = 0; k < window && !sim_->instability(); ++k)
+                sim_->step();
+            if (sim_->instability())
+                return optim::Evaluation::failure(*sim_->instability());
+            d = std::min(d, (sim_->centerOfMass() - start).head<2>().norm());
+        }
         return optim::Evaluation::success(1.0 / (1.0 + d));
     } catch (const Error& e) {
         return optim::Evaluation::failure(e.message());

@@ -4,7 +4,8 @@
 // continuing simulation that is never reset. Each candidate's parameters go into the running
 // CPG (its neurons keep their states, so the amplitude and offset filters of eq. 1.2-1.3
 // smooth the switch); after a transition time its fitness is the distance the robot covers in
-// the window that follows, objective 1 / (1 + D). The robot starts at rest; when the
+// the window that follows (the shortest of several windows, when asked), objective
+// 1 / (1 + D). The robot starts at rest; when the
 // simulation becomes unstable (a real robot would be picked up) the candidate fails and the
 // robot starts again from rest. Evaluations are serial and deterministic.
 
@@ -27,14 +28,17 @@ struct OnlineSettings {
     /// docs/simulation.md).
     double transition = 4.0;
     double window = 4.0;  ///< the distance is measured over it
+    /// Windows measured back to back after the transition; the fitness is the shortest
+    /// distance of them (1: one window).
+    int windows = 1;
 };
 
 /// Evaluates candidates (the open parameters of config) online, in one continuing
 /// simulation, inside collect() (see the file comment).
 class OnlineEvaluator : public optim::Evaluator {
 public:
-    /// Throws roombots::Error for times that are not > 0 (transition >= 0), a configuration
-    /// without open parameters or one whose CPG does not build.
+    /// Throws roombots::Error for times that are not > 0 (transition >= 0), no window, a
+    /// configuration without open parameters or one whose CPG does not build.
     OnlineEvaluator(model::RobotConfig config, OnlineSettings settings);
     ~OnlineEvaluator() override;
 

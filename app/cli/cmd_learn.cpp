@@ -98,6 +98,11 @@ int runLearn(const QStringList& args) {
         QStringLiteral("--online: seconds over which a candidate's distance is measured "
                        "(default 4)."),
         QStringLiteral("S"), QStringLiteral("4"));
+    const QCommandLineOption windows(
+        QStringLiteral("windows"),
+        QStringLiteral("--online: windows measured back to back after the transition; a "
+                       "candidate's fitness is the shortest distance of them (default 1)."),
+        QStringLiteral("K"), QStringLiteral("1"));
     const QCommandLineOption transition(
         QStringLiteral("transition"),
         QStringLiteral("--online: seconds from a candidate's switch to its window (default 4: "
@@ -123,8 +128,8 @@ int runLearn(const QStringList& args) {
                        "ranks 1..N-1 evaluate on --threads threads each (default 1). The same "
                        "seed gives the same gait as without."));
     opts.addTo(parser);
-    parser.addOptions(
-        {gait, duration, maxOpen, serve, mpi, online, window, transition, prepareOnly, output});
+    parser.addOptions({gait, duration, maxOpen, serve, mpi, online, window, windows, transition,
+                       prepareOnly, output});
     network.addTo(parser);
     const int exit = parseOrExit(
         parser, args,
@@ -166,8 +171,9 @@ int runLearn(const QStringList& args) {
                  "cannot be resumed (no --checkpoint or --resume)\n";
         ok = false;
     }
-    if ((parser.isSet(window) || parser.isSet(transition)) && !parser.isSet(online)) {
-        err() << "--window and --transition apply to --online only\n";
+    if ((parser.isSet(window) || parser.isSet(windows) || parser.isSet(transition)) &&
+        !parser.isSet(online)) {
+        err() << "--window, --windows and --transition apply to --online only\n";
         ok = false;
     }
     ServerSetup setup;
@@ -200,6 +206,7 @@ int runLearn(const QStringList& args) {
     }
     onlineSettings.window = numberOption(parser, QStringLiteral("window"), 0.1, 1e4, &ok);
     onlineSettings.transition = numberOption(parser, QStringLiteral("transition"), 0, 1e4, &ok);
+    onlineSettings.windows = intOption(parser, QStringLiteral("windows"), 1, 100, &ok);
     if (!ok) {
         err() << "Run '" << args.value(0) << " --help' for usage.\n";
         return 2;

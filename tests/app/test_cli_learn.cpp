@@ -204,21 +204,22 @@ private Q_SLOTS:
         const Run r = cli(
             {QStringLiteral("learn"), in, QStringLiteral("--online"), QStringLiteral("--budget"),
              QStringLiteral("20"), QStringLiteral("--window"), QStringLiteral("1"),
-             QStringLiteral("--transition"), QStringLiteral("0.5"), QStringLiteral("--duration"),
-             QStringLiteral("2"), QStringLiteral("-o"), learned, QStringLiteral("--json")});
+             QStringLiteral("--windows"), QStringLiteral("2"), QStringLiteral("--transition"),
+             QStringLiteral("0.5"), QStringLiteral("--duration"), QStringLiteral("2"),
+             QStringLiteral("-o"), learned, QStringLiteral("--json")});
         QVERIFY2(r.exitCode == 0, qPrintable(r.err));
         const QJsonObject o = QJsonDocument::fromJson(r.out).object();
         QVERIFY(o.value(QStringLiteral("online")).toBool());
-        // 20 candidates of 1.5 s after the rest (at most 3 s)
+        // 20 candidates of 0.5 + 2 x 1 s after the rest (at most 3 s)
         const double t = o.value(QStringLiteral("online_simulated_time")).toDouble();
-        QVERIFY2(t >= 30 && t <= 33.01, qPrintable(QString::number(t)));
+        QVERIFY2(t >= 50 && t <= 53.01, qPrintable(QString::number(t)));
         QCOMPARE(o.value(QStringLiteral("evaluations")).toInt(), 20);
         QVERIFY(o.value(QStringLiteral("learned_distance")).toDouble() >= 0);
         QVERIFY2(r.err.contains(QStringLiteral("continuous simulated time")), qPrintable(r.err));
         QCOMPARE(cli({QStringLiteral("validate"), learned}).exitCode, 0);
 
         const Run offline =
-            cli({QStringLiteral("learn"), in, QStringLiteral("--window"), QStringLiteral("3")});
+            cli({QStringLiteral("learn"), in, QStringLiteral("--windows"), QStringLiteral("2")});
         QCOMPARE(offline.exitCode, 2);
         QVERIFY2(offline.err.contains(QStringLiteral("apply to --online only")),
                  qPrintable(offline.err));

@@ -149,6 +149,35 @@ private Q_SLOTS:
         QVERIFY_EXCEPTION_THROWN(sim::OnlineEvaluator(ready, {1.0, 0.0}), Error);
     }
 
+    // several windows: the fitness is the shortest window's distance, measured where the
+    // windows lie (the second one starts where a transition of one more window would end)
+    void severalWindowsTakeTheShortest() {
+        model::RobotConfig config;
+        config.design = randomRobot(4, 7);
+        const model::RobotConfig ready = sim::learningConfig(config, {});
+        const optim::ParameterSpace space = model::parameterSpace(ready);
+        const Eigen::VectorXd x = 0.3 * space.lower() + 0.7 * space.upper();
+        const auto value = [&](const sim::OnlineSettings& times, double* seconds) {
+            sim::OnlineEvaluator e(ready, times);
+            const double rest = e.simulatedTime();
+            e.submit({{0, x}});
+            const std::vector<optim::EvaluationResult> r = e.collect(0);
+            if (r.size() != 1 || !r[0].evaluation.ok)
+                qFatal("the candidate failed");
+            *seconds = e.simulatedTime() - rest;
+            return r[0].evaluation.value;
+        };
+        double both = 0, first = 0, second = 0;
+        const double v = value({1.0, 2.0, 2}, &both);
+        const double v1 = value({1.0, 2.0, 1}, &first);
+        const double v2 = value({3.0, 2.0, 1}, &second);
+        QCOMPARE(both, 5.0);
+        QCOMPARE(first, 3.0);
+        QVERIFY(v1 != v2);
+        QCOMPARE(v, std::max(v1, v2));  // (objective 1 / (1 + D): the shorter, the larger)
+        QVERIFY_EXCEPTION_THROWN(sim::OnlineEvaluator(ready, {1.0, 2.0, 0}), Error);
+    }
+
     // the switch to a candidate's parameters is smooth: the filters move the servo targets,
     // they do not jump
     void theSwitchIsSmooth() {
