@@ -118,15 +118,17 @@ QStringList bindingDifferences(const SettingsMap& saved, const SettingsMap& now)
     QStringList names = saved.keys() + now.keys();
     names.removeDuplicates();
     names.sort();
-    // the readable settings first, the design hash last
+    // the readable settings; the design's hash only when they agree (it covers the whole file,
+    // so it differs with them and cannot tell whether the design differs too)
     const QString objective = QStringLiteral("objective");
-    if (names.removeAll(objective) > 0)
-        names << objective;
+    names.removeAll(objective);
     for (const QString& name : names) {
         const QString was = saved.value(name), is = now.value(name);
         if (was != is)
             out << describe(name, was, is);
     }
+    if (out.isEmpty() && saved.value(objective) != now.value(objective))
+        out << describe(objective, saved.value(objective), now.value(objective));
     return out;
 }
 

@@ -34,8 +34,9 @@ void saveCheckpoint(const Optimizer& optimizer, const QString& path);
 std::unique_ptr<Optimizer> loadCheckpoint(const QString& path);
 
 /// What differs between the binding a run was saved with (Optimizer::binding()) and the one
-/// of the run asked for now, one phrase per setting ("duration 30 -> 10"; "objective" as "the
-/// design or the parameter ranges"); empty when they agree.
+/// of the run asked for now, one phrase per setting ("duration 30 -> 10"); "objective" (a hash
+/// of the whole file) as "the design (robot, CPG or parameter ranges)" only when no setting
+/// differs. Empty when they agree.
 QStringList bindingDifferences(const SettingsMap& saved, const SettingsMap& now);
 
 }  // namespace roombots::optim

@@ -351,6 +351,8 @@ private Q_SLOTS:
                      qPrintable(e.message()));
             QVERIFY2(e.message().contains(QStringLiteral("servo_kp 10 -> 20")),
                      qPrintable(e.message()));
+            // (the file's hash changes with them: the same design is not said to differ)
+            QVERIFY2(!e.message().contains(QStringLiteral("the design")), qPrintable(e.message()));
         }
         // another robot (a servo offset) with the same settings and space: another design
         model::RobotConfig moved = config;
