@@ -6,6 +6,7 @@
 #include "core/util/error.h"
 
 #include <Eigen/Eigenvalues>
+#include <QRegularExpression>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -611,6 +612,19 @@ CpgDesign designAt(const model::RobotDesign& input, const CpgDesignSettings& s, 
 
 }  // namespace
 
+namespace {
+
+// description without the sentence an earlier withDesignedCpg() put first (the CPG it
+// describes is replaced)
+QString withoutGeneratedNote(const QString& description) {
+    static const QRegularExpression note(
+        QStringLiteral("^Generated CPG \\(report section 4\\.2\\.3\\):.*?open parameters"
+                       "( \\([^)]*\\))?\\.\\s*"));
+    return QString(description).remove(note);
+}
+
+}  // namespace
+
 model::RobotConfig withDesignedCpg(const model::RobotConfig& config,
                                    const CpgDesignSettings& settings, CpgDesign* designOut) {
     CpgDesign d = designCpg(config.design, settings);
@@ -629,7 +643,7 @@ model::RobotConfig withDesignedCpg(const model::RobotConfig& config,
                          .arg(d.chain ? QStringLiteral("chain") : QStringLiteral("legs"))
                          .arg(d.gait)
                          .arg(d.openParameterCount) +
-                     reduced + QStringLiteral(". ") + config.description)
+                     reduced + QStringLiteral(". ") + withoutGeneratedNote(config.description))
                         .trimmed();
     if (designOut)
         *designOut = std::move(d);

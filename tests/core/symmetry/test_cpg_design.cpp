@@ -330,6 +330,20 @@ private Q_SLOTS:
         }
     }
 
+    // designing again replaces the note on the CPG it replaces; the file's own text stays
+    void theDescriptionSaysItOnce() {
+        model::RobotConfig c = symtest::config("hexapod");
+        c.description = QStringLiteral("Six legs.");
+        const model::RobotConfig once = withDesignedCpg(c);
+        QVERIFY(once.description.startsWith(QStringLiteral("Generated CPG")));
+        QVERIFY(once.description.endsWith(QStringLiteral(". Six legs.")));
+        CpgDesignSettings few;
+        few.maxOpenParameters = 3;  // (a note with its reductions in parentheses)
+        const model::RobotConfig twice = withDesignedCpg(withDesignedCpg(once, few));
+        QCOMPARE(twice.description, once.description);
+        QCOMPARE(twice.description.count(QStringLiteral("Generated CPG")), 1);
+    }
+
     void deterministic() {
         const auto c = symtest::config("hexapod");
         QCOMPARE(model::writeConfig(withDesignedCpg(c)), model::writeConfig(withDesignedCpg(c)));
