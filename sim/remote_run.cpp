@@ -208,9 +208,13 @@ void RemoteRun::onFinished(const net::RunSummary& summary) {
 }
 
 void RemoteRun::onFailed(const QString& reason) {
-    const QString message = connectedMs_ >= 0
-                                ? tr("Lost the server at %1: %2.").arg(address_, reason)
-                                : tr("Cannot watch the run of %1: %2.").arg(address_, reason);
+    const QString message =
+        connectedMs_ >= 0 ? tr("Lost the server at %1: %2.").arg(address_, reason)
+                          : tr("Cannot watch the run of %1: %2.").arg(address_, reason) +
+                                (reason.contains(QStringLiteral("refused"), Qt::CaseInsensitive)
+                                     ? tr(" Is 'roombots serve' (or 'roombots learn "
+                                          "--serve') running there, on that port?")
+                                     : QString());
     closeObserver();
     Q_EMIT failed(message);
 }

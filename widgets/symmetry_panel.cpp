@@ -126,11 +126,12 @@ QString SymmetryPanel::rootExplanation() const {
     const symmetry::RootedTree& t = analysis_->tree;
     const QString root = design_.modules()[static_cast<size_t>(t.root)].id;
     const QString fileRoot = design_.modules().front().id;
-    QString text = tr("Root <b>%1</b>: the centre of the module tree (the middle of its longest "
-                      "path, so that every module is at most %2 connection(s) away, as the "
-                      "classification needs)")
-                       .arg(root.toHtmlEscaped())
-                       .arg(t.height());
+    QString text =
+        tr("Root <b>%1</b>: the centre of the module tree (the middle of its longest "
+           "path, so that every module is at most %2 away, as the "
+           "classification needs)")
+            .arg(root.toHtmlEscaped())
+            .arg(t.height() == 1 ? tr("1 connection") : tr("%1 connections").arg(t.height()));
     if (t.root != 0)
         text += tr("; the file's root %1 is off-centre").arg(fileRoot.toHtmlEscaped());
     return text + QLatin1Char('.');

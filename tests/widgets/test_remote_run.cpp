@@ -312,9 +312,12 @@ private Q_SLOTS:
         opt->applyButton()->click();
         QCOMPARE(w.document()->undoStack()->count(), 1);
         QVERIFY(w.document()->config().design == learned.config->design);
+        QVERIFY(w.document()->config().simulation == learned.config->simulation);
+        QCOMPARE(w.document()->config().simulation.duration, 2.0);
         QCOMPARE(model::parameterSpace(w.document()->config()).names(), opt->parameterNames());
         w.document()->undoStack()->undo();
         QCOMPARE(model::parameterSpace(w.document()->config()).names(), designs);
+        QVERIFY(!w.document()->isModified());
     }
 
     // a wrong token, a refused connection, bad input: shown, and the panel stays usable
