@@ -77,6 +77,7 @@ void DesignDocument::reset(const model::RobotConfig& config, const QString& file
         filePath_ = filePath;
         Q_EMIT filePathChanged(filePath_);
     }
+    Q_EMIT replaced();
     Q_EMIT designChanged();
     Q_EMIT modifiedChanged(false);
 }

@@ -93,6 +93,9 @@ public:
     void setSimulation(const model::SimulationSettings& settings);
 
 Q_SIGNALS:
+    /// Another document takes this one's place (reset(), a file opened); designChanged()
+    /// follows.
+    void replaced();
     /// The design changed (an edit, undo, redo, or a new document).
     void designChanged();
     /// The simulation settings changed (an edit, undo or redo; a new document emits

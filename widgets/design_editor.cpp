@@ -1,12 +1,14 @@
 #include "widgets/design_editor.h"
 
 #include <QUndoStack>
+#include <cmath>
 
 #include "core/model/cpg_edit.h"
 #include "core/symmetry/cpg_design.h"
 #include "core/symmetry/mirror.h"
 #include "core/util/error.h"
 #include "sim/gait_evaluation.h"
+#include "sim/learning.h"
 #include "widgets/design_document.h"
 
 namespace roombots::widgets {
@@ -168,6 +170,26 @@ model::EditResult DesignEditor::applyLearned(const model::RobotConfig& learned) 
     Q_EMIT reported(tr("Applied the learned gait: its CPG, the robot on the ground, the distance "
                        "measured from rest (one undo step)."),
                     false);
+    return r;
+}
+
+model::EditResult DesignEditor::placeOnGround() {
+    const model::RobotDesign placed = sim::placedOnGround(document_->design(), 0.0);
+    const double dz = placed.rootPose().z - document_->design().rootPose().z;
+    if (std::abs(dz) < 1e-6) {
+        Q_EMIT reported(tr("The robot already rests on the ground."), false);
+        return model::EditResult::done();
+    }
+    const model::EditResult r = document_->edit(tr("Place on ground"), [&](model::RobotDesign& d) {
+        return d.setRootPose(placed.rootPose());
+    });
+    if (r.ok())
+        Q_EMIT reported(tr("Moved the robot %1 by %2 m: its lowest part touches the ground.")
+                            .arg(dz > 0 ? tr("up") : tr("down"))
+                            .arg(std::abs(dz), 0, 'f', 3),
+                        false);
+    else
+        Q_EMIT reported(tr("Cannot place the robot on the ground: %1.").arg(r.reason()), true);
     return r;
 }
 

@@ -49,6 +49,9 @@ public:
     /// Replaces the design and the simulation settings with those of learned (a robot made
     /// ready to learn, sim::learningConfig(), with its learned gait): one undo step.
     model::EditResult applyLearned(const model::RobotConfig& learned);
+    /// Moves the robot up or down so that its lowest part touches the ground (one undo step;
+    /// nothing when it already does).
+    model::EditResult placeOnGround();
 
     // ---- copy, paste, mirror
 

@@ -46,6 +46,7 @@
 #include <QStatusBar>
 #include <QTimer>
 #include <QTreeView>
+#include <utility>
 
 namespace roombots::widgets {
 
@@ -61,6 +62,7 @@ constexpr int kMaxRecentFiles = 8;
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     resize(1200, 760);
     document_ = new DesignDocument(this);
+    document_->reset(newRobot(), QString());
     editor_ = new DesignEditor(document_, this);
     view_ = new AssemblyView(this);
     setCentralWidget(view_);
@@ -72,6 +74,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
     // the document drives every view
     connect(document_, &DesignDocument::designChanged, this, &MainWindow::designChanged);
+    // another document: the last run's results were of the one before
+    connect(document_, &DesignDocument::replaced, optimization_, &OptimizationPanel::forgetResults);
     connect(document_, &DesignDocument::simulationChanged, this, [this] {
         simulation_->setConfig(document_->config());
         optimization_->setConfig(document_->config());
@@ -125,6 +129,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
             &MainWindow::watchParameters);
     connect(optimization_, &OptimizationPanel::watchRobotRequested, this, &MainWindow::watchRobot);
     connect(optimization_, &OptimizationPanel::learnRequested, this, &MainWindow::learnToWalk);
+    connect(optimization_, &OptimizationPanel::runFinished, this, [this](bool cancelled) {
+        // (the status bar said the design changes when it is done)
+        if (std::exchange(learning_, false) && cancelled)
+            report(tr("Learning stopped: the design is unchanged."), false);
+    });
     connect(simulation_, &SimulationPanel::engineChosen, this, &MainWindow::chooseEngine);
     connect(optimization_, &OptimizationPanel::engineChosen, this, &MainWindow::chooseEngine);
     connect(optimization_, &OptimizationPanel::learned, this, &MainWindow::applyLearned);
@@ -311,6 +320,11 @@ void MainWindow::createActions() {
         edit->addAction(tr("&Delete Module"), this, [this] { deleteModule(selectedModule_); });
     deleteAction_->setShortcut(QKeySequence::Delete);
     deleteAction_->setStatusTip(tr("Delete the selected module and everything below it"));
+    QAction* ground =
+        edit->addAction(tr("Place on &Ground"), this, [this] { editor_->placeOnGround(); });
+    ground->setObjectName(QStringLiteral("placeOnGroundAction"));
+    ground->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_G));
+    ground->setStatusTip(tr("Move the robot up or down until its lowest part touches the ground"));
     edit->addSeparator();
     QAction* settings = edit->addAction(tr("Simulation &Settings\u2026"), this,
                                         &MainWindow::editSimulationSettings);
@@ -639,6 +653,7 @@ void MainWindow::learnToWalk() {
         reportRefusal(tr("Cannot learn to walk"), optimization_->lastError());
         return;
     }
+    learning_ = true;
     optimizationDock_->show();
     optimizationDock_->raise();
     statusBar()->showMessage(
@@ -722,12 +737,18 @@ bool MainWindow::maybeSave() {
     }
 }
 
+model::RobotConfig MainWindow::newRobot() {
+    model::RobotConfig config;
+    config.name = QStringLiteral("robot");
+    // (resting on the ground, not half in it)
+    config.design = sim::placedOnGround(config.design, 0.0);
+    return config;
+}
+
 bool MainWindow::newDocument() {
     if (!maybeSave())
         return false;
-    model::RobotConfig config;
-    config.name = QStringLiteral("robot");
-    document_->reset(config, QString());
+    document_->reset(newRobot(), QString());
     selectModule(QString());
     view_->frameAll();
     return true;

@@ -193,6 +193,10 @@ private:
     QString lastError_;
     bool syncingTree_ = false;
     bool batchMode_ = false;
+    bool learning_ = false;  // a Learn to walk run is going on
+
+    /// The one-module robot of a new document, resting on the ground.
+    static model::RobotConfig newRobot();
 };
 
 }  // namespace roombots::widgets

@@ -238,22 +238,36 @@ void OptimizationPanel::setConfig(const model::RobotConfig& config) {
     }
     if (newSpec && !isRunning())
         local_->setSpec(config.optimizer);
-    // the last local run's results belong to other open parameters: they go
+    // the last local run's results stay (an undo may bring their parameters back), its best
+    // applies only to a design with its open parameters
     if (isRunning() || isRemote() || remoteRows_ || rows_.empty())
         return;
-    QStringList names;
+    const bool fitted = resultsFit_;
+    resultsFit_ = designHasRunsParameters();
+    if (resultsFit_ != fitted)
+        showProgress(resultsFit_
+                         ? tr("The last run's best applies to the design again.")
+                         : tr("The design's open parameters changed: the last run's best does "
+                              "not apply to it (Undo brings them back)."));
+    updateButtons();
+}
+
+bool OptimizationPanel::designHasRunsParameters() const {
     try {
-        names = model::parameterSpace(config).names();
+        return model::parameterSpace(config_).names() == names_;
     } catch (const Error&) {
+        return false;
     }
-    if (names != names_) {
-        clearCurve();
-        names_.clear();
-        updateButtons();
-        showProgress(
-            tr("The design's open parameters changed: the last run's results were "
-               "cleared."));
-    }
+}
+
+void OptimizationPanel::forgetResults() {
+    // (a server's run stays: its best applies to the server's file, once opened)
+    if (isRunning() || isRemote() || remoteRows_)
+        return;
+    clearCurve();
+    names_.clear();
+    showProgress(QString());
+    updateButtons();
 }
 
 bool OptimizationPanel::setSetting(const QString& name, const QString& value) {
@@ -303,6 +317,12 @@ bool OptimizationPanel::start() {
     if (!canRunLocally())
         return false;
     try {
+        if (model::parameterSpace(config_).size() == 0) {
+            fail(
+                tr("The design has no open parameters to optimize: open some in the CPG dock "
+                   "(Generate makes a CPG from the structure), or press Learn to walk."));
+            return false;
+        }
         auto session =
             std::make_unique<sim::OptimizationSession>(sim::gaitProblem(config_), local_->newRun());
         clearCurve();
@@ -365,10 +385,15 @@ bool OptimizationPanel::launch(std::unique_ptr<sim::OptimizationSession> session
     session_ = std::move(session);
     names_ = session_->problem().space.names();
     bestX_ = rows_.empty() ? Eigen::VectorXd() : rows_.back().bestX;
+    resultsFit_ = true;
     cancelled_ = false;
     stopReason_.clear();
     lastError_.clear();
-    showProgress(tr("Running\u2026"));
+    const std::optional<model::RobotConfig>& robot = session_->problem().config;
+    showProgress(robot ? tr("%1 the first iteration (each evaluation simulates %2 s)\u2026")
+                             .arg(learning_ ? tr("Learning to walk:") : tr("Running"))
+                             .arg(robot->simulation.duration)
+                       : tr("Running\u2026"));
     connect(session_.get(), &sim::OptimizationSession::iterationCompleted, this,
             [this](const sim::SessionProgress& p) {
                 showRow(p.row);
@@ -412,9 +437,18 @@ void OptimizationPanel::flushCurve() {
 
 void OptimizationPanel::showLocalProgress(const sim::SessionProgress& p) {
     const QString eta = p.secondsLeft >= 0 ? formatDuration(p.secondsLeft) : tr("unknown");
-    QString text = tr("Iteration %1: best %2, mean %3 \u2014 %4 evaluations/s, ETA %5")
+    // evaluations of the budget, and a gait's best as the distance it stands for
+    const qint64 budget = session_ ? session_->optimizer().settings().maxEvaluations : 0;
+    const QString evaluations = budget > 0 && budget < optim::kMaxEvaluationsLimit
+                                    ? tr("%1 of %2 evaluations").arg(p.row.evaluations).arg(budget)
+                                    : tr("%1 evaluations").arg(p.row.evaluations);
+    const bool gait = session_ && session_->problem().config && p.row.best > 0;
+    const QString best =
+        gait ? tr("%1 (%2 m)").arg(p.row.best, 0, 'g', 5).arg(1.0 / p.row.best - 1.0, 0, 'f', 3)
+             : QString::number(p.row.best, 'g', 5);
+    QString text = tr("Iteration %1 (%2): best %3, mean %4 \u2014 %5 evaluations/s, ETA %6")
                        .arg(p.row.iteration)
-                       .arg(p.row.best, 0, 'g', 5)
+                       .arg(evaluations, best)
                        .arg(p.row.mean, 0, 'g', 5)
                        .arg(p.evaluationsPerSecond, 0, 'f', 1)
                        .arg(eta);
@@ -476,6 +510,9 @@ void OptimizationPanel::showResult(const sim::SessionResult& r) {
     showStartsCheck(check);
     if (!r.error.isEmpty())
         fail(r.error);
+    else if (rows_.empty())
+        showProgress(cancelled_ ? tr("Stopped before the first iteration ended.")
+                                : tr("Finished (%1) before the first iteration.").arg(stopReason_));
     else
         showProgress(progress_->text() + QStringLiteral(" \u2014 ") +
                      (cancelled_ ? tr("stopped") : tr("finished (%1)").arg(stopReason_)));
@@ -647,9 +684,11 @@ void OptimizationPanel::updateButtons() {
     // one source for the curve at a time
     mode_->setTabEnabled(0, !remote);
     mode_->setTabEnabled(1, !running);
-    // (a learning run's best belongs to the robot it prepared, not yet the design's)
-    apply_->setEnabled(bestX_.size() > 0 && !learning_);
-    watch_->setEnabled(bestX_.size() > 0 && !learning_);
+    // (a learning run's best belongs to the robot it prepared, not yet the design's; a local
+    // run's to a design with its open parameters)
+    const bool usable = bestX_.size() > 0 && !learning_ && (remoteRows_ || resultsFit_);
+    apply_->setEnabled(usable);
+    watch_->setEnabled(usable);
 }
 
 }  // namespace roombots::widgets

@@ -69,8 +69,12 @@ public:
     ~OptimizationPanel() override;
 
     /// The configuration whose open parameters are optimized (taken at the start of a run);
-    /// its <optimizer> gives the algorithm, seed, iterations and settings shown.
+    /// its <optimizer> gives the algorithm, seed, iterations and settings shown. The last
+    /// local run's results stay; its best applies only while config has its open parameters.
     void setConfig(const model::RobotConfig& config);
+    /// Clears the last local run's results (another document); nothing while a run goes on,
+    /// nor for a server's run (its best applies to the server's file once opened).
+    void forgetResults();
 
     // ---- a local run
 
@@ -220,6 +224,8 @@ private:
     /// design's robot (RemoteRun::learnsGaitOf()).
     std::optional<model::RobotConfig> serversLearnedRobot();
     bool bestFitsDesign();
+    /// Whether the design has the open parameters of the rows shown.
+    bool designHasRunsParameters() const;
     void updateButtons();
     void fail(const QString& message);
     /// No run going on and no server watched; otherwise says so and returns false.
@@ -233,6 +239,7 @@ private:
     std::vector<optim::LogRow> rows_;
     QString lastError_;
     bool remoteRows_ = false;
+    bool resultsFit_ = true;  // a local run's best applies to the design
     bool cancelled_ = false;
     QString stopReason_;
     std::unique_ptr<sim::OptimizationSession> session_;  // the local run (kept once over)

@@ -4,6 +4,7 @@
 #include "core/model/config_xml.h"
 #include "core/model/parameters.h"
 #include "sim/export/exporters.h"
+#include "sim/learning.h"
 #include "sim/optimization_session.h"
 #include "widgets/assembly_view.h"
 #include "widgets/attach_panel.h"
@@ -346,10 +347,50 @@ private Q_SLOTS:
                      learned, panel->session()->result()->run.bestParameters)),
                  model::writeConfig(learned));
         QTRY_VERIFY(w.simulationPanel()->isPlaying());
-        // one undo step back to the robot as it was
+        // one undo step back to the robot as it was; the run's results stay, its best does
+        // not apply to the robot as it was, and applies again after Redo
+        const size_t rowsShown = panel->rows().size();
         w.document()->undoStack()->undo();
         QCOMPARE(w.document()->design(), d);
         QVERIFY(w.document()->config().simulation == three.simulation);
+        QVERIFY(!w.document()->isModified());
+        QCOMPARE(panel->rows().size(), rowsShown);
+        QVERIFY(!panel->startsLabel()->text().isEmpty());
+        QVERIFY(!panel->applyButton()->isEnabled());
+        QVERIFY2(panel->progressLabel()->text().contains(QStringLiteral("does not apply")),
+                 qPrintable(panel->progressLabel()->text()));
+        w.document()->undoStack()->redo();
+        QVERIFY(panel->applyButton()->isEnabled());
+        QVERIFY(panel->watchButton()->isEnabled());
+        // another document: the results were the other one's
+        w.unsavedAnswers = {MainWindow::UnsavedChoice::Discard};
+        QVERIFY(w.newDocument());
+        QVERIFY(panel->rows().empty());
+        QVERIFY(!panel->applyButton()->isEnabled());
+    }
+
+    // a new robot rests on the ground; Edit > Place on Ground puts any robot there, as one
+    // undo step
+    void placesTheRobotOnTheGround() {
+        ScriptedWindow w;
+        QVERIFY(std::abs(sim::lowestPoint(w.document()->design())) < 1e-9);
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        const model::RobotDesign file = w.document()->design();
+        QVERIFY(sim::lowestPoint(file) > 0.01);  // (the file's robot starts in the air)
+        auto* ground = w.findChild<QAction*>(QStringLiteral("placeOnGroundAction"));
+        QVERIFY(ground);
+        ground->trigger();
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+        QVERIFY(std::abs(sim::lowestPoint(w.document()->design())) < 1e-9);
+        QVERIFY2(w.statusBar()->currentMessage().contains(QStringLiteral("down")),
+                 qPrintable(w.statusBar()->currentMessage()));
+        // already there: nothing to undo
+        ground->trigger();
+        QCOMPARE(w.document()->undoStack()->count(), 1);
+        w.document()->undoStack()->undo();
+        QCOMPARE(w.document()->design(), file);
+        QVERIFY(w.newDocument());
+        QVERIFY(std::abs(sim::lowestPoint(w.document()->design())) < 1e-9);
     }
 
     void treeAndViewSelectTogether() {

@@ -113,6 +113,13 @@ private Q_SLOTS:
         QVERIFY(ticksAtFirstRow > 0);
         QCOMPARE(liveRows, 3);
         QVERIFY(opt->progressLabel()->text().contains(QStringLiteral("evaluations/s")));
+        // the last row's evaluations, and its best as the distance it stands for
+        const optim::LogRow& last = opt->rows().back();
+        const QString text = opt->progressLabel()->text();
+        QVERIFY2(text.contains(QStringLiteral("(%1 evaluations)").arg(last.evaluations)),
+                 qPrintable(text));
+        QVERIFY2(text.contains(QStringLiteral("(%1 m)").arg(1.0 / last.best - 1.0, 0, 'f', 3)),
+                 qPrintable(text));
 
         // the best gait checked from 8 starts, as `roombots optimize` does: the same runs
         const model::RobotConfig bestConfig =
@@ -276,7 +283,7 @@ private Q_SLOTS:
         QCOMPARE(w.simulationPanel()->speedBox()->currentIndex(),
                  int(widgets::SimulationPanel::Speed::RealTime));
 
-        // another design with other open parameters: the results go
+        // another document: the results go
         const auto single =
             model::readConfigFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/single.xml"));
         QVERIFY(single.config);
@@ -284,7 +291,7 @@ private Q_SLOTS:
         QVERIFY(opt->rows().empty());
         QCOMPARE(opt->bestSeries()->count(), 0);
         QVERIFY(!opt->applyButton()->isEnabled());
-        QVERIFY(opt->progressLabel()->text().contains(QStringLiteral("changed")));
+        QVERIFY(opt->progressLabel()->text().isEmpty());
     }
 
     // closing the window during a run stops it
