@@ -610,8 +610,10 @@ void AssemblyView::updateLegend() {
         items << swatch(kPartColours[0], tr("half A")) << swatch(kPartColours[2], tr("half B"));
     if (livePoses_.empty())
         items << swatch(kMarker, tr("free face"));
+    if (livePoses_.empty() && selectedFace_)
+        items << swatch(kSelectedMarker, tr("chosen face"));
     if (!selectedModule_.isEmpty())
-        items << swatch(kSelectedOutline, tr("selected (outline)"));
+        items << swatch(kSelectedOutline, tr("selected"));
     if (!highlighted_.isEmpty())
         items << swatch(kHighlightOutline, tr("symmetric pair"));
     if (!ghostId_.isEmpty() && livePoses_.empty())

@@ -18,6 +18,7 @@
 #include <QTableWidget>
 #include <QThread>
 #include <QVBoxLayout>
+#include <initializer_list>
 #include <limits>
 
 namespace roombots::widgets {
@@ -147,8 +148,10 @@ sim::SessionSettings LocalRunForm::resumedRun() const {
 }
 
 void LocalRunForm::setRunning(bool running) {
-    algorithm_->setEnabled(!running);
-    settings_->setEnabled(!running);
+    // (a run takes its settings when it starts: none of them changes it afterwards)
+    for (QWidget* w : std::initializer_list<QWidget*>{algorithm_, settings_, iterations_, threads_,
+                                                      seed_, checkpoint_})
+        w->setEnabled(!running);
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -187,9 +190,12 @@ ServerForm::ServerForm(QWidget* parent) : QWidget(parent) {
     connect(tokenKind_, QOverload<int>::of(&QComboBox::currentIndexChanged), this, [this](int i) {
         // a token typed in is not shown
         token_->setEchoMode(i == 1 ? QLineEdit::Password : QLineEdit::Normal);
-        token_->setPlaceholderText(i == 1 ? tr("the shared secret (empty: none)")
-                                          : tr("file holding the shared secret (empty: "
-                                               "this user's, ~/.config/roombots/token)"));
+        // (the field is narrow: what empty means first, the whole of it as tool tip)
+        token_->setPlaceholderText(i == 1 ? tr("empty: none") : tr("empty: your token file"));
+        token_->setToolTip(i == 1 ? tr("The shared secret of the server (empty: none)")
+                                  : tr("The file holding the server's shared secret (empty: "
+                                       "this user's, %1)")
+                                        .arg(net::defaultTokenPath()));
         browseToken_->setVisible(i == 0);
     });
     tokenKind_->setCurrentIndex(1);

@@ -420,6 +420,10 @@ void SimulationPanel::updateStatus() {
     QString text;
     if (!last_)
         text = tr("t = 0 s");
+    else if (last_->gaitStart < 0 && last_->time <= 0)
+        text =
+            tr("t = 0 s: on Play the robot first comes to rest, then the gait and its "
+               "distance start");
     else if (last_->gaitStart < 0)
         text = tr("coming to rest: %1 s (the gait and its distance start once it rests)")
                    .arg(last_->time, 0, 'f', 2);

@@ -61,7 +61,12 @@ private Q_SLOTS:
         QVERIFY(!legendText(view).contains(QStringLiteral("selected")));
         // the selection is an outline: named, and the role colours stay
         view.setSelection(QStringLiteral("leg_a"), std::nullopt);
-        QVERIFY(legendText(view).contains(QStringLiteral("selected (outline)")));
+        QVERIFY(legendText(view).contains(QStringLiteral("selected")));
+        QVERIFY(!legendText(view).contains(QStringLiteral("chosen face")));
+        // a chosen free face is red, and named
+        view.setSelection(QStringLiteral("body"), model::Face::AmZ);
+        QVERIFY(legendText(view).contains(QStringLiteral("chosen face")));
+        view.setSelection(QStringLiteral("leg_a"), std::nullopt);
         QVERIFY(legendText(view).contains(QStringLiteral("effector")));
         view.setHighlight({QStringLiteral("leg_a"), QStringLiteral("leg_c")});
         QVERIFY(legendText(view).contains(QStringLiteral("symmetric pair")));

@@ -55,6 +55,12 @@ private Q_SLOTS:
         form.setRunning(true);
         QVERIFY(!form.algorithmBox()->isEnabled());
         QVERIFY(!form.settingsTable()->isEnabled());
+        QVERIFY(!form.iterationsBox()->isEnabled());
+        QVERIFY(!form.threadsBox()->isEnabled());
+        QVERIFY(!form.seedBox()->isEnabled());
+        QVERIFY(!form.checkpointEdit()->isEnabled());
+        form.setRunning(false);
+        QVERIFY(form.iterationsBox()->isEnabled() && form.algorithmBox()->isEnabled());
     }
 
     // the server and its secret as typed, or what is wrong with them
