@@ -8,6 +8,7 @@
 #include <QLabel>
 #include <QListWidget>
 #include <QPushButton>
+#include <QTimer>
 #include <QVBoxLayout>
 
 namespace roombots::widgets {
@@ -83,6 +84,11 @@ SymmetryPanel::SymmetryPanel(QWidget* parent) : QWidget(parent) {
     layout->addLayout(graphs, 5);
 
     connect(analyse_, &QPushButton::clicked, this, &SymmetryPanel::analyse);
+    // once analysed, the results follow the design (a burst of edits is analysed once)
+    again_ = new QTimer(this);
+    again_->setSingleShot(true);
+    again_->setInterval(150);
+    connect(again_, &QTimer::timeout, this, [this] { run(); });
     connect(apply_, &QPushButton::clicked, this, [this] {
         if (analysis_)
             Q_EMIT applyPostureRequested(analysis_->posture.joints);
@@ -105,6 +111,15 @@ SymmetryPanel::SymmetryPanel(QWidget* parent) : QWidget(parent) {
 
 void SymmetryPanel::setDesign(const model::RobotDesign& design) {
     design_ = design;
+    clearResults();
+    feedback_->clear();
+    if (live_) {
+        summary_->setText(tr("Analysing the changed design\u2026"));
+        again_->start();
+    }
+}
+
+void SymmetryPanel::clearResults() {
     analysis_.reset();
     for (QListWidget* list : {generators_, pairs_, plainGenerators_, plainPairs_})
         list->clear();
@@ -114,7 +129,10 @@ void SymmetryPanel::setDesign(const model::RobotDesign& design) {
     summary_->setText(
         tr("Analyse to see the body and effector modules, the symmetries of the labelled "
            "graph and of the plain module tree, and the most symmetric posture."));
-    feedback_->clear();
+}
+
+bool SymmetryPanel::isAnalysisDue() const {
+    return again_->isActive();
 }
 
 void SymmetryPanel::showFeedback(const QString& text) {
@@ -138,8 +156,14 @@ QString SymmetryPanel::rootExplanation() const {
 }
 
 bool SymmetryPanel::analyse() {
-    const model::RobotDesign design = design_;
-    setDesign(design);
+    feedback_->clear();
+    live_ = run();
+    return live_;
+}
+
+bool SymmetryPanel::run() {
+    again_->stop();
+    clearResults();
     try {
         analysis_ = symmetry::analyzeStructure(design_);
     } catch (const Error& e) {

@@ -13,6 +13,7 @@
 
 class QLabel;
 class QListWidget;
+class QTimer;
 class QPushButton;
 
 namespace roombots::widgets {
@@ -22,11 +23,14 @@ class SymmetryPanel : public QWidget {
 public:
     explicit SymmetryPanel(QWidget* parent = nullptr);
 
-    /// The design to analyse; a new design clears the previous results.
+    /// The design to analyse; a new design clears the previous results, and once analyse()
+    /// succeeded, is analysed in its turn a moment later (one analysis for a burst of edits).
     void setDesign(const model::RobotDesign& design);
-    /// Runs the analysis (small robots: a fraction of a second); false with the message
-    /// shown when it fails.
+    /// Runs the analysis (small robots: milliseconds); false with the message shown when it
+    /// fails. From then on the results follow the design.
     bool analyse();
+    /// Whether an analysis of the current design is due (after an edit).
+    bool isAnalysisDue() const;
     /// The last analysis, if it is current.
     const std::optional<symmetry::StructureAnalysis>& analysis() const { return analysis_; }
     /// Shows the outcome of the last apply (e.g. the main window's report of the edit).
@@ -56,9 +60,13 @@ private:
     void fillGenerators(QListWidget* list, const symmetry::AutomorphismGroup& group);
     void fillPairs(QListWidget* list, const std::vector<symmetry::PairSymmetry>& pairs);
     QString rootExplanation() const;
+    void clearResults();
+    bool run();
 
     model::RobotDesign design_;
     std::optional<symmetry::StructureAnalysis> analysis_;
+    bool live_ = false;        // analysed once: the results follow the design
+    QTimer* again_ = nullptr;  // the analysis after a burst of edits
     QLabel* summary_ = nullptr;
     QLabel* labelledTitle_ = nullptr;
     QLabel* plainTitle_ = nullptr;

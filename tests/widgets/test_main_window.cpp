@@ -451,8 +451,19 @@ private Q_SLOTS:
         // the outcome is said below the button
         QVERIFY2(panel->feedbackLabel()->text().contains(QStringLiteral("most symmetric posture")),
                  qPrintable(panel->feedbackLabel()->text()));
+        // analysed once, the dock follows the design: the edit is analysed in its turn
+        QVERIFY(panel->isAnalysisDue());
+        QTRY_VERIFY(panel->analysis());
+        QVERIFY(panel->pairList()->count() > 0);
+        QVERIFY(panel->feedbackLabel()->text().contains(QStringLiteral("most symmetric posture")));
         w.document()->undoStack()->undo();
         QCOMPARE(w.document()->design(), bent);
+        // a module deleted: analysed again, one module fewer
+        w.selectModule(QStringLiteral("leg_d"));
+        w.propertyPanel()->deleteButton()->click();
+        QVERIFY(!w.document()->design().module(QStringLiteral("leg_d")));
+        QTRY_VERIFY(panel->analysis());
+        QCOMPARE(panel->analysis()->tree.role.size(), size_t(4));
     }
 
     // the hexapod: the labelled graph has no symmetry, the plain module tree's leg pairs are
