@@ -10,6 +10,7 @@
 #include "sim/export/exporters.h"
 #include "sim/gait_evaluation.h"
 #include "sim/learning.h"
+#include "sim/remote_run.h"
 #include "widgets/assembly_view.h"
 #include "widgets/attach_panel.h"
 #include "widgets/cpg_editor.h"
@@ -129,6 +130,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
             &MainWindow::watchParameters);
     connect(optimization_, &OptimizationPanel::watchRobotRequested, this, &MainWindow::watchRobot);
     connect(optimization_, &OptimizationPanel::learnRequested, this, &MainWindow::learnToWalk);
+    // a server's run, in the status bar too
+    connect(optimization_, &OptimizationPanel::remoteConnected, this, [this] {
+        report(tr("Connected to %1: watching its run in the Optimization dock.")
+                   .arg(optimization_->remoteRun()->address()),
+               false);
+    });
+    connect(optimization_, &OptimizationPanel::remoteFinished, this, [this] {
+        report(tr("The run of %1 is over: its result is in the Optimization dock.")
+                   .arg(optimization_->remoteRun()->address()),
+               false);
+    });
     connect(optimization_, &OptimizationPanel::runFinished, this, [this](bool cancelled) {
         // (the status bar said the design changes when it is done)
         if (std::exchange(learning_, false) && cancelled)

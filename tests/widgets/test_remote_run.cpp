@@ -23,6 +23,7 @@
 #include <QRegularExpression>
 #include <QSignalSpy>
 #include <QSpinBox>
+#include <QStatusBar>
 #include <QTabWidget>
 #include <QTcpServer>
 #include <QTemporaryDir>
@@ -288,6 +289,8 @@ private Q_SLOTS:
                 [&texts, opt] { texts << opt->progressLabel()->text(); });
         QVERIFY2(opt->connectToServer(), qPrintable(opt->lastError()));
         QTRY_VERIFY_WITH_TIMEOUT(opt->isWatching(), kSafetyMs);
+        QVERIFY2(w.statusBar()->currentMessage().startsWith(QStringLiteral("Connected to")),
+                 qPrintable(w.statusBar()->currentMessage()));
         QVERIFY2(
             opt->progressLabel()->text().contains(QStringLiteral("learns a gait for this robot")),
             qPrintable(opt->progressLabel()->text()));
