@@ -97,8 +97,14 @@ bool replaceAtomically(const QString& path, const QByteArray& bytes, QString* er
         file.cancelWriting();
         return false;
     };
-    if (!file.open(QIODevice::WriteOnly | QIODevice::Unbuffered))
-        return fail(file.errorString());
+    if (!file.open(QIODevice::WriteOnly | QIODevice::Unbuffered)) {
+        // (the new file is made beside the old one: say where it could not be made)
+        const QString folder = QFileInfo(path).absolutePath();
+        if (!QFileInfo(folder).isDir())
+            return fail(QStringLiteral("the folder %1 does not exist").arg(folder));
+        return fail(
+            QStringLiteral("cannot create a file in %1: %2").arg(folder, file.errorString()));
+    }
     qint64 written = 0;
     while (written < bytes.size()) {
         const qint64 n = file.write(bytes.constData() + written, bytes.size() - written);

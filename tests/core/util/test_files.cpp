@@ -141,6 +141,22 @@ private Q_SLOTS:
         QVERIFY2(error.contains(QStringLiteral("a directory")), qPrintable(error));
     }
 
+    // a file that cannot be made says where: a missing folder, or one that takes no files
+    void saysWhereAFileCannotBeMade() {
+        QTemporaryDir dir;
+        QString error;
+        const QString missing = dir.filePath(QStringLiteral("no/such/folder/x.xml"));
+        QVERIFY(!writeFileSafely(missing, "x", &error));
+        QVERIFY2(error.contains(QStringLiteral("the folder ") +
+                                dir.filePath(QStringLiteral("no/such/folder")) +
+                                QStringLiteral(" does not exist")),
+                 qPrintable(error));
+        QVERIFY(!writeFileSafely(QStringLiteral("/proc/roombots-test.xml"), "x", &error));
+        QVERIFY2(error.contains(QStringLiteral("cannot create a file in /proc")),
+                 qPrintable(error));
+        QVERIFY(!QFile::exists(QStringLiteral("/proc/roombots-test.xml")));
+    }
+
     void readsRegularFilesWithinTheLimit() {
         QTemporaryDir dir;
         const QString path = dir.filePath(QStringLiteral("r.txt"));
