@@ -272,7 +272,8 @@ void MainWindow::createActions() {
     const QDir examplesDir(examplesDirectory());
     for (const QString& f : examplesDir.entryList({QStringLiteral("*.xml")}, QDir::Files)) {
         const QString path = examplesDir.filePath(f);
-        examples->addAction(QFileInfo(f).completeBaseName(), this, [this, path] { openFile(path); })
+        examples
+            ->addAction(QFileInfo(f).completeBaseName(), this, [this, path] { openExample(path); })
             ->setToolTip(path);
     }
     examples->setEnabled(!examples->isEmpty());
@@ -787,6 +788,24 @@ bool MainWindow::openFile(const QString& path) {
     return true;
 }
 
+bool MainWindow::openExample(const QString& path) {
+    if (!maybeSave())
+        return false;
+    const model::ConfigReadResult r = model::readConfigFile(path);
+    if (!r.config) {
+        lastError_ = r.errorText();
+        showError(tr("Could not open %1").arg(QFileInfo(path).fileName()), lastError_);
+        return false;
+    }
+    document_->reset(*r.config, QString());
+    selectModule(QString());
+    view_->frameAll();
+    statusBar()->showMessage(
+        tr("Opened the example %1 as an untitled copy: Save asks where to keep it.")
+            .arg(QFileInfo(path).completeBaseName()));
+    return true;
+}
+
 bool MainWindow::saveFile(const QString& path) {
     QString error;
     if (!document_->save(path, &error)) {
@@ -801,6 +820,14 @@ bool MainWindow::saveFile(const QString& path) {
 
 bool MainWindow::exportFile(const QString& format, const QString& path) {
     QString error;
+    const QFileInfo target(path), design(document_->filePath());
+    if (!document_->filePath().isEmpty() &&
+        (target.absoluteFilePath() == design.absoluteFilePath() ||
+         (target.exists() && target.canonicalFilePath() == design.canonicalFilePath()))) {
+        lastError_ = tr("%1 is the design's own file: export to another name.").arg(path);
+        showError(tr("Could not export %1").arg(target.fileName()), lastError_);
+        return false;
+    }
     try {
         const QByteArray bytes = sim::exportRobot(document_->config(), format);
         if (writeFileSafely(path, bytes, &error)) {
@@ -822,7 +849,10 @@ bool MainWindow::save() {
 }
 
 bool MainWindow::saveAs() {
-    const QString path = askSaveFileName();
+    QString path = askSaveFileName();
+    // (a name typed without a suffix gets .xml: the Open dialog lists *.xml)
+    if (!path.isEmpty() && QFileInfo(path).suffix().isEmpty())
+        path += QStringLiteral(".xml");
     return !path.isEmpty() && saveFile(path);
 }
 
@@ -872,14 +902,25 @@ QString MainWindow::askSaveFileName() {
                                         tr("Roombots configurations (*.xml)"));
 }
 
+QString MainWindow::suggestedExportPath(const QString& designPath, const QString& format) {
+    if (designPath.isEmpty())
+        return QString();
+    const auto f = sim::exportFormatFromName(format);
+    const QString suffix = f ? sim::exportFileSuffix(*f) : format;
+    const QFileInfo design(designPath);
+    QString path =
+        design.path() + QLatin1Char('/') + design.completeBaseName() + QLatin1Char('.') + suffix;
+    if (QFileInfo(path).absoluteFilePath() == design.absoluteFilePath())
+        path = design.path() + QLatin1Char('/') + design.completeBaseName() + QLatin1Char('.') +
+               format + QLatin1Char('.') + suffix;
+    return path;
+}
+
 QString MainWindow::askExportFileName(const QString& format) {
     const auto f = sim::exportFormatFromName(format);
     const QString suffix = f ? sim::exportFileSuffix(*f) : format;
-    QString suggestion = document_->filePath();
-    if (!suggestion.isEmpty())
-        suggestion = QFileInfo(suggestion).path() + QLatin1Char('/') +
-                     QFileInfo(suggestion).completeBaseName() + QLatin1Char('.') + suffix;
-    return QFileDialog::getSaveFileName(this, tr("Export"), suggestion,
+    return QFileDialog::getSaveFileName(this, tr("Export"),
+                                        suggestedExportPath(document_->filePath(), format),
                                         tr("%1 files (*.%2)").arg(format.toUpper(), suffix));
 }
 

@@ -71,11 +71,19 @@ public:
     /// Opens path after asking about unsaved changes; on a read error shows the
     /// "file:line:column: message" text and keeps the current design. Returns success.
     bool openFile(const QString& path);
+    /// Opens an example robot as an untitled copy (Save asks where: the examples stay as
+    /// shipped) after asking about unsaved changes. Returns success.
+    bool openExample(const QString& path);
     /// Saves to path (becomes the document's file); shows the error on failure.
     bool saveFile(const QString& path);
     /// Exports the design for another simulator (format "wbt", "urdf" or "mjcf", see
-    /// sim/export/exporters.h) to path, atomically; shows the error on failure.
+    /// sim/export/exporters.h) to path, atomically; shows the error on failure. Refuses the
+    /// design's own file.
     bool exportFile(const QString& format, const QString& path);
+    /// Where the export dialog proposes to write format for the design at designPath: beside
+    /// it, its name with the format's suffix, never the design's own name (MJCF is XML too:
+    /// NAME.mjcf.xml). Empty without a path.
+    static QString suggestedExportPath(const QString& designPath, const QString& format);
     /// Starts a new design with one module after asking about unsaved changes.
     bool newDocument();
     /// Shows the simulation dock and plays the design's simulation at speed (the studio's

@@ -6,6 +6,7 @@
 #include "core/util/files.h"
 #include "sim/export/exporters.h"
 
+#include <QFileInfo>
 #include <cstdio>
 
 namespace roombots::cli {
@@ -58,6 +59,15 @@ int runExport(const QStringList& args) {
         return 1;
     }
     if (parser.isSet(output)) {
+        // (MJCF is XML too: -o FILE would replace the robot with its export)
+        const QFileInfo target(parser.value(output)), robot(file);
+        if (target.exists() && target.canonicalFilePath() == robot.canonicalFilePath()) {
+            err() << parser.value(output)
+                  << ": is the robot's own file: export to another name (e.g. "
+                  << robot.completeBaseName() << "." << parser.value(format) << "."
+                  << sim::exportFileSuffix(*f) << ")\n";
+            return 2;
+        }
         QString error;
         if (!writeFileSafely(parser.value(output), bytes, &error)) {
             err() << error << "\n";

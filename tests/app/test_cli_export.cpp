@@ -93,6 +93,26 @@ private slots:
         QVERIFY(!QFile::exists(out));
     }
 
+    // -o naming the robot's own file would replace it with its export: refused, untouched
+    void refusesTheRobotsOwnFile() {
+        QTemporaryDir dir;
+        const QString robot = dir.filePath(QStringLiteral("robot.xml"));
+        QVERIFY(QFile::copy(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml"), robot));
+        QFile before(robot);
+        QVERIFY(before.open(QIODevice::ReadOnly));
+        const QByteArray bytes = before.readAll();
+        before.close();
+        const Run r = cli({QStringLiteral("export"), robot, QStringLiteral("--format"),
+                           QStringLiteral("mjcf"), QStringLiteral("-o"),
+                           dir.filePath(QStringLiteral("./robot.xml"))});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains(QLatin1String("the robot's own file")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(QLatin1String("robot.mjcf.xml")), qPrintable(r.err));
+        QFile after(robot);
+        QVERIFY(after.open(QIODevice::ReadOnly));
+        QCOMPARE(after.readAll(), bytes);
+    }
+
     void listedInHelp() {
         const Run r = cli({QStringLiteral("--help")});
         QCOMPARE(r.exitCode, 0);

@@ -725,9 +725,22 @@ private Q_SLOTS:
                 hexapod = a;
         QVERIFY(hexapod);
         QVERIFY(examples->menu()->actions().size() >= 5);
+        const QStringList recent = w.recentFiles();
         hexapod->trigger();
-        QCOMPARE(QFileInfo(w.document()->filePath()).fileName(), QStringLiteral("hexapod.xml"));
         QVERIFY(w.document()->design().module(QStringLiteral("l1")));
+        QCOMPARE(w.recentFiles(), recent);  // (not a file of the user's)
+        // an untitled copy: Save asks where (a name without suffix gets .xml), the shipped
+        // example stays as it is
+        QVERIFY(w.document()->filePath().isEmpty());
+        QVERIFY2(w.statusBar()->currentMessage().contains(QStringLiteral("untitled copy")),
+                 qPrintable(w.statusBar()->currentMessage()));
+        QTemporaryDir dir;
+        w.saveFileName = dir.filePath(QStringLiteral("mine"));
+        QAction* save = menuAction(w, QStringLiteral("Save"));  // (File > Save comes first)
+        QVERIFY(save && save->text().remove(QLatin1Char('&')) == QLatin1String("Save"));
+        save->trigger();
+        QCOMPARE(w.document()->filePath(), dir.filePath(QStringLiteral("mine.xml")));
+        QVERIFY(QFileInfo::exists(dir.filePath(QStringLiteral("mine.xml"))));
     }
 
     // Help lists the shortcuts (Save As on Ctrl+Shift+S among them) and says what this is
@@ -773,12 +786,27 @@ private Q_SLOTS:
         }
         QCOMPARE(w.exportFormats, (QStringList{QStringLiteral("wbt"), QStringLiteral("urdf"),
                                                QStringLiteral("mjcf")}));
+        // the dialog never proposes the design's own file (MJCF is XML too)
+        const QString design = w.document()->filePath();
+        QCOMPARE(
+            QFileInfo(MainWindow::suggestedExportPath(design, QStringLiteral("mjcf"))).fileName(),
+            QStringLiteral("quadruped.mjcf.xml"));
+        QCOMPARE(
+            QFileInfo(MainWindow::suggestedExportPath(design, QStringLiteral("urdf"))).fileName(),
+            QStringLiteral("quadruped.urdf"));
+        QVERIFY(MainWindow::suggestedExportPath(QString(), QStringLiteral("wbt")).isEmpty());
         // a place that cannot be written: an error, nothing written
         QVERIFY(w.errors.isEmpty());
         QVERIFY(
             !w.exportFile(QStringLiteral("urdf"), QStringLiteral("/nonexistent-dir/robot.urdf")));
         QCOMPARE(w.errors.size(), 1);
         QVERIFY(!QFileInfo::exists(QStringLiteral("/nonexistent-dir/robot.urdf")));
+        // the design's own file is refused, and stays the design
+        const QString own = dir.filePath(QStringLiteral("own.xml"));
+        QVERIFY(w.saveFile(own));
+        QVERIFY(!w.exportFile(QStringLiteral("mjcf"), own));
+        QCOMPARE(w.errors.size(), 2);
+        QVERIFY(model::readConfigFile(own).config);
     }
 };
 
