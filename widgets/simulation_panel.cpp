@@ -255,22 +255,36 @@ void SimulationPanel::setConfig(const model::RobotConfig& config) {
             std::max(0, engine_->findData(static_cast<int>(config.simulation.engine))));
     }
     fillJointBox();
+    step_->setToolTip(tr("Advance one control step (%1 ms of simulated time)")
+                          .arg(config.simulation.controlStep * 1000, 0, 'g', 4));
     reset();
 }
 
 void SimulationPanel::fillJointBox() {
-    // every joint, named by module and joint
+    // every joint, named by module and joint, those no neuron drives marked (their traces are
+    // flat); the joint shown stays when it is still there, else the first driven one
+    const QString shown = joint_->currentText().section(QLatin1Char(' '), 0, 1);
     const QSignalBlocker blocker(joint_);
     joint_->clear();
     const model::RobotDesign& d = config_.design;
+    int keep = -1, firstDriven = -1;
     for (int m = 0; m < d.moduleCount(); ++m)
         for (int j = 0; j < model::kJointCount; ++j) {
             const model::Module& module = d.modules()[static_cast<size_t>(m)];
-            joint_->addItem(QStringLiteral("%1 J%2").arg(module.id).arg(j),
+            const bool driven = std::any_of(
+                d.network().neurons.begin(), d.network().neurons.end(),
+                [&](const cpg::NeuronSpec& n) { return n.module == module.id && n.joint == j; });
+            const QString name = QStringLiteral("%1 J%2").arg(module.id).arg(j);
+            joint_->addItem(driven ? name : tr("%1 (no neuron)").arg(name),
                             m * model::kJointCount + j);
+            if (name == shown)
+                keep = joint_->count() - 1;
+            if (driven && firstDriven < 0)
+                firstDriven = joint_->count() - 1;
         }
-    joint_->setCurrentIndex(joint_->count() > 0 ? 0 : -1);
-    traceJoint_ = joint_->count() > 0 ? joint_->itemData(0).toInt() : -1;
+    const int index = keep >= 0 ? keep : std::max(firstDriven, joint_->count() > 0 ? 0 : -1);
+    joint_->setCurrentIndex(index);
+    traceJoint_ = index >= 0 ? joint_->itemData(index).toInt() : -1;
 }
 
 void SimulationPanel::setLoop(bool on) {

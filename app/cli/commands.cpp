@@ -11,7 +11,8 @@ const std::vector<Command>& commands() {
     static const std::vector<Command> all = {
         {"validate", "check configuration files (exit 1 if any is invalid)", runValidate},
         {"info", "summarize a configuration: modules, joints, neurons, open parameters", runInfo},
-        {"simulate", "simulate a configuration in ODE: distance, speed, real-time factor, traces",
+        {"simulate",
+         "simulate a configuration (ODE or MuJoCo): distance, speed, real-time factor, traces",
          runSimulate},
         {"convergence",
          "check a gait against finer time steps and solver settings (mean over headings)",

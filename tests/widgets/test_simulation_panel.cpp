@@ -54,6 +54,14 @@ private Q_SLOTS:
         // the body's thorax joint, which a neuron drives
         const int thorax = jointIndex(sim, QStringLiteral("body J1"));
         QVERIFY(thorax >= 0);
+        // the joints no neuron drives are marked (their traces are flat)
+        int driven = 0;
+        for (int i = 0; i < sim->jointBox()->count(); ++i)
+            driven += sim->jointBox()->itemText(i).endsWith(QStringLiteral("(no neuron)")) ? 0 : 1;
+        QCOMPARE(driven, int(w.document()->design().network().neurons.size()));
+        QVERIFY(sim->jointBox()->count() > driven);
+        QVERIFY2(sim->stepButton()->toolTip().contains(QStringLiteral("one control step (10 ms")),
+                 qPrintable(sim->stepButton()->toolTip()));
         sim->jointBox()->setCurrentIndex(thorax);
         sim->setSpeed(SimulationPanel::Speed::Fastest);
         sim->playButton()->click();
