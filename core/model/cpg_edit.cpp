@@ -91,18 +91,18 @@ EditResult normalizedSpec(const cpg::ParamInfo& info, cpg::ParamSpec& spec) {
     return EditResult::done();
 }
 
-// the bounds of spec for its whole share group, the other members' values clamped into them
-void shareBounds(cpg::NetworkSpec& network, const cpg::ParamSpec* edited) {
+// the value and bounds of spec for its whole share group
+void shareGroup(cpg::NetworkSpec& network, const cpg::ParamSpec* edited) {
     if (!edited->open || edited->share.isEmpty())
         return;
+    // one dimension of the search, one value: a shared parameter set anywhere is set everywhere
     const QString share = edited->share;
-    const double min = edited->min, max = edited->max;
     forEachParam(network, [&](cpg::ParamSpec& p, const QString&) {
         if (&p == edited || !p.open || p.share != share)
             return;
-        p.min = min;
-        p.max = max;
-        p.value = std::clamp(p.value, min, max);
+        p.min = edited->min;
+        p.max = edited->max;
+        p.value = edited->value;
     });
 }
 
@@ -190,7 +190,7 @@ EditResult setParam(RobotDesign& design, cpg::NetworkSpec& network, cpg::ParamMa
     if (!r.ok())
         return r;
     params[name] = p;
-    shareBounds(network, &params[name]);
+    shareGroup(network, &params[name]);
     return commit(design, network);
 }
 

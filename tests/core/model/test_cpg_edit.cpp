@@ -162,9 +162,10 @@ private Q_SLOTS:
         QVERIFY(setNeuronParam(d, QStringLiteral("leg_a.j0"), f, open(0.25, 0.1, 1, f)).ok());
         QVERIFY(setNeuronParam(d, QStringLiteral("leg_b.j0"), f, open(0.3, 0.1, 1, f)).ok());
         QCOMPARE(static_cast<int>(openParameters(d).size()), dimensions + 1);
-        // new bounds for one are the group's bounds: the other's value is clamped into them
-        QVERIFY(setNeuronParam(d, QStringLiteral("leg_b.j0"), f, open(0.3, 0.28, 0.5, f)).ok());
-        QCOMPARE(neuron(d, QStringLiteral("leg_a.j0"))->params.at(f), open(0.28, 0.28, 0.5, f));
+        // one dimension, one value: the group takes the value and bounds set on any member
+        QCOMPARE(neuron(d, QStringLiteral("leg_a.j0"))->params.at(f), open(0.3, 0.1, 1, f));
+        QVERIFY(setNeuronParam(d, QStringLiteral("leg_b.j0"), f, open(0.35, 0.28, 0.5, f)).ok());
+        QCOMPARE(neuron(d, QStringLiteral("leg_a.j0"))->params.at(f), open(0.35, 0.28, 0.5, f));
         QCOMPARE(savedAndRead(c, d), d);
 
         // closing drops the bounds and the group
