@@ -264,18 +264,38 @@ model::EditResult DesignEditor::mirror(const QString& id, QStringList* ids) {
 
 // ---- the CPG
 
+namespace {
+
+// "1.5, open in [0.5, 3], shared as w": what a parameter is set to
+QString describeSpec(const cpg::ParamSpec& s) {
+    QString text = QString::number(s.value, 'g', 6);
+    if (s.open)
+        text += DesignEditor::tr(", open in [%1, %2]")
+                    .arg(QString::number(s.min, 'g', 6), QString::number(s.max, 'g', 6)) +
+                (s.share.isEmpty() ? QString() : DesignEditor::tr(", shared as %1").arg(s.share));
+    return text;
+}
+
+}  // namespace
+
+// (the fields of one parameter edited one after the other make one undo step, named after
+// what the parameter became)
 model::EditResult DesignEditor::setLinkParam(const QString& child, const QString& from,
                                              const QString& name, const cpg::ParamSpec& spec) {
     return apply(
-        tr("Set %1 of the link %2 \u2192 %3").arg(name, from, child),
+        tr("Set %1 of the link %2 \u2192 %3 to %4").arg(name, from, child, describeSpec(spec)),
         tr("Cannot edit the link %1 \u2192 %2").arg(from, child),
-        [&](model::RobotDesign& d) { return model::setLinkParam(d, child, from, name, spec); });
+        [&](model::RobotDesign& d) { return model::setLinkParam(d, child, from, name, spec); },
+        QStringLiteral("link %1 %2 %3").arg(child, from, name));
 }
 
 model::EditResult DesignEditor::setNeuronParam(const QString& id, const QString& name,
                                                const cpg::ParamSpec& spec) {
-    return apply(tr("Set %1 of neuron %2").arg(name, id), tr("Cannot edit neuron %1").arg(id),
-                 [&](model::RobotDesign& d) { return model::setNeuronParam(d, id, name, spec); });
+    return apply(
+        tr("Set %1 of neuron %2 to %3").arg(name, id, describeSpec(spec)),
+        tr("Cannot edit neuron %1").arg(id),
+        [&](model::RobotDesign& d) { return model::setNeuronParam(d, id, name, spec); },
+        QStringLiteral("neuron %1 %2").arg(id, name));
 }
 
 model::EditResult DesignEditor::setNeuronServo(const QString& id, double sign, double servoOffset) {

@@ -230,6 +230,40 @@ private Q_SLOTS:
         QCOMPARE(w.document()->design(), reopened.document()->design());
     }
 
+    // one parameter edited field by field (each applies when left) is one undo step, named
+    // after what the parameter became; another parameter is a step of its own
+    void oneParameterFieldByFieldIsOneUndoStep() {
+        MainWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
+        CpgEditor* cpg = w.cpgEditor();
+        QUndoStack* undo = w.document()->undoStack();
+        const model::RobotDesign before = w.document()->design();
+        const QString hip = QStringLiteral("hip_a"), leg = QStringLiteral("leg_a.j0");
+        QVERIFY(cpg->selectLink(leg, hip));
+        cpg->paramBox()->setCurrentText(QStringLiteral("weight"));
+        cpg->valueBox()->setValue(1.5);
+        cpg->applyButton()->click();
+        cpg->openBox()->setChecked(true);
+        cpg->minBox()->setValue(0.5);
+        cpg->applyButton()->click();
+        cpg->maxBox()->setValue(3);
+        cpg->applyButton()->click();
+        cpg->shareEdit()->setText(QStringLiteral("w"));
+        cpg->applyButton()->click();
+        QCOMPARE(undo->count(), 1);
+        QCOMPARE(undo->text(0),
+                 QStringLiteral("Set weight of the link hip_a \u2192 leg_a.j0 to 1.5, "
+                                "open in [0.5, 3], shared as w"));
+        // another parameter: its own step; one undo each
+        cpg->paramBox()->setCurrentText(QStringLiteral("phase_bias"));
+        cpg->valueBox()->setValue(30);
+        cpg->applyButton()->click();
+        QCOMPARE(undo->count(), 2);
+        undo->undo();
+        undo->undo();
+        QCOMPARE(w.document()->design(), before);
+    }
+
     // an open parameter without a valid range is refused and changes nothing
     void invalidBoundsAreRefused() {
         MainWindow w;
@@ -659,7 +693,8 @@ private Q_SLOTS:
         choose(cpg->gaitBox(), QStringLiteral("trot"));
         QCOMPARE(w.document()->design().network().gait, QStringLiteral("trot"));
         QCOMPARE(cpg->gaitLinkCount(), 12);  // each leg from the three others
-        QCOMPARE(w.document()->undoStack()->count(), 3);
+        // (leg_c.j0's leg set twice in a row is one step; the template another)
+        QCOMPARE(w.document()->undoStack()->count(), 2);
 
         QVERIFY(keptBySaveAndLoad(w, dir));
         const model::RobotDesign after = w.document()->design();
