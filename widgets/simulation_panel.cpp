@@ -174,6 +174,7 @@ void SimulationPanel::checkConvergence(int headings) {
         return;
     dropStoppedStudies();
     convergenceReport_.clear();
+    convergenceVerdict_.clear();
     checkProgress_ = tr("checking convergence\u2026");
     check_->setText(tr("Stop check"));
     study_ = std::make_unique<sim::ConvergenceJob>(
@@ -198,6 +199,32 @@ void SimulationPanel::convergenceFinished(const std::vector<sim::SettingResult>&
     convergenceReport_ = rows.empty() ? QString()
                                       : tr("mean distance over %1 turned starts:\n").arg(headings) +
                                             sim::convergenceReport(rows, 5).trimmed();
+    convergenceVerdict_.clear();
+    if (!rows.empty()) {
+        // the verdict in words, with the two distances it compares
+        const sim::ConvergenceVerdict v = sim::convergenceVerdict(rows, 5);
+        const sim::SettingResult& file = rows.front();
+        const sim::SettingResult& finest = rows.back();
+        convergenceVerdict_ =
+            v.failed
+                ? tr("Convergence: some runs failed (hover for the table)")
+                : tr("%1: %2 m at the file's setting (%3), %4 m at the finest (%5), %6% apart "
+                     "(tolerance 5%)%7 \u2014 hover for the table")
+                      .arg(v.converged ? tr("Converged") : tr("Not converged"))
+                      .arg(file.mean, 0, 'f', 3)
+                      .arg(file.setting.label())
+                      .arg(finest.mean, 0, 'f', 3)
+                      .arg(finest.setting.label())
+                      .arg(100 * file.relativeError, 0, 'f', 1)
+                      .arg((v.split ? tr("; of it the solver iterations %1%, the time step %2%")
+                                          .arg(100 * v.iterationError, 0, 'f', 1)
+                                          .arg(100 * v.stepError, 0, 'f', 1)
+                                    : QString()) +
+                           (v.significant ? QString()
+                                          : tr("; the gap is within the spread over the %1 "
+                                               "starts")
+                                                .arg(headings)));
+    }
     check_->setText(tr("Check convergence"));
     updateStatus();
     Q_EMIT convergenceChecked(convergenceReport_);
@@ -248,6 +275,7 @@ void SimulationPanel::setConfig(const model::RobotConfig& config) {
     // a study or report of the previous configuration would be taken for this one's
     stopConvergenceCheck();
     convergenceReport_.clear();
+    convergenceVerdict_.clear();
     config_ = config;
     {
         const QSignalBlocker blocker(engine_);
@@ -455,9 +483,9 @@ void SimulationPanel::updateStatus() {
         text += QStringLiteral(" \u2014 ") + lastError_;
     if (!checkProgress_.isEmpty())
         text += QStringLiteral(" \u2014 ") + checkProgress_;
-    else if (!convergenceReport_.isEmpty())
-        // the verdict (the report's last line) keeps the dock short; the table is the tooltip
-        text += QLatin1Char('\n') + convergenceReport_.section(QLatin1Char('\n'), -1).trimmed();
+    else if (!convergenceVerdict_.isEmpty())
+        // the verdict keeps the dock short; the table is the tooltip
+        text += QLatin1Char('\n') + convergenceVerdict_;
     status_->setText(text);
     status_->setToolTip(convergenceReport_);
 }

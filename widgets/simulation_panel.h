@@ -152,6 +152,7 @@ private:
     std::vector<std::unique_ptr<sim::ConvergenceJob>> stoppedStudies_;  // finishing their runs
     QString checkProgress_;
     QString convergenceReport_;
+    QString convergenceVerdict_;  // its verdict in words, for the status line
 
     QPushButton* play_ = nullptr;
     QPushButton* step_ = nullptr;

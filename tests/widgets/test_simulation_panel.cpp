@@ -284,13 +284,23 @@ private Q_SLOTS:
         // the status line shows the verdict only, the whole table is its tooltip
         const auto* status = panel.findChild<QLabel*>(QStringLiteral("simulationStatus"));
         QVERIFY(status);
-        const QString verdict = expected.section(QLatin1Char('\n'), -1).trimmed();
-        QVERIFY(verdict.contains(QStringLiteral("converged")));
-        QVERIFY(status->text().endsWith(QLatin1Char('\n') + verdict));
         QCOMPARE(status->text().count(QLatin1Char('\n')), 1);
+        const QString verdict = status->text().section(QLatin1Char('\n'), -1);
         QCOMPARE(status->toolTip(), expected);
-        // the verdict (with its split into iterations and time step) is wrapped, not a dock
-        // as wide as its line
+        // the verdict in words: the two distances it compares, the gap and its parts
+        const sim::ConvergenceVerdict v = sim::convergenceVerdict(rows, 5);
+        QVERIFY2(verdict.startsWith(v.converged ? QStringLiteral("Converged: ")
+                                                : QStringLiteral("Not converged: ")),
+                 qPrintable(verdict));
+        QVERIFY2(verdict.contains(QStringLiteral("%1 m at the file's setting (%2)")
+                                      .arg(rows.front().mean, 0, 'f', 3)
+                                      .arg(rows.front().setting.label())),
+                 qPrintable(verdict));
+        QVERIFY2(
+            verdict.contains(
+                QStringLiteral("%1 m at the finest (0.25ms/160)").arg(rows.back().mean, 0, 'f', 3)),
+            qPrintable(verdict));
+        // (wrapped, not a dock as wide as its line)
         QVERIFY2(verdict.contains(QStringLiteral("time step")), qPrintable(verdict));
         const int lineWidth = status->fontMetrics().horizontalAdvance(verdict);
         QVERIFY2(panel.minimumSizeHint().width() < lineWidth,
