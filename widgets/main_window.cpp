@@ -874,9 +874,17 @@ void MainWindow::addRecentFile(const QString& path) {
 void MainWindow::updateRecentMenu() {
     recentMenu_->clear();
     const QStringList files = recentFiles();
+    // by name, with the folder where two files share one (menus show no tool tips)
+    QMap<QString, int> names;
     for (const QString& f : files)
-        recentMenu_->addAction(QFileInfo(f).fileName(), this, [this, f] { openFile(f); })
-            ->setToolTip(f);
+        ++names[QFileInfo(f).fileName()];
+    for (const QString& f : files) {
+        const QFileInfo info(f);
+        const QString text = names.value(info.fileName()) > 1
+                                 ? tr("%1 (in %2)").arg(info.fileName(), info.path())
+                                 : info.fileName();
+        recentMenu_->addAction(text, this, [this, f] { openFile(f); })->setToolTip(f);
+    }
     recentMenu_->setEnabled(!files.isEmpty());
 }
 

@@ -522,6 +522,22 @@ private Q_SLOTS:
         QCOMPARE(w.document()->filePath(), good);
         QVERIFY(!w.document()->isModified());
         QCOMPARE(w.recentFiles().value(0), QFileInfo(good).absoluteFilePath());
+
+        // two recent files of one name: File > Open Recent says which folder each is in
+        QTemporaryDir other;
+        const QString twin = other.filePath(QStringLiteral("quadruped.xml"));
+        QVERIFY(QFile::copy(good, twin));
+        QVERIFY(w.openFile(twin));
+        QAction* recent = menuAction(w, QStringLiteral("Open Recent"));
+        QVERIFY(recent && recent->menu());
+        QStringList texts;
+        for (QAction* a : recent->menu()->actions())
+            texts << a->text();
+        QVERIFY2(texts.contains(QStringLiteral("quadruped.xml (in %1)").arg(other.path())),
+                 qPrintable(texts.join(QStringLiteral(" | "))));
+        QVERIFY2(texts.contains(
+                     QStringLiteral("quadruped.xml (in %1)").arg(QFileInfo(good).absolutePath())),
+                 qPrintable(texts.join(QStringLiteral(" | "))));
     }
 
     void closingWithUnsavedChangesAsks() {
