@@ -350,11 +350,9 @@ CpgEditor::CpgEditor(QWidget* parent) : QWidget(parent) {
     pages_->addWidget(editPage);
     pages_->addWidget(neuronPage);
     pages_->addWidget(linkPage);
-    // what the drawing's marks mean
-    auto* legend = new QLabel(
-        tr("\u25ce master neuron of a leg (its leg follows its phase) \u2003 \u2192 link, "
-           "labelled w weight, \u03c8 phase bias \u2003 - - gait template coupling"),
-        this);
+    // what the drawing's marks mean (the link labels: the model's, setDesign())
+    auto* legend = new QLabel(this);
+    legend_ = legend;
     legend->setWordWrap(true);
     legend->setObjectName(QStringLiteral("cpgLegend"));
     QFont small = legend->font();
@@ -437,6 +435,19 @@ CpgEditor::~CpgEditor() {
     disconnect(scene_, nullptr, this, nullptr);
 }
 
+namespace {
+
+// how a link parameter is written on the drawing
+QString linkSymbol(const QString& name) {
+    if (name == QLatin1String("weight"))
+        return QStringLiteral("w");
+    if (name == QLatin1String("phase_bias"))
+        return QStringLiteral("\u03c8");
+    return name;
+}
+
+}  // namespace
+
 void CpgEditor::setDesign(const model::RobotDesign& design) {
     design_ = design;
     if (!neuron_.isEmpty() && !neuronSpec(neuron_))
@@ -449,6 +460,19 @@ void CpgEditor::setDesign(const model::RobotDesign& design) {
     updateToolbar();
     updateAddForms();
     showSelected();
+    // the symbols of the model's link parameters, as the links are labelled
+    QStringList symbols;
+    if (const auto model = cpg::findModel(design_.network().model))
+        for (const cpg::ParamInfo& info : model->linkParams())
+            symbols << tr("%1 %2").arg(
+                linkSymbol(info.name),
+                info.name == QLatin1String("k")
+                    ? tr("coupling")
+                    : QString(info.name).replace(QLatin1Char('_'), QLatin1Char(' ')));
+    legend_->setText(
+        tr("\u25ce master neuron of a leg (its leg follows its phase) \u2003 \u2192 link, "
+           "labelled %1 \u2003 - - gait template coupling")
+            .arg(symbols.join(QStringLiteral(", "))));
 }
 
 const cpg::NeuronSpec* CpgEditor::neuronSpec(const QString& id) const {
@@ -650,13 +674,8 @@ QString CpgEditor::linkLabel(const QString& child, const QString& from) const {
         return QString();
     QStringList parts;
     for (const cpg::ParamInfo& info : model->linkParams()) {
-        QString symbol = info.name;
-        if (symbol == QLatin1String("weight"))
-            symbol = QStringLiteral("w");
-        else if (symbol == QLatin1String("phase_bias"))
-            symbol = QStringLiteral("\u03c8");
         parts << QStringLiteral("%1 %2%3")
-                     .arg(symbol)
+                     .arg(linkSymbol(info.name))
                      .arg(linkParam(*link, info).value)
                      .arg(unitSuffix(info.unit));
     }

@@ -163,6 +163,7 @@ private:
     QComboBox* newTo_ = nullptr;
     QPushButton* createLink_ = nullptr;
     QLabel* title_ = nullptr;
+    QLabel* legend_ = nullptr;  // what the drawing's marks mean, for the design's model
     QComboBox* param_ = nullptr;
     QDoubleSpinBox* value_ = nullptr;
     QCheckBox* open_ = nullptr;

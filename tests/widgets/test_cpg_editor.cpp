@@ -18,6 +18,7 @@
 #include <QDoubleSpinBox>
 #include <QGraphicsItem>
 #include <QGraphicsScene>
+#include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
 #include <QPushButton>
@@ -536,8 +537,15 @@ private Q_SLOTS:
         const model::RobotDesign before = w.document()->design();
         const QString hip = QStringLiteral("hip_a"), thorax = QStringLiteral("thorax");
         QCOMPARE(cpg->modelBox()->currentText(), QStringLiteral("phase"));
+        // the legend names the model's link labels
+        const auto* legend = cpg->findChild<QLabel*>(QStringLiteral("cpgLegend"));
+        QVERIFY(legend);
+        QVERIFY2(legend->text().contains(QStringLiteral("w weight, \u03c8 phase bias")),
+                 qPrintable(legend->text()));
 
         cpg->modelBox()->setCurrentText(QStringLiteral("hopf"));
+        QVERIFY2(legend->text().contains(QStringLiteral("labelled k coupling")),
+                 qPrintable(legend->text()));
         const model::RobotDesign& d = w.document()->design();
         QCOMPARE(d.network().model, QStringLiteral("hopf"));
         QCOMPARE(neuron(d, hip)->params.at(QStringLiteral("stance_frequency")).value, 0.25);
