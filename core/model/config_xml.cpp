@@ -148,6 +148,14 @@ bool scanTags(const QByteArray& data, Context& ctx) {
 
 // builds the element tree with QXmlStreamReader; refuses entity declarations and deep nesting
 bool buildTree(const QByteArray& data, Context& ctx, Node& root, QString& description) {
+    // a file that is not XML at all (a text file, a binary) says so, not a parser's complaint
+    const QByteArray start = data.trimmed().left(1);
+    if (!data.trimmed().isEmpty() && start != "<" && !data.startsWith("\xEF\xBB\xBF")) {
+        ctx.error(1, 1,
+                  QStringLiteral("not an XML file: a configuration starts with '<' (<?xml ... "
+                                 "?> or <roombot_config ...>)"));
+        return false;
+    }
     QXmlStreamReader xml(data);
     std::vector<Node*> stack;
     bool haveRoot = false;

@@ -303,6 +303,7 @@ private Q_SLOTS:
         QTest::newRow("text") << minimal("hello") << "t.xml:4:|unexpected text 'hello'";
         QTest::newRow("malformed") << QByteArray("<roombot_config version=\"1\"><module_tree>")
                                    << "t.xml:1:|malformed XML";
+        QTest::newRow("not XML") << QByteArray("vm\n") << "t.xml:1:|not an XML file";
         QTest::newRow("entity")
             << QByteArray(
                    "<?xml version=\"1.0\"?>\n<!DOCTYPE roombot_config [<!ENTITY a \"x\">]>\n"
