@@ -22,11 +22,13 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
+#include <QMouseEvent>
 #include <QPushButton>
 #include <QStackedWidget>
 #include <QStyleOptionGraphicsItem>
 #include <QToolButton>
 #include <QVBoxLayout>
+#include <QWheelEvent>
 #include <QtMath>
 #include <algorithm>
 #include <cmath>
@@ -57,7 +59,8 @@ const QColor kNodeFill(200, 220, 255);
 const QColor kMasterFill(170, 200, 250);
 const QColor kSelected(Qt::red);
 
-// the graph, scaled to fit its view (never enlarged)
+// the graph, scaled to fit its view (never enlarged), then zoomed by the wheel (about the
+// mouse; dragged when zoomed in; a double click on the background fits it again)
 class GraphView : public QGraphicsView {
 public:
     using QGraphicsView::QGraphicsView;
@@ -65,16 +68,37 @@ public:
     /// Not the scene's size: the dock decides.
     QSize sizeHint() const override { return {320, 160}; }
 
+    /// How far the user zoomed in from the fitted graph (1: fitted).
+    double zoom() const { return zoom_; }
+
     void fit() {
         const QRectF r = scene()->sceneRect();
         if (r.isEmpty()) {
             resetTransform();
             return;
         }
+        // (the point in the middle stays there when zoomed in)
+        const QPointF middle = zoom_ > 1 ? mapToScene(viewport()->rect().center()) : r.center();
         fitInView(r, Qt::KeepAspectRatio);
         if (transform().m11() > 1.0)
             resetTransform();
-        centerOn(r.center());
+        scale(zoom_, zoom_);
+        centerOn(middle);
+        setDragMode(zoom_ > 1 ? QGraphicsView::ScrollHandDrag : QGraphicsView::NoDrag);
+    }
+
+    void zoomBy(double factor) {
+        const double zoom = std::clamp(zoom_ * factor, 1.0, kMaxZoom);
+        if (zoom == zoom_)
+            return;
+        const double step = zoom / zoom_;
+        zoom_ = zoom;
+        setTransformationAnchor(QGraphicsView::AnchorUnderMouse);
+        scale(step, step);
+        setTransformationAnchor(QGraphicsView::AnchorViewCenter);
+        if (zoom_ == 1.0)
+            fit();
+        setDragMode(zoom_ > 1 ? QGraphicsView::ScrollHandDrag : QGraphicsView::NoDrag);
     }
 
 protected:
@@ -82,6 +106,23 @@ protected:
         QGraphicsView::resizeEvent(event);
         fit();
     }
+    void wheelEvent(QWheelEvent* event) override {
+        const int delta = event->angleDelta().y();
+        if (delta != 0)
+            zoomBy(delta > 0 ? 1.25 : 0.8);
+        event->accept();
+    }
+    void mouseDoubleClickEvent(QMouseEvent* event) override {
+        if (!itemAt(event->pos())) {
+            zoom_ = 1.0;
+            fit();
+        }
+        QGraphicsView::mouseDoubleClickEvent(event);
+    }
+
+private:
+    static constexpr double kMaxZoom = 8.0;
+    double zoom_ = 1.0;
 };
 
 // a graphics item drawn without the dashed frame of a selected item: the editor marks the
@@ -218,6 +259,9 @@ CpgEditor::CpgEditor(QWidget* parent) : QWidget(parent) {
     view_->setMinimumSize(200, 100);
     view_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     view_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    view_->setToolTip(
+        tr("Click a neuron or a link to edit it. The wheel zooms; zoomed in, drag "
+           "to move; a double click on the background fits the whole network."));
 
     // the row of buttons: model, gait template, generation, add and remove
     model_ = new QComboBox(this);

@@ -12,12 +12,14 @@
 #include "widgets/design_editor.h"
 #include "widgets/main_window.h"
 
+#include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QGraphicsItem>
 #include <QGraphicsScene>
+#include <QGraphicsView>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
@@ -25,6 +27,7 @@
 #include <QStatusBar>
 #include <QTemporaryDir>
 #include <QToolButton>
+#include <QWheelEvent>
 #include <QtTest>
 #include <set>
 
@@ -128,6 +131,39 @@ private Q_SLOTS:
     }
 
     // the dock fits below the 3D view of a 1280x800 window, whatever the form shows
+    // a large network is read by zooming: the wheel zooms about the mouse, zoomed in the
+    // graph is dragged, a double click on the background fits it again
+    void theWheelZoomsTheGraph() {
+        MainWindow w;
+        QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/snake.xml")));
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        auto* view = w.cpgEditor()->findChild<QGraphicsView*>();
+        QVERIFY(view);
+        const double fitted = view->transform().m11();
+        QVERIFY(fitted > 0);
+        const QPoint at = view->viewport()->rect().center();
+        auto wheel = [&](int delta) {
+            QWheelEvent e(QPointF(at), QPointF(view->viewport()->mapToGlobal(at)), QPoint(),
+                          QPoint(0, delta), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+            QApplication::sendEvent(view->viewport(), &e);
+        };
+        wheel(120);
+        wheel(120);
+        QVERIFY2(view->transform().m11() > 1.5 * fitted,
+                 qPrintable(QString::number(view->transform().m11() / fitted)));
+        QCOMPARE(view->dragMode(), QGraphicsView::ScrollHandDrag);
+        // never smaller than the whole network
+        for (int i = 0; i < 10; ++i)
+            wheel(-120);
+        QCOMPARE(view->transform().m11(), fitted);
+        QCOMPARE(view->dragMode(), QGraphicsView::NoDrag);
+        wheel(120);
+        QVERIFY(view->transform().m11() > fitted);
+        QTest::mouseDClick(view->viewport(), Qt::LeftButton, Qt::NoModifier, QPoint(1, 1));
+        QCOMPARE(view->transform().m11(), fitted);
+    }
+
     void dockStaysCompact() {
         MainWindow w;
         QVERIFY(w.openFile(QStringLiteral(ROOMBOTS_CONFIGS_DIR "/quadruped.xml")));
