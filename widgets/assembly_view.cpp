@@ -66,6 +66,14 @@ constexpr double kMajorHalf = 6.0;
 // the selection outline: the part's mesh, front faces culled, scaled about the cube centre
 constexpr float kOutlineScale = 1.07f;
 const QColor kBackground(236, 239, 243);
+// the path of a simulated robot's centre on the ground, and the cross where it started
+const QColor kTrail(117, 80, 123);
+constexpr double kTrailSpacing = 0.01;  // a point every centimetre [m]
+constexpr double kTrailJump = 0.3;      // a jump this long (a new run, a loop) starts anew [m]
+constexpr size_t kTrailMaxPoints = 4000;
+constexpr size_t kTrailChunk = 200;  // segments per line entity
+constexpr int kTrailRedrawMs = 200;
+constexpr float kStartCross = 0.05f;  // half its width [m]
 
 QMatrix4x4 toMatrix(const Eigen::Isometry3d& pose) {
     const Eigen::Matrix4d m = pose.matrix();
@@ -77,9 +85,8 @@ QMatrix4x4 toMatrix(const Eigen::Isometry3d& pose) {
 }
 
 // a flat-shaded mesh as a Qt3D geometry: interleaved positions and normals
-Qt3DRender::QGeometryRenderer* makeRenderer(const TriangleMesh& mesh, Qt3DCore::QNode* parent) {
-    auto* renderer = new Qt3DRender::QGeometryRenderer(parent);
-    auto* geometry = new Qt3DRender::QGeometry(renderer);
+// the vertex buffer of a mesh: position and normal of each vertex, interleaved
+QByteArray vertexBytes(const TriangleMesh& mesh) {
     QByteArray bytes;
     bytes.resize(static_cast<int>(mesh.positions.size() * 6 * sizeof(float)));
     float* out = reinterpret_cast<float*>(bytes.data());
@@ -89,8 +96,14 @@ Qt3DRender::QGeometryRenderer* makeRenderer(const TriangleMesh& mesh, Qt3DCore::
         for (int k = 0; k < 3; ++k)
             *out++ = mesh.normals[i][k];
     }
+    return bytes;
+}
+
+Qt3DRender::QGeometryRenderer* makeRenderer(const TriangleMesh& mesh, Qt3DCore::QNode* parent) {
+    auto* renderer = new Qt3DRender::QGeometryRenderer(parent);
+    auto* geometry = new Qt3DRender::QGeometry(renderer);
     auto* buffer = new Qt3DRender::QBuffer(geometry);
-    buffer->setData(bytes);
+    buffer->setData(vertexBytes(mesh));
     const auto count = static_cast<uint>(mesh.positions.size());
     auto addAttribute = [&](const QString& name, uint offset) {
         auto* a = new Qt3DRender::QAttribute(geometry);
@@ -230,6 +243,10 @@ QString swatch(const QColor& c, const QString& label) {
 }  // namespace
 
 AssemblyView::AssemblyView(QWidget* parent) : QWidget(parent), picker_(design_), preview_(design_) {
+    trailTimer_ = new QTimer(this);
+    trailTimer_->setSingleShot(true);
+    trailTimer_->setInterval(kTrailRedrawMs);
+    connect(trailTimer_, &QTimer::timeout, this, &AssemblyView::drawTrail);
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->setSpacing(0);
@@ -426,6 +443,12 @@ void AssemblyView::setLivePoses(const std::vector<model::PartPoses>& poses) {
         }
         placeShadows(poses);
     }
+    if (!poses.empty()) {
+        const bool first = trail_.empty();
+        extendTrail();
+        if (first)
+            updateLegend();
+    }
     // the camera moves with the robot's centre (horizontally), the grid with it
     if (follow_ && !poses.empty()) {
         const Eigen::Vector3d centre = shownCentre();
@@ -441,6 +464,98 @@ void AssemblyView::setLivePoses(const std::vector<model::PartPoses>& poses) {
     }
 }
 
+void AssemblyView::extendTrail() {
+    // the centre's ground point, a point per centimetre; a jump starts a new path
+    const Eigen::Vector3d c = shownCentre();
+    const Eigen::Vector3f point(static_cast<float>(c.x()), static_cast<float>(c.y()), 0.0004f);
+    if (!trail_.empty()) {
+        const double step = (point - trail_.back()).head<2>().norm();
+        if (step < kTrailSpacing)
+            return;
+        if (step > kTrailJump) {
+            trail_.clear();
+            ++trailGeneration_;
+        }
+    }
+    trail_.push_back(point);
+    if (trail_.size() > kTrailMaxPoints) {
+        // (a long run keeps every other point: the path's shape, not its length, is lost)
+        std::vector<Eigen::Vector3f> half;
+        for (size_t i = 0; i < trail_.size(); i += 2)
+            half.push_back(trail_[i]);
+        half.push_back(trail_.back());
+        trail_ = std::move(half);
+        ++trailGeneration_;
+    }
+    // drawn a few times a second, not at every point
+    if (!trailTimer_->isActive())
+        trailTimer_->start();
+}
+
+void AssemblyView::drawTrail() {
+    trailTimer_->stop();
+    if (!root_)
+        return;
+    const auto drop = [](Qt3DCore::QEntity* e) {
+        e->setParent(static_cast<Qt3DCore::QNode*>(nullptr));
+        e->deleteLater();
+    };
+    // another path (a new run, a thinned one): nothing drawn of the old one stays
+    if (drawnGeneration_ != trailGeneration_ || trail_.empty()) {
+        for (Qt3DCore::QEntity* e : trailChunks_)
+            drop(e);
+        trailChunks_.clear();
+        trailBuffers_.clear();
+        if (startCross_)
+            drop(startCross_);
+        startCross_ = nullptr;
+        drawnGeneration_ = trailGeneration_;
+    }
+    if (trail_.empty())
+        return;
+    // (one material for every chunk: a material of its own each would be a shader of its own)
+    if (!trailMaterial_)
+        trailMaterial_ = makeFlat(kTrail, root_);
+    const auto addLines = [this](const std::vector<Eigen::Vector3f>& lines) {
+        auto* e = new Qt3DCore::QEntity(root_);
+        e->addComponent(makeLines(lines, e));
+        e->addComponent(trailMaterial_);
+        return e;
+    };
+    if (!startCross_) {
+        const Eigen::Vector3f& s = trail_.front();
+        const Eigen::Vector3f d1(kStartCross, kStartCross, 0), d2(kStartCross, -kStartCross, 0);
+        startCross_ = addLines({s - d1, s + d1, s - d2, s + d2});
+    }
+    // the path in chunks of kTrailChunk segments, each made once at its full size (segments
+    // not reached yet collapse onto the last point): a redraw replaces the vertices of the
+    // chunks that grew, and the renderer's scene stays as it is
+    const size_t segments = trail_.size() - 1;
+    const size_t chunks = std::max<size_t>(1, (segments + kTrailChunk - 1) / kTrailChunk);
+    const auto chunkLines = [&](size_t k) {
+        TriangleMesh lines;
+        for (size_t i = k * kTrailChunk; i < (k + 1) * kTrailChunk; ++i) {
+            lines.positions.push_back(trail_[std::min(i, segments)]);
+            lines.positions.push_back(trail_[std::min(i + 1, segments)]);
+        }
+        lines.normals.assign(lines.positions.size(), Eigen::Vector3f::UnitZ());
+        return lines;
+    };
+    // (the last chunk drawn may have grown)
+    const size_t from = trailChunks_.empty() ? 0 : trailChunks_.size() - 1;
+    for (size_t k = from; k < chunks; ++k) {
+        const TriangleMesh lines = chunkLines(k);
+        if (k < trailChunks_.size()) {
+            trailBuffers_[k]->setData(vertexBytes(lines));
+            continue;
+        }
+        Qt3DCore::QEntity* e = addLines(lines.positions);
+        trailChunks_.push_back(e);
+        const auto* renderer = e->componentsOfType<Qt3DRender::QGeometryRenderer>().value(0);
+        trailBuffers_.push_back(renderer->geometry()->attributes().value(0)->buffer());
+    }
+}
+
 void AssemblyView::clearLivePoses() {
     // back to the design: the camera where it was before it followed the robot
     followFrom_.reset();
@@ -450,6 +565,9 @@ void AssemblyView::clearLivePoses() {
         cameraChanged();
         recentreGround(camera_.target);
     }
+    trail_.clear();
+    ++trailGeneration_;
+    drawTrail();
     if (livePoses_.empty())
         return;
     livePoses_.clear();
@@ -618,6 +736,8 @@ void AssemblyView::updateLegend() {
         items << swatch(kHighlightOutline, tr("symmetric pair"));
     if (!ghostId_.isEmpty() && livePoses_.empty())
         items << swatch(kGhost, tr("module to attach"));
+    if (!livePoses_.empty() && !trail_.empty())
+        items << swatch(kTrail, tr("path from the start (\u00d7)"));
     items << tr("grid %1 cm").arg(kGridSpacing * 100, 0, 'g', 3)
           << QStringLiteral("%1 %2 %3")
                  .arg(swatch(kAxisColours[0], QStringLiteral("x")),

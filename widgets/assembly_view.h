@@ -28,12 +28,14 @@ namespace Qt3DExtras {
 class Qt3DWindow;
 }
 namespace Qt3DRender {
+class QBuffer;
 class QGeometryRenderer;
 class QMaterial;
 class QRenderCapture;
 }  // namespace Qt3DRender
 class QCheckBox;
 class QLabel;
+class QTimer;
 
 namespace roombots::widgets {
 
@@ -59,6 +61,9 @@ public:
     void clearLivePoses();
     /// Whether live poses are drawn.
     bool showsLivePoses() const { return !livePoses_.empty(); }
+    /// The points of the path the simulated robot's centre drew on the ground (one per
+    /// centimetre, from the start of the run; none for the design).
+    const std::vector<Eigen::Vector3f>& trail() const { return trail_; }
     /// The part poses drawn: the live ones when set, else the design's.
     const std::vector<model::PartPoses>& shownPoses() const;
     /// Highlights a module (empty: none) and optionally one of its faces.
@@ -131,6 +136,9 @@ protected:
 private:
     void setUp3d();
     void buildGround();
+    /// Adds the shown centre to the path (a point per centimetre) and draws it.
+    void extendTrail();
+    void drawTrail();
     void rebuildScene();
     void updateLegend();
     void placeShadows(const std::vector<model::PartPoses>& poses);
@@ -160,6 +168,14 @@ private:
     Qt3DExtras::Qt3DWindow* window3d_ = nullptr;
     QWidget* container_ = nullptr;
     QLabel* note_ = nullptr;
+    std::vector<Eigen::Vector3f> trail_;              // the path of the simulated robot
+    int trailGeneration_ = 0;                         // another path (new run, thinned) each time
+    int drawnGeneration_ = 0;                         // the path its lines are of
+    std::vector<Qt3DCore::QEntity*> trailChunks_;     // its lines, kTrailChunk segments each
+    std::vector<Qt3DRender::QBuffer*> trailBuffers_;  // their vertices
+    Qt3DCore::QEntity* startCross_ = nullptr;         // where it started
+    Qt3DRender::QMaterial* trailMaterial_ = nullptr;
+    QTimer* trailTimer_ = nullptr;  // draws it a few times a second
     Qt3DCore::QEntity* root_ = nullptr;
     Qt3DCore::QEntity* scene_ = nullptr;
     Qt3DCore::QTransform* groundTransform_ = nullptr;

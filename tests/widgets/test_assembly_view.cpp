@@ -40,6 +40,34 @@ QString legendText(const AssemblyView& view) {
 class TestAssemblyView : public QObject {
     Q_OBJECT
 private Q_SLOTS:
+    // a simulated robot draws its path on the ground from where it started: a point per
+    // centimetre of its centre, started anew after a jump (a new run), gone with the design
+    void drawsThePathOfTheRun() {
+        AssemblyView view;
+        view.setDesign(quadruped());
+        const std::vector<model::PartPoses> start = view.shownPoses();
+        QVERIFY(view.trail().empty());
+        view.setLivePoses(start);
+        QCOMPARE(view.trail().size(), size_t(1));
+        QVERIFY(legendText(view).contains(QStringLiteral("path from the start")));
+        view.setLivePoses(shifted(start, {0.004, 0, 0}));  // (less than a centimetre)
+        QCOMPARE(view.trail().size(), size_t(1));
+        for (int i = 1; i <= 10; ++i)
+            view.setLivePoses(shifted(start, {0.02 * i, 0.01 * i, 0}));
+        QCOMPARE(view.trail().size(), size_t(11));
+        // on the ground, under the centre
+        const Eigen::Vector3f& last = view.trail().back();
+        QVERIFY(std::abs(last.z()) < 0.001f);
+        QVERIFY(std::abs(last.x() - view.trail().front().x() - 0.2f) < 1e-4f);
+        QVERIFY(std::abs(last.y() - view.trail().front().y() - 0.1f) < 1e-4f);
+        // a jump: a new path
+        view.setLivePoses(shifted(start, {2, 0, 0}));
+        QCOMPARE(view.trail().size(), size_t(1));
+        view.clearLivePoses();
+        QVERIFY(view.trail().empty());
+        QVERIFY(!legendText(view).contains(QStringLiteral("path from the start")));
+    }
+
     // the legend names what the colours mean as drawn now
     void legendNamesTheColours() {
         AssemblyView view;
