@@ -518,9 +518,13 @@ void OptimizationPanel::showResult(const sim::SessionResult& r) {
                      (cancelled_ ? tr("stopped") : tr("finished (%1)").arg(stopReason_)));
     std::optional<model::RobotConfig> prepared = std::move(learning_);
     learning_.reset();
+    const bool applies = prepared && !cancelled_ && r.error.isEmpty() && r.hasBest();
+    // (a learning run that does not reach the design leaves a best of other parameters)
+    if (!applies)
+        resultsFit_ = designHasRunsParameters();
     updateButtons();
     Q_EMIT runFinished(cancelled_);
-    if (prepared && !cancelled_ && r.error.isEmpty() && r.hasBest()) {
+    if (applies) {
         try {
             Q_EMIT learned(model::withParameters(*prepared, r.run.bestParameters));
         } catch (const Error& e) {

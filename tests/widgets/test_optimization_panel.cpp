@@ -6,6 +6,7 @@
 #include "core/model/config_xml.h"
 #include "sim/convergence.h"
 #include "sim/gait_evaluation.h"
+#include "sim/learning.h"
 #include "widgets/design_document.h"
 #include "widgets/main_window.h"
 #include "widgets/optimization_panel.h"
@@ -177,6 +178,29 @@ private Q_SLOTS:
         QTest::qWait(300);
         QCOMPARE(opt->bestSeries()->count(), points);
         QVERIFY(opt->startButton()->isEnabled());
+    }
+
+    // a learning run stopped half way leaves the design as it was, and its best (of the CPG it
+    // designed) is not offered to the design
+    void aStoppedLearningRunOffersNothing() {
+        MainWindow w;
+        setUp(w, 1000);
+        OptimizationPanel* opt = w.optimizationPanel();
+        const model::RobotConfig prepared =
+            sim::learningConfig(w.document()->config(), sim::LearnSettings{});
+        QVERIFY(model::parameterSpace(prepared).names() !=
+                model::parameterSpace(w.document()->config()).names());
+        QSignalSpy finished(opt, &OptimizationPanel::runFinished);
+        QSignalSpy learned(opt, &OptimizationPanel::learned);
+        QVERIFY2(opt->startLearning(prepared, 1000), qPrintable(opt->lastError()));
+        QTRY_VERIFY_WITH_TIMEOUT(opt->rows().size() >= 1, kRunTimeout);
+        opt->stop();
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeout);
+        QCOMPARE(learned.count(), 0);
+        QCOMPARE(w.document()->undoStack()->count(), 0);
+        QVERIFY(opt->bestParameters().size() > 0);
+        QVERIFY(!opt->applyButton()->isEnabled());
+        QVERIFY(!opt->watchButton()->isEnabled());
     }
 
     // a paused run evaluates nothing while the event loop runs, and continued, it ends with
