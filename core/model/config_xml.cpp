@@ -149,8 +149,11 @@ bool scanTags(const QByteArray& data, Context& ctx) {
 // builds the element tree with QXmlStreamReader; refuses entity declarations and deep nesting
 bool buildTree(const QByteArray& data, Context& ctx, Node& root, QString& description) {
     // a file that is not XML at all (a text file, a binary) says so, not a parser's complaint
+    // (after white space, or a byte order mark: UTF-8, UTF-16 either way)
+    const bool marked = data.startsWith("\xEF\xBB\xBF") || data.startsWith("\xFF\xFE") ||
+                        data.startsWith("\xFE\xFF");
     const QByteArray start = data.trimmed().left(1);
-    if (!data.trimmed().isEmpty() && start != "<" && !data.startsWith("\xEF\xBB\xBF")) {
+    if (!data.trimmed().isEmpty() && start != "<" && !marked) {
         ctx.error(1, 1,
                   QStringLiteral("not an XML file: a configuration starts with '<' (<?xml ... "
                                  "?> or <roombot_config ...>)"));

@@ -145,6 +145,22 @@ private Q_SLOTS:
         QVERIFY(!readConfigFile(out).config);
     }
 
+    // a file with a byte order mark reads as without (UTF-8, UTF-16 either way)
+    void byteOrderMarksAreRead() {
+        const QByteArray text = minimal("");
+        const ConfigReadResult plain = parseConfig(text, QStringLiteral("m.xml"));
+        QVERIFY2(plain.config, qPrintable(plain.errorText()));
+        const QString unicode = QString::fromUtf8(text);
+        const QByteArray utf16le =
+            QByteArray("\xFF\xFE") +
+            QByteArray(reinterpret_cast<const char*>(unicode.utf16()), unicode.size() * 2);
+        for (const QByteArray& bytes : {QByteArray("\xEF\xBB\xBF") + text, utf16le}) {
+            const ConfigReadResult r = parseConfig(bytes, QStringLiteral("m.xml"));
+            QVERIFY2(r.config, qPrintable(r.errorText()));
+            QVERIFY(*r.config == *plain.config);
+        }
+    }
+
     void simulationSettingsAreRead() {
         const ConfigReadResult r = parseConfig(
             minimal("",
