@@ -82,14 +82,14 @@ void DesignDocument::reset(const model::RobotConfig& config, const QString& file
     Q_EMIT modifiedChanged(false);
 }
 
-bool DesignDocument::open(const QString& path, QString* error) {
+bool DesignDocument::open(const QString& path, QString* error, bool untitled) {
     const model::ConfigReadResult r = model::readConfigFile(path);
     if (!r.config) {
         if (error)
             *error = r.errorText();
         return false;
     }
-    reset(*r.config, path);
+    reset(*r.config, untitled ? QString() : path);
     return true;
 }
 

@@ -76,9 +76,10 @@ public:
 
     /// Replaces the whole document (New, Open): clears the undo history, marks it unmodified.
     void reset(const model::RobotConfig& config, const QString& filePath);
-    /// Reads path; on success replaces the document, otherwise leaves it untouched and
-    /// returns the errors as "file:line:column: message" lines.
-    bool open(const QString& path, QString* error);
+    /// Reads path; on success replaces the document (untitled: as a copy with no file, which
+    /// Save asks where to write), otherwise leaves it untouched and returns the errors as
+    /// "file:line:column: message" lines.
+    bool open(const QString& path, QString* error, bool untitled = false);
     /// Saves atomically to path; on success it becomes the document's file and is clean.
     bool save(const QString& path, QString* error);
 

@@ -767,11 +767,11 @@ bool MainWindow::newDocument() {
     return true;
 }
 
-bool MainWindow::openFile(const QString& path) {
+bool MainWindow::load(const QString& path, bool untitled) {
     if (!maybeSave())
         return false;
     QString error;
-    if (!document_->open(path, &error)) {
+    if (!document_->open(path, &error, untitled)) {
         // the current design stays as it was
         lastError_ = error;
         statusBar()->showMessage(tr("Could not open %1").arg(path));
@@ -781,25 +781,22 @@ bool MainWindow::openFile(const QString& path) {
             showError(tr("Could not open %1").arg(QFileInfo(path).fileName()), error);
         return false;
     }
-    addRecentFile(path);
     selectModule(QString());
     view_->frameAll();
+    return true;
+}
+
+bool MainWindow::openFile(const QString& path) {
+    if (!load(path, false))
+        return false;
+    addRecentFile(path);
     statusBar()->showMessage(tr("Opened %1").arg(path));
     return true;
 }
 
 bool MainWindow::openExample(const QString& path) {
-    if (!maybeSave())
+    if (!load(path, true))
         return false;
-    const model::ConfigReadResult r = model::readConfigFile(path);
-    if (!r.config) {
-        lastError_ = r.errorText();
-        showError(tr("Could not open %1").arg(QFileInfo(path).fileName()), lastError_);
-        return false;
-    }
-    document_->reset(*r.config, QString());
-    selectModule(QString());
-    view_->frameAll();
     statusBar()->showMessage(
         tr("Opened the example %1 as an untitled copy: Save asks where to keep it.")
             .arg(QFileInfo(path).completeBaseName()));

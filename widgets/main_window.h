@@ -203,6 +203,9 @@ private:
     bool batchMode_ = false;
     bool learning_ = false;  // a Learn to walk run is going on
 
+    /// Opens path (after asking about unsaved changes) as the document's file, or as an
+    /// untitled copy; on a read error shows it and keeps the design.
+    bool load(const QString& path, bool untitled);
     /// The one-module robot of a new document, resting on the ground.
     static model::RobotConfig newRobot();
 };
