@@ -110,12 +110,13 @@ void HopfOscillatorModel::initialState(const double* param, int index, double* s
     state[kDo] = 0.0;
 }
 
-double HopfOscillatorModel::maxStep(const double* p, const Link* links, int linkCount) const {
+double HopfOscillatorModel::maxStep(const StepInput& in) const {
+    const double* p = in.param;
     const double mu = p[kMu];
     const double omega = std::max(p[kStanceFrequency], p[kSwingFrequency]);
     double coupling = p[kFeedbackGain];
-    for (int l = 0; l < linkCount; ++l)
-        coupling += std::abs(links[l].values[kK]);
+    for (int l = 0; l < in.linkCount; ++l)
+        coupling += std::abs(in.links[l].values[kK]);
     // the fastest rates of the neuron, each resolved by a step of about its inverse
     double h = std::numeric_limits<double>::infinity();
     auto limit = [&h](double rate, double factor) {

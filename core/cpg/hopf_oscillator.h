@@ -75,7 +75,7 @@ public:
     const std::vector<ParamInfo>& linkParams() const override;
     void initialState(const double* param, int index, double* state) const override;
     void derivative(const NeuronInput& in, const double* state, double* dstate) const override;
-    double maxStep(const double* param, const Link* links, int linkCount) const override;
+    double maxStep(const StepInput& in) const override;
     double output(const double* param, const double* state) const override;
     int linkStrengthIndex() const override { return kK; }
     void gaitLink(const double* childParam, double k, double phaseBias,

@@ -6,6 +6,7 @@
 #include <QString>
 #include <QStringList>
 #include <limits>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -93,6 +94,29 @@ struct NeuronInput {
     double measured = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// What Model::maxStep() reads about one neuron.
+struct StepInput {
+    const double* param = nullptr;  ///< the neuron's resolved parameters, SI
+    const Link* links = nullptr;    ///< its incoming links
+    int linkCount = 0;              ///< number of incoming links
+    /// The resolved SI parameters of each link's parent, linkCount pointers.
+    const double* const* parentParams = nullptr;
+};
+
+/// The setting that limits a neuron's RK4 step, and the value it would need
+/// (Model::stiffest()), so that a refusal can say what to change.
+struct StiffSetting {
+    /// What to change, as the configuration names it ("a_r", "weight", "frequency"), or a
+    /// description of a sum of settings when none of them alone can be changed enough.
+    QString name;
+    int link = -1;       ///< the link the setting belongs to (index in the links), -1: none
+    double value = 0;    ///< its value [configuration units]
+    double largest = 0;  ///< the largest value (magnitude) that allows the step asked for
+    QString unit;        ///< unit of value and largest ("Hz", "1/s"), empty when none
+    /// How it is too much: "stiff" (a gain or weight), "fast" (a frequency).
+    QString excess = QStringLiteral("stiff");
+};
+
 /// The equations of one kind of neuron (report section 2.1: what a CPG::Neuron computes).
 class Model {
 public:
@@ -115,14 +139,20 @@ public:
     virtual void derivative(const NeuronInput& in, const double* state, double* dstate) const = 0;
     /// Output Theta of the neuron [rad] (before servo sign and offset).
     virtual double output(const double* param, const double* state) const = 0;
-    /// The largest RK4 step [s] that keeps a neuron with these SI parameters and incoming
-    /// links accurate (its fastest rate times the step about 1 or less); the network sub-steps
-    /// a control step that is longer. Infinite when any step will do.
-    virtual double maxStep(const double* param, const Link* links, int linkCount) const {
-        (void)param;
-        (void)links;
-        (void)linkCount;
+    /// The largest RK4 step [s] that keeps a neuron with these SI parameters, incoming links
+    /// and parents accurate (its fastest rate times the step about 1 or less); the network
+    /// sub-steps a control step that is longer. Infinite when any step will do.
+    virtual double maxStep(const StepInput& in) const {
+        (void)in;
         return std::numeric_limits<double>::infinity();
+    }
+    /// When maxStep(in) is below `step` [s]: the setting to lower and the largest value of it
+    /// that allows `step`, the others unchanged. Nothing when the model cannot say (the
+    /// refusal then names the neuron only).
+    virtual std::optional<StiffSetting> stiffest(const StepInput& in, double step) const {
+        (void)in;
+        (void)step;
+        return std::nullopt;
     }
     /// Brings a state back into its canonical range after a step (e.g. wraps a phase).
     virtual void normalize(double* state) const { (void)state; }

@@ -232,10 +232,9 @@ int Network::substeps(double dt) const {
         return settings_.substeps;
     double h = std::numeric_limits<double>::infinity();
     int stiffest = -1;
+    std::vector<const double*> parents;
     for (const int i : local_) {
-        const Neuron& neuron = neurons_[size_t(i)];
-        const double hi = model_->maxStep(neuron.param.values.data(), neuron.links.data(),
-                                          int(neuron.links.size()));
+        const double hi = model_->maxStep(stepInput(i, parents));
         if (hi < h) {
             h = hi;
             stiffest = i;
@@ -244,18 +243,59 @@ int Network::substeps(double dt) const {
     if (!(h < std::numeric_limits<double>::infinity()) || dt <= h)
         return 1;
     const double n = std::ceil(dt / h - 1e-9);
-    if (!(n <= kMaxSubsteps)) {
-        const QString id = neurons_[size_t(stiffest)].id;
-        throw Error(QStringLiteral("neuron '%1': its parameters are too stiff for a CPG step of %2 "
-                                   "s (it would need %3 RK4 sub-steps, at most %4); lower "
-                                   "alpha, beta, mu, b, the frequencies or the couplings")
-                        .arg(id)
-                        .arg(dt)
-                        .arg(n, 0, 'g', 3)
-                        .arg(kMaxSubsteps),
-                    id);
-    }
+    if (!(n <= kMaxSubsteps))
+        throw Error(stiffnessMessage(stiffest, dt, n), neurons_[size_t(stiffest)].id);
     return static_cast<int>(n);
+}
+
+StepInput Network::stepInput(int i, std::vector<const double*>& parents) const {
+    const Neuron& neuron = neurons_[size_t(i)];
+    parents.clear();
+    for (const Link& link : neuron.links)
+        parents.push_back(neurons_[size_t(link.from)].param.values.data());
+    StepInput in;
+    in.param = neuron.param.values.data();
+    in.links = neuron.links.data();
+    in.linkCount = int(neuron.links.size());
+    in.parentParams = parents.data();
+    return in;
+}
+
+QString Network::stiffnessMessage(int i, double dt, double n) const {
+    const Neuron& neuron = neurons_[size_t(i)];
+    std::vector<const double*> parents;
+    const StepInput in = stepInput(i, parents);
+    const QString need = QStringLiteral("it would need %1 RK4 sub-steps, more than %2")
+                             .arg(n, 0, 'g', 6)
+                             .arg(kMaxSubsteps);
+    const std::optional<StiffSetting> s = model_->stiffest(in, dt / kMaxSubsteps);
+    if (!s)
+        return QStringLiteral(
+                   "neuron '%1': its parameters are too stiff for a CPG step of %2 s "
+                   "(%3); lower alpha, beta, mu, b, the frequencies or the couplings")
+            .arg(neuron.id)
+            .arg(dt)
+            .arg(need);
+    const QString unit = s->unit.isEmpty() ? QString() : QStringLiteral(" ") + s->unit;
+    const QString of = s->link < 0
+                           ? QString()
+                           : QStringLiteral(" of the link from '%1'")
+                                 .arg(neurons_[size_t(neuron.links[size_t(s->link)].from)].id);
+    // rounded down to 4 digits, so that the value printed is allowed too (within the rounding
+    // error of the bound's arithmetic, far below substeps()'s tolerance of 1e-9 sub-steps)
+    double largest = s->largest * (1.0 + 1e-13);
+    if (largest > 0) {
+        const double unitDigit = std::pow(10.0, std::floor(std::log10(largest)) - 3);
+        largest = std::floor(largest / unitDigit) * unitDigit;
+    }
+    const QString bound = s->value < 0 ? QStringLiteral("at least %1").arg(-largest)
+                                       : QStringLiteral("at most %1").arg(largest);
+    return QStringLiteral("neuron '%1': %2 %3%4%5 is too %6 for the CPG step of %7 s (%8); %9%4")
+        .arg(neuron.id, s->name)
+        .arg(s->value)
+        .arg(unit, of, s->excess)
+        .arg(dt)
+        .arg(need, bound);
 }
 
 void Network::step(double dt) {

@@ -87,11 +87,13 @@ public:
     /// Network time [s]: the sum of the steps since building or reset().
     double time() const { return time_; }
     /// Advances the local neurons by `dt` seconds: RK4 in as many equal sub-steps as the
-    /// stiffest local neuron needs (Model::maxStep(); one for the phase model at the usual
-    /// control steps). Throws Error if dt <= 0, or naming the neuron when it would need more
-    /// than kMaxSubsteps.
+    /// stiffest local neuron needs (Model::maxStep(); one for the usual parameters at the
+    /// usual control steps). Throws Error if dt <= 0, or naming the neuron (as the subject)
+    /// when it would need more than kMaxSubsteps.
     void step(double dt);
-    /// The RK4 sub-steps step(dt) takes (NetworkSettings::substeps when set).
+    /// The RK4 sub-steps step(dt) takes (NetworkSettings::substeps when set). Throws Error
+    /// naming the neuron when one would need more than kMaxSubsteps, with the setting to
+    /// change and its largest value that works when the model can say (Model::stiffest()).
     int substeps(double dt) const;
     /// Back to the initial state (zero output), time 0, no measured angles.
     void reset();
@@ -175,6 +177,8 @@ public:
 
 private:
     void checkIndex(int i, const char* what) const;
+    StepInput stepInput(int i, std::vector<const double*>& parents) const;
+    QString stiffnessMessage(int i, double dt, double substeps) const;
     void checkParamValues(int i, const std::vector<double>& values) const;
     void checkLinkValues(const Link& link) const;
     void updateGaitTransition();

@@ -2,6 +2,7 @@
 
 #include "core/cpg/neuron.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace roombots::cpg {
@@ -10,6 +11,33 @@ namespace {
 
 // below this amplitude the feedback term uses 1 deg, so that it stays bounded near r = 0
 constexpr double kFeedbackMinAmplitude = kPi / 180.0;  // [rad]
+
+// the rates of a neuron that set its step [1/s] (see the header): h times each at most 1
+struct Rates {
+    double amplitude = 0;  // a_r: twice the double pole of (1.2)
+    double offset = 0;     // a_x: twice the double pole of (1.3)
+    double coupling = 0;   // 2 sum_j |w_ij| R_j + K: the phase's slope, with its parents'
+    double omega = 0;      // omega: how fast the phases turn relative to each other
+    double largest() const { return std::max({amplitude, offset, coupling, omega}); }
+};
+
+// 2 |w_ij| R_j of link l: its share of the coupling rate [1/s]
+double linkRate(const StepInput& in, int l) {
+    return 2.0 * std::abs(in.links[l].values[PhaseOscillatorModel::kWeight]) *
+           in.parentParams[l][PhaseOscillatorModel::kAmplitude];
+}
+
+Rates rates(const StepInput& in) {
+    const double* p = in.param;
+    Rates r;
+    r.amplitude = p[PhaseOscillatorModel::kAr];
+    r.offset = p[PhaseOscillatorModel::kAx];
+    r.coupling = p[PhaseOscillatorModel::kFeedbackGain];
+    for (int l = 0; l < in.linkCount; ++l)
+        r.coupling += linkRate(in, l);
+    r.omega = p[PhaseOscillatorModel::kFrequency];
+    return r;
+}
 
 // 2 pi frac(0.618... * index): well-spread, deterministic initial phases
 double initialPhase(int index) {
@@ -109,6 +137,60 @@ void PhaseOscillatorModel::derivative(const NeuronInput& in, const double* s, do
     d[kDr] = p[kAr] * (p[kAr] / 4.0 * (p[kAmplitude] - s[kR]) - s[kDr]);
     d[kX] = s[kDx];
     d[kDx] = p[kAx] * (p[kAx] / 4.0 * (p[kOffset] - s[kX]) - s[kDx]);
+}
+
+double PhaseOscillatorModel::maxStep(const StepInput& in) const {
+    const double rate = rates(in).largest();
+    return rate > 0.0 ? 1.0 / rate : std::numeric_limits<double>::infinity();
+}
+
+std::optional<StiffSetting> PhaseOscillatorModel::stiffest(const StepInput& in, double step) const {
+    const Rates r = rates(in);
+    const double budget = 1.0 / step;  // the largest rate that allows `step` [1/s]
+    const double rate = r.largest();
+    if (!(rate > budget))
+        return std::nullopt;
+    StiffSetting s;
+    if (rate == r.amplitude || rate == r.offset) {
+        const bool amplitude = rate == r.amplitude;
+        s.name = amplitude ? QStringLiteral("a_r") : QStringLiteral("a_x");
+        s.value = in.param[amplitude ? kAr : kAx];
+        s.largest = budget;
+    } else if (rate == r.omega) {
+        s.name = QStringLiteral("frequency");
+        s.value = r.omega / (2.0 * kPi);
+        s.largest = budget / (2.0 * kPi);
+        s.unit = QStringLiteral("Hz");
+        s.excess = QStringLiteral("fast");
+    } else {
+        // the largest share of the coupling rate, if lowering it alone can do
+        int link = -1;
+        double share = in.param[kFeedbackGain];
+        for (int l = 0; l < in.linkCount; ++l)
+            if (linkRate(in, l) > share) {
+                share = linkRate(in, l);
+                link = l;
+            }
+        const double room = budget - (r.coupling - share);  // [1/s]
+        if (!(room > 0.0)) {
+            s.name = QStringLiteral(
+                "coupling rate (2 sum |weight| x parent amplitude [rad], plus "
+                "feedback_gain)");
+            s.value = r.coupling;
+            s.largest = budget;
+            s.unit = QStringLiteral("1/s");
+        } else if (link < 0) {
+            s.name = QStringLiteral("feedback_gain");
+            s.value = in.param[kFeedbackGain];
+            s.largest = room;
+        } else {
+            s.name = QStringLiteral("weight");
+            s.link = link;
+            s.value = in.links[link].values[kWeight];
+            s.largest = room / (2.0 * in.parentParams[link][kAmplitude]);
+        }
+    }
+    return s;
 }
 
 double PhaseOscillatorModel::output(const double* param, const double* s) const {

@@ -26,6 +26,27 @@
 //
 // State layout: [phi, r, dr/dt, x, dx/dt]. Initial state: r = x = 0 (zero output, at rest),
 // phi = 2 pi frac(0.618... * index) to break the symmetry of identical neurons.
+//
+// Stiffness: the rates of neuron i are those of the filters (1.2), (1.3), a double pole at
+// -a_r / 2 and -a_x / 2; the slope of (1.1) in the phases, whose eigenvalues are at most
+// 2 sum_j |w_ij| R_j + K in magnitude (Gershgorin: its own sum_j w_ij r_j cos(.) and as much
+// again from its parents' rows; r_j <= R_j as the filters do not overshoot; K is the
+// feedback's while its servo follows, K |theta_m - Theta| / max(r, 1 deg) more while it is
+// off, which no setting bounds); and omega, at which the couplings and the feedback see the
+// phases turn (a lone phase is integrated exactly). Like the Hopf model's, the RK4 step h
+// keeps each rate times h about 1 or less:
+//
+//   h <= 1 / max(a_r, a_x, 2 sum_j |w_ij| R_j + K, omega)                                (1.5)
+//
+// which holds the filters' transient within 0.1% of R and X (z = h a / 2 <= 0.5) and a locking
+// pair's within 0.01 rad (RK4's factor per step 0.375 for e^-1 = 0.368). One 10-ms step
+// meets it up to a_r = a_x = 100, sum_j |w_ij| R_j = 50/s (K = 0) or 15.9 Hz. Past h lambda =
+// 1.6 the filters overshoot, past 2.785 RK4 is unstable: at 10 ms a_r = 600 grew to 1e10, then
+// NaN, and a pair with w = 300 locked 16 to 86 deg off its bias (at the RK4 map's spurious fixed
+// points, 2 w R = 314 to 942/s). maxStep() gives (1.5) and Network sub-steps the control step dt
+// to it; it refuses a neuron that would need more than kMaxSubsteps = 1000 sub-steps, naming
+// the setting and its largest value that works: a_r, a_x and 2 sum_j |w_ij| R_j + K at most
+// 1000 / dt, frequency at most 159 / dt Hz.
 
 #include "core/cpg/model.h"
 
@@ -62,6 +83,8 @@ public:
     const std::vector<ParamInfo>& linkParams() const override;
     void initialState(const double* param, int index, double* state) const override;
     void derivative(const NeuronInput& in, const double* state, double* dstate) const override;
+    double maxStep(const StepInput& in) const override;
+    std::optional<StiffSetting> stiffest(const StepInput& in, double step) const override;
     double output(const double* param, const double* state) const override;
     void normalize(double* state) const override;
     int linkStrengthIndex() const override { return kWeight; }
