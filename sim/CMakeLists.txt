@@ -10,9 +10,10 @@ target_sources(roombots_sim PRIVATE
   physics_model.h physics_model.cpp
   physics_world.h
   ode_world.h ode_world.cpp ode_engine.cpp
-  mujoco_engine.cpp
+  mujoco_model.h mujoco_model.cpp mujoco_engine.cpp
   warm_start.h warm_start.cpp
   simulation.h simulation.cpp
+  physics_checks.h physics_checks.cpp
   gait_evaluation.h gait_evaluation.cpp
   convergence.h convergence.cpp
   convergence_job.h convergence_job.cpp

@@ -1,68 +1,18 @@
-// The MuJoCo engine: the robot's MJCF model (exportMjcf, the same the exporter writes) compiled
-// in memory, stepped with the Roombots servo as a position actuator whose setpoint moves toward
-// the CPG's command at most the servo's speed limit.
+// The MuJoCo engine: the robot's MJCF model (sim/mujoco_model.h, the one the exporter writes)
+// stepped with the Roombots servo as ODE's hinge motor is: each step, the torques that bring
+// every hinge to its servo's velocity command within the step, each within the torque limit.
 #include "core/util/error.h"
 #include "sim/export/exporters.h"
+#include "sim/mujoco_model.h"
 #include "sim/physics_world.h"
 
 #include <mujoco/mujoco.h>
 
-#include <QCryptographicHash>
-#include <cstring>
-#include <list>
-#include <mutex>
+#include <cmath>
 
 namespace roombots::sim {
 
 namespace {
-
-// MuJoCo's warnings go to a log file in the working directory by default; a simulation reports
-// what matters itself (MujocoWorld::step)
-void ignoreWarning(const char*) {}
-
-struct ModelDeleter {
-    void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-using SharedModel = std::shared_ptr<const mjModel>;
-
-// The compiled models of the last few robots, by their MJCF text: an optimization simulates
-// one robot with many gaits, and the model (without the CPG) is the same for all. mjModel is
-// read-only while stepping, so simulations in parallel threads share it.
-SharedModel compiledModel(const QByteArray& xml) {
-    static std::mutex mutex;
-    static std::list<std::pair<QByteArray, SharedModel>> cache;  // most recent first
-    constexpr size_t kCached = 8;
-    const QByteArray key = QCryptographicHash::hash(xml, QCryptographicHash::Sha256);
-    std::lock_guard<std::mutex> lock(mutex);
-    static const bool once = [] {
-        mju_user_warning = ignoreWarning;
-        return true;
-    }();
-    Q_UNUSED(once);
-    for (auto it = cache.begin(); it != cache.end(); ++it)
-        if (it->first == key) {
-            cache.splice(cache.begin(), cache, it);
-            return cache.front().second;
-        }
-    // compiled from memory: a virtual file system holding the one file
-    auto vfs = std::make_unique<mjVFS>();
-    mj_defaultVFS(vfs.get());
-    const char* name = "roombots.xml";
-    if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0)
-        throw Error(QStringLiteral("MuJoCo: cannot hold the robot's model in memory"));
-    const int index = mj_findFileVFS(vfs.get(), name);
-    std::memcpy(vfs->filedata[index], xml.constData(), static_cast<size_t>(xml.size()));
-    char error[1000] = "";
-    mjModel* m = mj_loadXML(name, vfs.get(), error, sizeof error);
-    mj_deleteVFS(vfs.get());
-    if (!m)
-        throw Error(QStringLiteral("MuJoCo cannot compile the robot's model: %1")
-                        .arg(QString::fromLocal8Bit(error)));
-    cache.emplace_front(key, SharedModel(m, ModelDeleter()));
-    if (cache.size() > kCached)
-        cache.pop_back();
-    return cache.front().second;
-}
 
 class MujocoWorld final : public PhysicsWorld {
 public:
@@ -77,25 +27,31 @@ public:
     Eigen::Vector3d bodyVelocity(size_t b) const override { return velocity(b).tail<3>(); }
     Eigen::Vector3d bodySpin(size_t b) const override { return velocity(b).head<3>(); }
     void push(const Eigen::Vector3d& v) override;
+    void setForce(size_t b, const Eigen::Vector3d& f) override {
+        for (int k = 0; k < 3; ++k)
+            d_->xfrc_applied[6 * bodyId_[b] + k] = f[k];
+    }
 
 private:
     Eigen::Matrix<double, 6, 1> velocity(size_t b) const;
+    void setServoReferences(std::vector<ServoState>& servos);
+    bool holdSpeedLimits();
+    double reference(int i, double a) const;
 
-    SharedModel model_;
+    std::shared_ptr<const mjModel_> model_;
     const mjModel* m_ = nullptr;
     mjData* d_ = nullptr;
     const model::ServoSettings servo_;
-    double gain_ = 1;
-    std::vector<int> bodyId_;    // MuJoCo's body per body of the PhysicsModel
-    std::vector<int> qposAdr_;   // per joint: its qpos, -1 when rigid
-    std::vector<int> actuator_;  // per joint: its actuator, -1 when rigid
-    int rootDof_ = 0;            // the free joint's first dof
+    std::vector<int> bodyId_;      // MuJoCo's body per body of the PhysicsModel
+    std::vector<int> qposAdr_;     // per joint: its qpos, -1 when rigid
+    std::vector<int> jointOfDof_;  // per dof: the joint it turns, -1 for the root's
+    int rootDof_ = 0;              // the free joint's first dof
     int lastContacts_ = 0;
 };
 
 MujocoWorld::MujocoWorld(const PhysicsModel& model, const model::RobotConfig& config)
-    : servo_(config.servo), gain_(mujocoServoGain(config.servo)) {
-    model_ = compiledModel(exportMjcf(config));
+    : servo_(config.servo) {
+    model_ = mujocoModel(config);
     m_ = model_.get();
     // (the names first: a constructor that throws runs no destructor)
     auto id = [this](mjtObj type, const QString& name) {
@@ -108,14 +64,15 @@ MujocoWorld::MujocoWorld(const PhysicsModel& model, const model::RobotConfig& co
         bodyId_.push_back(id(mjOBJ_BODY, QStringLiteral("body%1").arg(b)));
     rootDof_ = m_->jnt_dofadr[id(mjOBJ_JOINT, QStringLiteral("root"))];
     qposAdr_.assign(model.joints.size(), -1);
-    actuator_.assign(model.joints.size(), -1);
+    jointOfDof_.assign(static_cast<size_t>(m_->nv), -1);
     for (size_t j = 0; j < model.joints.size(); ++j) {
         if (!model.isHinge(j))
             continue;
         const JointModel& jm = model.joints[j];
         const QString name = exportJointName(config.design, jm.module, jm.joint);
-        qposAdr_[j] = m_->jnt_qposadr[id(mjOBJ_JOINT, name)];
-        actuator_[j] = id(mjOBJ_ACTUATOR, name);
+        const int joint = id(mjOBJ_JOINT, name);
+        qposAdr_[j] = m_->jnt_qposadr[joint];
+        jointOfDof_[static_cast<size_t>(m_->jnt_dofadr[joint])] = static_cast<int>(j);
     }
     d_ = mj_makeData(m_);
     if (!d_)
@@ -123,15 +80,69 @@ MujocoWorld::MujocoWorld(const PhysicsModel& model, const model::RobotConfig& co
     mj_forward(m_, d_);
 }
 
-void MujocoWorld::step(std::vector<ServoState>& servos) {
+// The servos as ODE's hinge motors are: velocity constraints with a torque limit, solved with
+// the contacts. Each hinge carries MuJoCo's dry friction (frictionloss = the torque limit), a
+// constraint row that holds the dof's acceleration at a reference within the force bound; the
+// reference is MuJoCo's own (zero velocity) until mj_step1 has computed it, then this sets it
+// to the acceleration that brings the joint to the servo's velocity command u within the step:
+// (u - v) / h. mj_step2's stages then solve every constraint with it.
+// The reference of servo row i for the acceleration a wanted of its dof. A soft constraint of
+// impedance d reaches (1 - d) a0 + d aref, a0 the dof's acceleration without constraints
+// (qacc_smooth, known once mj_fwdAcceleration ran): so aref = (a - (1 - d) a0) / d.
+double MujocoWorld::reference(int i, double a) const {
+    const double d = d_->efc_KBIP[4 * i + 2];
+    return (a - (1 - d) * d_->qacc_smooth[d_->efc_id[i]]) / d;
+}
+
+void MujocoWorld::setServoReferences(std::vector<ServoState>& servos) {
     const double h = m_->opt.timestep;
-    // the setpoint: where the servo's velocity command takes the joint in 1 / gain seconds,
-    // so it moves toward the CPG's command at most the speed limit
-    for (size_t j = 0; j < servos.size(); ++j)
-        if (actuator_[j] >= 0)
-            d_->ctrl[actuator_[j]] =
-                d_->qpos[qposAdr_[j]] + servoVelocity(servos[j], servo_, h) / gain_;
-    mj_step(m_, d_);
+    for (int i = d_->ne; i < d_->ne + d_->nf; ++i) {
+        if (d_->efc_type[i] != mjCNSTR_FRICTION_DOF)
+            continue;
+        const int dof = d_->efc_id[i];
+        const int j = jointOfDof_[static_cast<size_t>(dof)];
+        if (j < 0)
+            continue;
+        const double command = servoVelocity(servos[static_cast<size_t>(j)], servo_, h);
+        d_->efc_aref[i] = reference(i, (command - d_->qvel[dof]) / h);
+        d_->efc_frictionloss[i] = servo_.maxTorque;
+    }
+}
+
+// A servo whose joint the solution takes beyond the speed limit (a load overran it) is held at
+// the limit by its gearbox: its reference becomes the limit's, its bound the braking torque
+// (servoOverrun). Whether any did; the constraints are then solved again.
+bool MujocoWorld::holdSpeedLimits() {
+    const double h = m_->opt.timestep;
+    bool changed = false;
+    for (int i = d_->ne; i < d_->ne + d_->nf; ++i) {
+        if (d_->efc_type[i] != mjCNSTR_FRICTION_DOF)
+            continue;
+        const int dof = d_->efc_id[i];
+        if (jointOfDof_[static_cast<size_t>(dof)] < 0)
+            continue;
+        const double next = d_->qvel[dof] + h * d_->qacc[dof];
+        if (servoOverrun(servo_, next)) {
+            d_->efc_aref[i] =
+                reference(i, (std::copysign(servo_.maxSpeed, next) - d_->qvel[dof]) / h);
+            d_->efc_frictionloss[i] = servo_.brakeTorque;
+            changed = true;
+        }
+    }
+    return changed;
+}
+
+void MujocoWorld::step(std::vector<ServoState>& servos) {
+    mj_step1(m_, d_);
+    // mj_step2's stages, with the servos' speed limits held within the step
+    mj_fwdActuation(m_, d_);
+    mj_fwdAcceleration(m_, d_);
+    setServoReferences(servos);
+    mj_fwdConstraint(m_, d_);
+    if (holdSpeedLimits())
+        mj_fwdConstraint(m_, d_);
+    mj_checkAcc(m_, d_);
+    mj_Euler(m_, d_);
     // MuJoCo resets a simulation whose accelerations turn bad, and drops contacts beyond
     // its buffers: either ends this one
     if (d_->warning[mjWARN_BADQACC].number > 0)

@@ -12,6 +12,7 @@
 #include <ode/ode.h>
 
 #include <QtGlobal>
+#include <array>
 #include <cmath>
 #include <optional>
 
@@ -83,8 +84,22 @@ public:
         return vectorFromOde(dBodyGetAngularVel(bodies_[b]));
     }
     void push(const Eigen::Vector3d& v) override;
+    void setForce(size_t b, const Eigen::Vector3d& f) override {
+        forces_.resize(bodies_.size(), Eigen::Vector3d::Zero());
+        forces_[b] = f;
+    }
 
 private:
+    // the state a step starts from, to take it again
+    struct Snapshot {
+        std::vector<std::array<double, 13>> bodies;  // position, quaternion, velocities
+        HingeWarmStart::Held warmStart;
+        quint32 seed = 0;
+    };
+    Snapshot snapshot() const;
+    void restore(const Snapshot& s);
+    // forces, contacts and one physics step with the hinges' motors as set
+    void advance();
     double reach(dGeomID g) const;
     void addContact(const dContactGeom& g, dBodyID a, dBodyID b, double weight = 1.0);
     void collide();
@@ -95,6 +110,7 @@ private:
     dJointGroupID contacts_ = nullptr;
     dGeomID ground_ = nullptr;
     std::vector<dBodyID> bodies_;
+    std::vector<Eigen::Vector3d> forces_;        // applied every step (setForce), per body
     std::vector<dJointID> hinges_;               // per joint; null where it is rigid
     std::vector<double> rawAngles_;              // last hinge angles from ODE, for unwrapping
     std::unique_ptr<HingeWarmStart> warmStart_;  // QuickStep only: the exact solver needs none
@@ -102,6 +118,7 @@ private:
     std::vector<Proxy> proxies_;                 // cube spheres (collide with each other)
     std::vector<std::pair<size_t, size_t>> proxyPairs_;  // the pairs that may collide
     double friction_ = 1.0;
+    double frictionCreep_ = model::kFrictionCreep;  // [m/(s N)]
     double softErp_ = 0, softCfm_ = 0;
     double timeStep_ = 0.001;  // [s]
     double gravity_ = 9.81;    // [m/s^2]
@@ -116,6 +133,7 @@ OdeWorld::OdeWorld(const PhysicsModel& model, const model::RobotConfig& config)
     odeRandomSeed = 0;
     const model::SimulationSettings& s = config.simulation;
     friction_ = s.friction;
+    frictionCreep_ = s.frictionCreep;
     timeStep_ = s.timeStep;
     gravity_ = s.gravity;
     exactSolver_ = s.solver == model::Solver::Exact;
@@ -197,9 +215,9 @@ void OdeWorld::addContact(const dContactGeom& g, dBodyID a, dBodyID b, double we
     c.surface.mode |= dContactSoftERP | dContactSoftCFM;
     c.surface.soft_erp = softErp_;  // k h / (k h + c): the same for k and c scaled alike
     c.surface.soft_cfm = softCfm_ / weight;
-    // friction's compliance (kFrictionSlip), scaled like the spring
+    // friction's compliance (friction_creep: ODE's force-dependent slip), scaled like the spring
     c.surface.mode |= dContactSlip1 | dContactSlip2;
-    c.surface.slip1 = c.surface.slip2 = kFrictionSlip / weight;
+    c.surface.slip1 = c.surface.slip2 = frictionCreep_ / weight;
     c.geom = g;
     const double depth = g.depth - kContactSurfaceLayer;
     if (depth < 0) {
@@ -256,23 +274,56 @@ void OdeWorld::collide() {
     lastContacts_ = contacts;
 }
 
+void OdeWorld::advance() {
+    for (size_t b = 0; b < forces_.size(); ++b)
+        if (!forces_[b].isZero())
+            dBodyAddForce(bodies_[b], forces_[b].x(), forces_[b].y(), forces_[b].z());
+    collide();
+    if (exactSolver_) {
+        dWorldStep(world_, timeStep_);
+    } else {
+        warmStart_->apply();
+        dWorldQuickStep(world_, timeStep_);
+        warmStart_->update();
+    }
+    dJointGroupEmpty(contacts_);
+}
+
 void OdeWorld::step(std::vector<ServoState>& servos) {
     try {
         // the servos: the hinge motors' velocity, with the P (or PID) loop at the physics rate
         // like Webots'
         for (size_t j = 0; j < servos.size(); ++j)
-            if (hinges_[j])
+            if (hinges_[j]) {
+                dJointSetHingeParam(hinges_[j], dParamFMax, servo_.maxTorque);
                 dJointSetHingeParam(hinges_[j], dParamVel,
                                     servoVelocity(servos[j], servo_, timeStep_));
-        collide();
-        if (exactSolver_) {
-            dWorldStep(world_, timeStep_);
-        } else {
-            warmStart_->apply();
-            dWorldQuickStep(world_, timeStep_);
-            warmStart_->update();
+            }
+        // a servo whose joint the step takes beyond the speed limit (a load overran it) is held
+        // at the limit by its gearbox (servoOverrun): the step is taken again from the same
+        // state with those motors at the limit and the braking torque, as MuJoCo's solver is
+        // asked again (mujoco_engine.cpp)
+        std::optional<Snapshot> before;
+        if (servo_.brakeTorque > servo_.maxTorque)
+            before = snapshot();
+        advance();
+        if (before) {
+            std::vector<std::pair<size_t, double>> overrun;
+            for (size_t j = 0; j < servos.size(); ++j)
+                if (hinges_[j]) {
+                    const double rate = dJointGetHingeAngleRate(hinges_[j]);
+                    if (servoOverrun(servo_, rate))
+                        overrun.emplace_back(j, std::copysign(servo_.maxSpeed, rate));
+                }
+            if (!overrun.empty()) {
+                restore(*before);
+                for (const auto& [j, limit] : overrun) {
+                    dJointSetHingeParam(hinges_[j], dParamFMax, servo_.brakeTorque);
+                    dJointSetHingeParam(hinges_[j], dParamVel, limit);
+                }
+                advance();
+            }
         }
-        dJointGroupEmpty(contacts_);
         for (size_t j = 0; j < servos.size(); ++j) {
             if (!hinges_[j])
                 continue;
@@ -285,6 +336,36 @@ void OdeWorld::step(std::vector<ServoState>& servos) {
         broken_ = true;
         throw;
     }
+}
+
+OdeWorld::Snapshot OdeWorld::snapshot() const {
+    Snapshot s;
+    for (dBodyID b : bodies_) {
+        const dReal* p = dBodyGetPosition(b);
+        const dReal* q = dBodyGetQuaternion(b);
+        const dReal* v = dBodyGetLinearVel(b);
+        const dReal* w = dBodyGetAngularVel(b);
+        s.bodies.push_back(
+            {{p[0], p[1], p[2], q[0], q[1], q[2], q[3], v[0], v[1], v[2], w[0], w[1], w[2]}});
+    }
+    if (warmStart_)
+        s.warmStart = warmStart_->held();
+    s.seed = odeRandomSeed;
+    return s;
+}
+
+void OdeWorld::restore(const Snapshot& s) {
+    for (size_t i = 0; i < bodies_.size(); ++i) {
+        const std::array<double, 13>& x = s.bodies[i];
+        dBodySetPosition(bodies_[i], x[0], x[1], x[2]);
+        const dQuaternion q = {x[3], x[4], x[5], x[6]};
+        dBodySetQuaternion(bodies_[i], q);
+        dBodySetLinearVel(bodies_[i], x[7], x[8], x[9]);
+        dBodySetAngularVel(bodies_[i], x[10], x[11], x[12]);
+    }
+    if (warmStart_)
+        warmStart_->restore(s.warmStart);
+    odeRandomSeed = s.seed;
 }
 
 Eigen::Isometry3d OdeWorld::bodyPose(size_t b) const {

@@ -15,16 +15,6 @@ namespace roombots::sim {
 /// Depth a contact may reach before its spring pushes (ODE's contact surface layer) [m].
 constexpr double kContactSurfaceLayer = 1e-4;
 
-/// Friction's tangential compliance, ODE's force-dependent slip: a sticking contact creeps at
-/// 0.1 mm/s per newton of friction it holds (a quadruped's foot, holding a few newtons through
-/// a stance of a second, creeps a millimetre or less) [m/(s N)]. Rigid Coulomb friction on the
-/// several contacts of a part is indeterminate (any split of the friction among them solves
-/// it), so what the solver found depended on its iterations, its relaxation and the time step:
-/// the 0.25-Hz quadruped gait walked 1.86, 1.72 and 1.65 m at 1, 0.5 and 0.25 ms (160
-/// iterations). Compliant, friction has one solution, as in MuJoCo's soft constraints: 2.02,
-/// 2.01 and 1.96 m (40 iterations).
-constexpr double kFrictionSlip = 1e-4;
-
 /// The contact spring (contactStiffness k) and damper (contactDamping c) of s as ODE's soft
 /// ERP and CFM at its time step h: erp = h k / (h k + c), cfm = 1 / (h k + c).
 struct ContactSoftness {

@@ -8,6 +8,7 @@
 #include "sim/physics_model.h"
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -27,6 +28,13 @@ struct ServoState {
 /// the speed limit. Both engines' servos follow it.
 double servoVelocity(ServoState& servo, const model::ServoSettings& settings, double dt);
 
+/// The servo's speed limit is the joint's: a load that drives the joint faster than max_speed
+/// meets the servo's gearbox, which holds it at max_speed with up to brake_torque (its motor
+/// drives with up to max_torque only). Whether velocity [rad/s] is beyond the limit.
+inline bool servoOverrun(const model::ServoSettings& settings, double velocity) {
+    return settings.brakeTorque > settings.maxTorque &&
+           std::abs(velocity) > settings.maxSpeed * (1 + 1e-9);
+}
 class PhysicsWorld {
 public:
     virtual ~PhysicsWorld() = default;
@@ -47,6 +55,8 @@ public:
     virtual Eigen::Vector3d bodySpin(size_t b) const = 0;
     /// Adds the velocity v [m/s] to every body.
     virtual void push(const Eigen::Vector3d& v) = 0;
+    /// Applies the force f [N] at body b's centre of mass in every step from now on (zero: none).
+    virtual void setForce(size_t b, const Eigen::Vector3d& f) = 0;
 };
 
 /// The world of model (compiled from config's design) in config's engine. Throws

@@ -51,6 +51,22 @@ void HingeWarmStart::update() {
     }
 }
 
+HingeWarmStart::Held HingeWarmStart::held() const {
+    Held h;
+    for (const Hinge& hinge : hinges_) {
+        h.force.push_back(hinge.force);
+        h.torque.push_back(hinge.torque);
+    }
+    return h;
+}
+
+void HingeWarmStart::restore(const Held& held) {
+    for (size_t i = 0; i < hinges_.size() && i < held.force.size(); ++i) {
+        hinges_[i].force = held.force[i];
+        hinges_[i].torque = held.torque[i];
+    }
+}
+
 Eigen::Vector3d HingeWarmStart::force(size_t i) const {
     return hinges_[i].rotation1 * hinges_[i].force;
 }

@@ -36,6 +36,13 @@ public:
     /// reported as the hinges' feedback, to the held forces.
     void update();
 
+    /// What apply() adds, to take a step again from the same state (held(), restore()).
+    struct Held {
+        std::vector<Eigen::Vector3d> force, torque;
+    };
+    Held held() const;
+    void restore(const Held& held);
+
     /// The force hinge i holds on its first body, in the world [N], and its torque about the
     /// hinge's anchor, perpendicular to the hinge axis [N m]: what the hinge's rows carried
     /// during the last step.

@@ -83,6 +83,8 @@ SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& set
               QString());
     addNumber(tr("Contact damping [N s/m]"), &SimulationSettings::contactDamping, 1, 0, 1e7, 1,
               QString());
+    addNumber(tr("Friction creep [mm/s per N]"), &SimulationSettings::frictionCreep, 1e3, 0, 1e3, 3,
+              tr("How fast a sticking contact creeps per newton of friction it holds"));
 
     cpg_ = new QComboBox(this);
     cpg_->addItem(tr("One network for the robot"), static_cast<int>(model::CpgMode::Central));

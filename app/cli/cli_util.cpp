@@ -90,7 +90,7 @@ QCommandLineOption engineOption() {
     return QCommandLineOption(
         QStringLiteral("engine"),
         QStringLiteral("Physics engine: ode (the report's) or mujoco (its step is the "
-                       "file's mujoco_time_step, 2 ms by default). Default: the file's engine."),
+                       "file's mujoco_time_step, 1 ms by default). Default: the file's engine."),
         QStringLiteral("NAME"));
 }
 

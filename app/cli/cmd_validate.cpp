@@ -3,6 +3,7 @@
 #include "app/cli/commands.h"
 #include "core/model/config_xml.h"
 #include "sim/gait_evaluation.h"
+#include "sim/mujoco_model.h"
 
 namespace roombots::cli {
 
@@ -46,8 +47,51 @@ int runValidate(const QStringList& args) {
                       << "\n";
                 continue;
             }
+            // what MuJoCo cannot represent: contacts stiffer than its explicit step integrates
+            const model::SimulationSettings& sim = r.config->simulation;
+            if (sim.engine == model::Engine::Mujoco) {
+                try {
+                    const sim::MujocoContactLimits limits = sim::mujocoContactLimits(*r.config);
+                    QStringList over;
+                    if (sim.contactStiffness > limits.stiffness)
+                        over << QStringLiteral("contact_stiffness %1 N/m (at most %2)")
+                                    .arg(sim.contactStiffness)
+                                    .arg(limits.stiffness, 0, 'g', 3);
+                    if (sim.contactDamping > limits.damping)
+                        over << QStringLiteral("contact_damping %1 N s/m (at most %2)")
+                                    .arg(sim.contactDamping)
+                                    .arg(limits.damping, 0, 'g', 3);
+                    if (!over.isEmpty())
+                        err() << r.at(QStringLiteral("<simulation>"),
+                                      QStringLiteral(
+                                          "warning: MuJoCo at mujoco_time_step %1 ms cannot "
+                                          "integrate %2 on its lightest body (part %3): its "
+                                          "contacts there are that much softer; a smaller "
+                                          "mujoco_time_step represents more")
+                                          .arg(sim.mujocoTimeStep * 1e3)
+                                          .arg(over.join(QStringLiteral(" and ")))
+                                          .arg(limits.body))
+                                     .toString()
+                              << "\n";
+                    if (sim.frictionCreep > limits.creep)
+                        err() << r.at(QStringLiteral("<simulation>"),
+                                      QStringLiteral("warning: MuJoCo's contacts creep %1 m/s "
+                                                     "per N at most here; the file's "
+                                                     "friction_creep %2 is taken as that")
+                                          .arg(limits.creep, 0, 'g', 3)
+                                          .arg(sim.frictionCreep))
+                                     .toString()
+                              << "\n";
+                } catch (const Error& e) {
+                    allValid = false;
+                    err() << r.at(QStringLiteral("<simulation>"), e.message()).toString() << "\n";
+                    continue;
+                }
+            }
+            err().flush();
             if (!parser.isSet(quiet))
                 out() << file << ": valid\n";
+            out().flush();
         } else {
             allValid = false;
             err() << r.errorText() << "\n";

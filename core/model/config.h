@@ -27,9 +27,9 @@ enum class CpgMode { Central, Distributed };
 /// The physics engine a simulation runs in: ODE (the report's, the default) or MuJoCo.
 enum class Engine { Ode, Mujoco };
 
-/// MuJoCo's default physics step [s]: the report's gaits walk within 5% of their distance at
-/// 0.25 ms there (docs/simulation.md, "Engines").
-constexpr double kMujocoTimeStep = 0.002;
+/// MuJoCo's default physics step [s]: the coarsest at which its contacts catch a module dropped
+/// from 30 cm within 2 mm (docs/simulation.md, "Analytic cases").
+constexpr double kMujocoTimeStep = 0.001;
 
 /// The names of a closed choice in the configuration file and on the command line; the enums
 /// are converted to and from text there only.
@@ -86,6 +86,9 @@ QStringList choiceNames() {
     return names;
 }
 
+/// The default friction creep [m/(s N)] (SimulationSettings::frictionCreep).
+inline constexpr double kFrictionCreep = 1e-4;
+
 /// The longest a robot is given to come to rest before its gait starts (settle_time="auto") [s].
 inline constexpr double kMaxRestTime = 3.0;
 
@@ -111,6 +114,10 @@ struct SimulationSettings {
     IdleJoints idleJoints = IdleJoints::Servo;
     double contactStiffness = 1e5;  ///< ground and part contacts as springs [N/m]
     double contactDamping = 750;    ///< and dampers [N s/m]
+    /// How fast a sticking contact creeps per newton of friction it holds [m/(s N)]: friction's
+    /// compliance (file: friction_creep). Rigid Coulomb friction on the several contacts of a
+    /// part is indeterminate; compliant, it has one solution (docs/simulation.md).
+    double frictionCreep = kFrictionCreep;
     /// Runs per gait evaluation, from starts turned 360/trials degrees apart about the
     /// vertical; the evaluation's distance is their mean. Many gaits are chaotic (a tiny change
     /// of the start changes the distance of one run a lot); the mean is what converges.
@@ -131,8 +138,9 @@ struct SimulationSettings {
                a.settleAuto == b.settleAuto && a.gravity == b.gravity && a.friction == b.friction &&
                a.solver == b.solver && a.solverIterations == b.solverIterations &&
                a.idleJoints == b.idleJoints && a.contactStiffness == b.contactStiffness &&
-               a.contactDamping == b.contactDamping && a.trials == b.trials && a.cpg == b.cpg &&
-               a.busDelay == b.busDelay && a.busLoss == b.busLoss && a.busSeed == b.busSeed;
+               a.contactDamping == b.contactDamping && a.frictionCreep == b.frictionCreep &&
+               a.trials == b.trials && a.cpg == b.cpg && a.busDelay == b.busDelay &&
+               a.busLoss == b.busLoss && a.busSeed == b.busSeed;
     }
 };
 
@@ -166,6 +174,9 @@ inline QStringList simulationSettingsProblems(const SimulationSettings& s) {
     return problems;
 }
 
+/// The default brake_torque of a servo [N m] (ServoSettings::brakeTorque).
+constexpr double kServoBrakeTorque = 30.0;
+
 /// Servo settings, the same for every joint.
 struct ServoSettings {
     ServoController controller = ServoController::P;  ///< file: "p" (like Webots) or "pid"
@@ -174,10 +185,16 @@ struct ServoSettings {
     double kd = 0.0;                   ///< derivative gain [1] (pid only)
     double maxSpeed = kServoMaxSpeed;  ///< speed limit [rad/s]
     double maxTorque = 5.0;            ///< torque limit [N m]; not published for Roombots
+    /// The most torque with which the servo's gearbox holds its joint at max_speed when a load
+    /// drives it faster [N m]: the speed limit is the joint's, not only the motor's (a leg
+    /// pushed by the robot's weight does not outrun it). Not published for Roombots; file:
+    /// brake_torque (at most max_torque: no such hold).
+    double brakeTorque = kServoBrakeTorque;
 
     friend bool operator==(const ServoSettings& a, const ServoSettings& b) {
         return a.controller == b.controller && a.kp == b.kp && a.ki == b.ki && a.kd == b.kd &&
-               a.maxSpeed == b.maxSpeed && a.maxTorque == b.maxTorque;
+               a.maxSpeed == b.maxSpeed && a.maxTorque == b.maxTorque &&
+               a.brakeTorque == b.brakeTorque;
     }
 };
 

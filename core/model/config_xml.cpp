@@ -699,11 +699,11 @@ struct Reader {
 
 void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     checkChildren(ctx, n, {});
-    Attributes a(
-        ctx, n,
-        {"duration", "time_step", "control_step", "settle_time", "gravity", "friction", "solver",
-         "solver_iterations", "idle_joints", "contact_stiffness", "contact_damping", "trials",
-         "cpg", "bus_delay", "bus_loss", "bus_seed", "engine", "mujoco_time_step"});
+    Attributes a(ctx, n,
+                 {"duration", "time_step", "control_step", "settle_time", "gravity", "friction",
+                  "solver", "solver_iterations", "idle_joints", "contact_stiffness",
+                  "contact_damping", "friction_creep", "trials", "cpg", "bus_delay", "bus_loss",
+                  "bus_seed", "engine", "mujoco_time_step"});
     s.engine = a.choice("engine", s.engine);
     s.mujocoTimeStep = a.number("mujoco_time_step", s.mujocoTimeStep, 1e-5, 0.1);
     s.duration = a.number("duration", s.duration, 1e-3, 1e5);
@@ -724,6 +724,7 @@ void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     s.idleJoints = a.choice("idle_joints", s.idleJoints);
     s.contactStiffness = a.number("contact_stiffness", s.contactStiffness, 1, 1e9);
     s.contactDamping = a.number("contact_damping", s.contactDamping, 0, 1e7);
+    s.frictionCreep = a.number("friction_creep", s.frictionCreep, 0, 1);
     s.trials = static_cast<int>(a.integer("trials", s.trials, 1, 1000));
     s.cpg = a.choice("cpg", s.cpg);
     s.busDelay = a.number("bus_delay", s.busDelay, 0, 10);
@@ -735,13 +736,15 @@ void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
 
 void readServo(Context& ctx, const Node& n, ServoSettings& s) {
     checkChildren(ctx, n, {});
-    Attributes a(ctx, n, {"controller", "kp", "ki", "kd", "max_speed", "max_torque"});
+    Attributes a(ctx, n,
+                 {"controller", "kp", "ki", "kd", "max_speed", "max_torque", "brake_torque"});
     s.controller = a.choice("controller", s.controller);
     s.kp = a.number("kp", s.kp, 0, 1e6);
     s.ki = a.number("ki", s.ki, 0, 1e6);
     s.kd = a.number("kd", s.kd, 0, 1e6);
     s.maxSpeed = a.number("max_speed", s.maxSpeed, 1e-3, 1e3);
     s.maxTorque = a.number("max_torque", s.maxTorque, 1e-3, 1e4);
+    s.brakeTorque = a.number("brake_torque", s.brakeTorque, 1e-3, 1e4);
 }
 
 void readOptimizer(Context& ctx, const Node& n, OptimizerSpec& o) {
@@ -895,6 +898,11 @@ ConfigReadResult parseConfig(const QByteArray& data, const QString& fileName) {
         result.places[id] = {fileName, node->line, node->column, QString()};
     if (const Node* rootModule = tree ? firstChild(*tree, "module") : nullptr)
         result.places[QString()] = {fileName, rootModule->line, rootModule->column, QString()};
+    if (const Node* parameter = firstChild(root, "parameter"))
+        for (const char* element : {"simulation", "servo"})
+            if (const Node* s = firstChild(*parameter, element))
+                result.places[QStringLiteral("<%1>").arg(QLatin1String(element))] = {
+                    fileName, s->line, s->column, QString()};
     result.config = std::move(config);
     return result;
 }
@@ -1056,6 +1064,8 @@ QByteArray writeConfig(const RobotConfig& config) {
     w.writeAttribute(QStringLiteral("idle_joints"), choiceName(s.idleJoints));
     w.writeAttribute(QStringLiteral("contact_stiffness"), num(s.contactStiffness));
     w.writeAttribute(QStringLiteral("contact_damping"), num(s.contactDamping));
+    if (s.frictionCreep != kFrictionCreep)
+        w.writeAttribute(QStringLiteral("friction_creep"), num(s.frictionCreep));
     w.writeAttribute(QStringLiteral("trials"), QString::number(s.trials));
     if (s.cpg != CpgMode::Central) {
         w.writeAttribute(QStringLiteral("cpg"), choiceName(s.cpg));
@@ -1075,6 +1085,8 @@ QByteArray writeConfig(const RobotConfig& config) {
     w.writeAttribute(QStringLiteral("kd"), num(v.kd));
     w.writeAttribute(QStringLiteral("max_speed"), num(v.maxSpeed));
     w.writeAttribute(QStringLiteral("max_torque"), num(v.maxTorque));
+    if (v.brakeTorque != kServoBrakeTorque)
+        w.writeAttribute(QStringLiteral("brake_torque"), num(v.brakeTorque));
     w.writeEndElement();
 
     const OptimizerSpec& o = config.optimizer;

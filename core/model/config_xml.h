@@ -26,7 +26,8 @@ struct ConfigReadResult {
     std::optional<RobotConfig> config;
     std::vector<Diagnostic> errors;
     /// Where each module and neuron of a config read is in the file (by id; "" for the root
-    /// module), so a later check can point at it.
+    /// module; "<simulation>" and "<servo>" for those elements, where the file has them), so a
+    /// later check can point at it.
     std::map<QString, Diagnostic> places;
     /// All errors, one "file:line:column: message" per line.
     QString errorText() const;

@@ -1,6 +1,7 @@
 // MJCF writer: the model the MuJoCo engine simulates (floor, nested bodies with hinges, part
 // meshes and cube proxies, position actuators for the servos).
 #include "sim/export/exporters.h"
+#include "sim/mujoco_model.h"
 #include "sim/simulation.h"
 
 #include <QXmlStreamWriter>
@@ -27,21 +28,33 @@ QString quat(const Eigen::Matrix3d& r) {
 
 }  // namespace
 
-double mujocoServoGain(const model::ServoSettings& servo) {
-    return servo.kp > 0 ? servo.kp : 1.0;
-}
-
-double mujocoServoDamping(const model::ServoSettings& servo) {
-    return kMujocoServoStiffness * servo.maxTorque / servo.maxSpeed;
-}
-
 QByteArray exportMjcf(const model::RobotConfig& config) {
+    const MujocoContactMap contacts = mujocoContactParameters(config);
+    return mjcfText(config, &contacts);
+}
+
+QByteArray mjcfText(const model::RobotConfig& config,
+                    const std::map<QString, MujocoContact>* contacts) {
     const model::RobotDesign& design = config.design;
     const model::ServoSettings& servo = config.servo;
     const model::SimulationSettings& sim = config.simulation;
     const PhysicsModel pm = PhysicsModel::build(design, rigidJoints(config));
     const BodyTree tree = bodyTree(pm);
-    const double kv = mujocoServoDamping(servo), gain = mujocoServoGain(servo);
+    // a contact's solref and solimp: the mapped ones, or the file's spring and damper (direct
+    // form) before the mapping
+    auto contactOf = [&](const QString& name) {
+        MujocoContact c{sim.contactStiffness, sim.contactDamping, kMujocoMaxImpedance};
+        if (contacts) {
+            const auto it = contacts->find(name);
+            if (it != contacts->end())
+                c = it->second;
+        }
+        return c;
+    };
+    auto solref = [](const MujocoContact& c) {
+        return QStringLiteral("%1 %2").arg(num(-c.stiffness), num(-c.damping));
+    };
+    auto solimp = [](double d) { return QStringLiteral("%1 %1 0.001 0.5 2").arg(num(d)); };
 
     QByteArray bytes;
     QXmlStreamWriter xml(&bytes);
@@ -62,14 +75,20 @@ QByteArray exportMjcf(const model::RobotConfig& config) {
             "     convex hull of points on each part's surface; the part is convex) and cubes of\n"
             "     different modules with each other through proxy spheres (the explicit pairs);\n"
             "     mass and inertia are the exact ones of the parts.\n"
-            "     Servos: torque = kv (v - velocity), at most max_torque, with v the Roombots\n"
-            "     servo's velocity command (kp (target - angle), at most max_speed): a position\n"
-            "     actuator with a velocity term, gain g kv (g = %2 /s), kv = %3 N m s/rad. The\n"
-            "     simulation sets each actuator's control to angle + v / g, so the setpoint moves\n"
-            "     toward the command at most max_speed; a control equal to the target gives the\n"
-            "     servo without its speed limit. Each hinge has the servo's gearbox inertia as\n"
-            "     armature (%4 kg m^2). ")
-            .arg(config.name, num(gain), num(kv), num(kMujocoServoArmature)));
+            "     Contacts: an elliptic (Coulomb) cone; solref in MuJoCo's direct form, the\n"
+            "     file's spring and damper per contact divided by the contact's effective mass\n"
+            "     (MuJoCo's body_invweight0), at most what the time step integrates; solimp's\n"
+            "     impedance such that a sticking contact creeps as the file's friction_creep.\n"
+            "     Servos: each hinge's dry friction (frictionloss = max_torque) is its servo, a\n"
+            "     velocity constraint within the torque limit as ODE's hinge motor is: Roombots\n"
+            "     Studio sets the constraint's reference every step (between mj_step1 and\n"
+            "     mj_step2, efc_aref) to the acceleration that brings the joint to the servo's\n"
+            "     velocity command (kp (target - angle), at most max_speed; %2) within the step.\n"
+            "     Without it the joints hold still up to max_torque. ")
+            .arg(config.name,
+                 servo.controller == model::ServoController::Pid
+                     ? QStringLiteral("a PID here")
+                     : QStringLiteral("kp = ") + num(servo.kp) + QStringLiteral(" /s")));
     xml.writeStartElement(QStringLiteral("mujoco"));
     xml.writeAttribute(QStringLiteral("model"),
                        config.name.isEmpty() ? QStringLiteral("roombots") : config.name);
@@ -93,10 +112,15 @@ QByteArray exportMjcf(const model::RobotConfig& config) {
                        QString::number(std::max(200000, 20 * njmax * nv)));
     xml.writeStartElement(QStringLiteral("default"));
     xml.writeEmptyElement(QStringLiteral("geom"));
-    xml.writeAttribute(QStringLiteral("friction"),
-                       num(sim.friction) + QStringLiteral(" 0.005 0.0001"));
-    xml.writeAttribute(QStringLiteral("solref"), QLatin1String(kMujocoContactSolref));
+    xml.writeAttribute(QStringLiteral("friction"), num(sim.friction) + QStringLiteral(" 0 0"));
+    xml.writeAttribute(QStringLiteral("condim"), QStringLiteral("3"));
     xml.writeEndElement();  // default
+    // the file's friction creep, for the contact mapping (sim/mujoco_model.h)
+    xml.writeStartElement(QStringLiteral("custom"));
+    xml.writeEmptyElement(QStringLiteral("numeric"));
+    xml.writeAttribute(QStringLiteral("name"), QLatin1String(kMjcfFrictionCreep));
+    xml.writeAttribute(QStringLiteral("data"), num(sim.frictionCreep));
+    xml.writeEndElement();  // custom
 
     // one convex mesh per part kind, in the module's rest frame
     xml.writeStartElement(QStringLiteral("asset"));
@@ -158,7 +182,9 @@ QByteArray exportMjcf(const model::RobotConfig& config) {
             xml.writeAttribute(QStringLiteral("pos"), vec(jm.anchor - com));
             xml.writeAttribute(QStringLiteral("axis"), vec(treeJointAxis(pm, tree, j)));
             xml.writeAttribute(QStringLiteral("ref"), num(jm.initialAngle));
-            xml.writeAttribute(QStringLiteral("armature"), num(kMujocoServoArmature));
+            // the servo: a velocity constraint within the torque limit (the comment above)
+            xml.writeAttribute(QStringLiteral("frictionloss"), num(servo.maxTorque));
+            xml.writeAttribute(QStringLiteral("solimpfriction"), solimp(kMujocoServoImpedance));
         }
         xml.writeEmptyElement(QStringLiteral("inertial"));
         xml.writeAttribute(QStringLiteral("pos"), QStringLiteral("0 0 0"));
@@ -180,6 +206,14 @@ QByteArray exportMjcf(const model::RobotConfig& config) {
             xml.writeAttribute(QStringLiteral("quat"), quat(ref.offset.linear()));
             xml.writeAttribute(QStringLiteral("contype"), QStringLiteral("0"));
             xml.writeAttribute(QStringLiteral("conaffinity"), QStringLiteral("1"));
+            // the part's contact parameters, not the floor's
+            xml.writeAttribute(QStringLiteral("priority"), QStringLiteral("1"));
+            const MujocoContact c =
+                contactOf(QStringLiteral("%1.P%2")
+                              .arg(design.modules()[static_cast<size_t>(ref.module)].id)
+                              .arg(ref.part));
+            xml.writeAttribute(QStringLiteral("solref"), solref(c));
+            xml.writeAttribute(QStringLiteral("solimp"), solimp(c.impedance));
             xml.writeAttribute(QStringLiteral("rgba"), ref.part < 2
                                                            ? QStringLiteral("0.9 0.5 0.1 1")
                                                            : QStringLiteral("0.2 0.4 0.8 1"));
@@ -211,40 +245,22 @@ QByteArray exportMjcf(const model::RobotConfig& config) {
     const std::vector<std::pair<size_t, size_t>> pairs = proxyPairs(cubes, pm);
     if (!pairs.empty()) {
         xml.writeStartElement(QStringLiteral("contact"));
+        int n = 0;
         for (const auto& [x, y] : pairs) {
             xml.writeEmptyElement(QStringLiteral("pair"));
             xml.writeAttribute(QStringLiteral("geom1"), proxyName(proxies[x]));
             xml.writeAttribute(QStringLiteral("geom2"), proxyName(proxies[y]));
             xml.writeAttribute(QStringLiteral("condim"), QStringLiteral("3"));
-            xml.writeAttribute(QStringLiteral("friction"),
-                               num(sim.friction) + QLatin1Char(' ') + num(sim.friction) +
-                                   QStringLiteral(" 0.005 0.0001 0.0001"));
-            xml.writeAttribute(QStringLiteral("solref"), QLatin1String(kMujocoContactSolref));
+            xml.writeAttribute(QStringLiteral("friction"), num(sim.friction) + QLatin1Char(' ') +
+                                                               num(sim.friction) +
+                                                               QStringLiteral(" 0 0 0"));
+            const MujocoContact c = contactOf(QStringLiteral("pair:%1").arg(n++));
+            xml.writeAttribute(QStringLiteral("solref"), solref(c));
+            xml.writeAttribute(QStringLiteral("solimp"), solimp(c.impedance));
         }
         xml.writeEndElement();  // contact
     }
 
-    // a position servo per Roombots joint that turns, in joint order (3 * module + joint)
-    xml.writeStartElement(QStringLiteral("actuator"));
-    for (size_t j = 0; j < pm.joints.size(); ++j) {
-        if (!pm.isHinge(j))
-            continue;
-        const JointModel& jm = pm.joints[j];
-        // force = g kv (control - angle) - kv velocity, the whole of it within the torque limit
-        xml.writeEmptyElement(QStringLiteral("general"));
-        const QString name = exportJointName(design, jm.module, jm.joint);
-        xml.writeAttribute(QStringLiteral("name"), name);
-        xml.writeAttribute(QStringLiteral("joint"), name);
-        xml.writeAttribute(QStringLiteral("gaintype"), QStringLiteral("fixed"));
-        xml.writeAttribute(QStringLiteral("biastype"), QStringLiteral("affine"));
-        xml.writeAttribute(QStringLiteral("gainprm"), num(gain * kv));
-        xml.writeAttribute(QStringLiteral("biasprm"),
-                           QStringLiteral("0 ") + num(-gain * kv) + QLatin1Char(' ') + num(-kv));
-        xml.writeAttribute(QStringLiteral("forcelimited"), QStringLiteral("true"));
-        xml.writeAttribute(QStringLiteral("forcerange"),
-                           num(-servo.maxTorque) + QLatin1Char(' ') + num(servo.maxTorque));
-    }
-    xml.writeEndElement();  // actuator
     xml.writeEndElement();  // mujoco
     xml.writeEndDocument();
     return bytes;

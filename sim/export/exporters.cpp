@@ -149,20 +149,28 @@ std::vector<Eigen::Vector3d> partHullPoints(int part) {
             points.push_back(p);
     }
     // a circle of m points around centre c in the plane normal to axis
-    auto circle = [&](const Eigen::Vector3d& c, const Eigen::Vector3d& axis, double radius) {
+    auto circle = [&](const Eigen::Vector3d& c, const Eigen::Vector3d& axis, double radius,
+                      double recess) {
         const Eigen::Vector3d e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
         const int m = 72;
         for (int i = 0; i < m; ++i) {
             const double t = 2 * M_PI * i / m;
-            const Eigen::Vector3d p = c + radius * (std::cos(t) * e1 + std::sin(t) * e2);
+            Eigen::Vector3d p = c + radius * (std::cos(t) * e1 + std::sin(t) * e2);
+            if (i % (m / 3) != 0)
+                p -= recess * axis;
             if (inside(p))
                 points.push_back(p);
         }
     };
-    // the rim of the cut disk and of the three face disks: the edges of the shape
-    circle(s.centre, s.cut, rho);
+    // the rim of the cut disk and of the three face disks: the edges of the shape. A face disk
+    // rests on the three rim points ODE's part geometry rests it on (120 degrees apart, from the
+    // face normal's unitOrthogonal(); sim/part_geometry.cpp): the rest of its rim lies
+    // kMjcfRimRecess inside the face, so that MuJoCo's plane-mesh collision, which takes the
+    // deepest vertex and its neighbours below the plane, finds those three (a flat face of many
+    // coplanar vertices gave it three arbitrary ones, at times all near one edge).
+    circle(s.centre, s.cut, rho, 0);
     for (const Eigen::Vector3d& f : s.faceNormals)
-        circle(s.centre + h * f, f, std::sqrt(rho * rho - h * h));
+        circle(s.centre + h * f, f, std::sqrt(rho * rho - h * h), kMjcfRimRecess);
     return points;
 }
 

@@ -14,7 +14,9 @@
 #include <QByteArray>
 #include <QString>
 #include <QStringList>
+#include <map>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace roombots::sim {
@@ -67,6 +69,9 @@ constexpr double kExportPartRadius = model::kHalfEdge;
 /// Points of the surface of part 0..3 (rest-frame coordinates [m]) whose convex hull is the
 /// part (it is convex) up to the sampling: MJCF's mesh-free part geometry.
 std::vector<Eigen::Vector3d> partHullPoints(int part);
+/// How far the rim of a part's face disk lies inside the face in partHullPoints(), but for the
+/// three points the part rests on [m].
+constexpr double kMjcfRimRecess = 1e-4;
 
 /// The name of a Roombots joint in exported files: "<module id>.J<joint>".
 QString exportJointName(const model::RobotDesign& design, int module, int joint);
@@ -77,30 +82,32 @@ QString exportJointName(const model::RobotDesign& design, int module, int joint)
 QByteArray exportWebots(const model::RobotConfig& config);
 /// URDF robot: a link per body, a continuous joint per Roombots joint.
 QByteArray exportUrdf(const model::RobotConfig& config);
-/// MJCF model: floor, nested bodies, hinges, position actuators: the model MuJoCo simulates
-/// (the joints config holds rigid are no hinges; its mujoco_time_step is the time step).
+/// MJCF model: floor, nested bodies, hinges, torque motors: the model MuJoCo simulates (the
+/// joints config holds rigid are no hinges; its mujoco_time_step is the time step), with every
+/// contact's solref as the engine maps it (mujocoContactParameters(), sim/mujoco_model.h).
 QByteArray exportMjcf(const model::RobotConfig& config);
 
-/// MuJoCo's integrator, friction cone and contact softness (solref) in the MJCF model,
-/// chosen by the engines' convergence study (docs/simulation.md, "Engines").
+struct MujocoContact;
+
+/// The MJCF text the MuJoCo engine compiles: exportMjcf() before the contact mapping, every
+/// part geom and proxy pair carrying solref "-K -C" (the file's contact_stiffness and
+/// contact_damping, not yet divided by the effective mass) and the file's friction_creep as the
+/// custom numeric kMjcfFrictionCreep. With `contacts` (by geom name, and "pair:<n>" for the n-th
+/// pair: sim/mujoco_model.h), their mapped parameters are written instead.
+QByteArray mjcfText(const model::RobotConfig& config,
+                    const std::map<QString, MujocoContact>* contacts = nullptr);
+/// The name of the MJCF custom numeric that holds the file's friction creep [m/(s N)].
+constexpr const char* kMjcfFrictionCreep = "roombots_friction_creep";
+
+/// MuJoCo's integrator and friction cone in the MJCF model: Euler, and the elliptic cone, whose
+/// friction is Coulomb's in every direction (the pyramidal cone gives up to sqrt(2) more along
+/// its diagonals: a gait's distance depended on its heading and an optimizer used it).
 constexpr const char* kMujocoIntegrator = "Euler";
-constexpr const char* kMujocoCone = "pyramidal";
-constexpr const char* kMujocoContactSolref = "0.02 1";
-/// The MuJoCo servo's velocity gain kv as a multiple of max_torque / max_speed (the gain at
-/// which a command of max_speed to a free joint saturates the torque). ODE's motor holds its
-/// velocity exactly up to the torque limit (a constraint); MuJoCo integrates the gain's term
-/// explicitly, which the armature below keeps stable (docs/simulation.md, "Engines").
-constexpr double kMujocoServoStiffness = 3.0;
-/// The inertia of a servo's motor and gearbox as its joint feels it (MuJoCo's armature)
-/// [kg m^2]: a rotor of about 1e-7 kg m^2 behind a gear ratio of about 300 (not published for
-/// Roombots). Without it a hinge between two light parts (about 3e-4 kg m^2) makes any stiff
-/// servo too stiff for the step; with it the servo reaches its speed limit in about 5 ms.
-constexpr double kMujocoServoArmature = 0.01;
-/// The MuJoCo servo: a position actuator with a velocity term, torque = gain kv (control -
-/// angle) - kv velocity, all of it within the torque limit, kv = mujocoServoDamping() [N m
-/// s/rad], gain = mujocoServoGain() [1/s]; the simulation sets its control to angle + v / gain
-/// for the servo's velocity command v.
-double mujocoServoGain(const model::ServoSettings& servo);
-double mujocoServoDamping(const model::ServoSettings& servo);
+constexpr const char* kMujocoCone = "elliptic";
+/// The servo's constraint impedance (solimp "d d ..." of each hinge's dry friction): near 1, so
+/// the velocity is held as ODE's motor holds it (the reference makes up for the rest: see
+/// mujoco_engine.cpp). At MuJoCo's largest, 0.9999, a servo-held module lying on its rounded
+/// parts rocked at 5 cm/s for good; at 0.95 and 0.9 joints outran the speed limit by 5-10%.
+constexpr double kMujocoServoImpedance = 0.99;
 
 }  // namespace roombots::sim

@@ -91,7 +91,7 @@ private Q_SLOTS:
         QCOMPARE(r.exitCode, 0);
         const QJsonObject o = QJsonDocument::fromJson(r.out).object();
         QCOMPARE(o.value(QStringLiteral("engine")).toString(), QStringLiteral("mujoco"));
-        QCOMPARE(o.value(QStringLiteral("time_step")).toDouble(), 0.002);
+        QCOMPARE(o.value(QStringLiteral("time_step")).toDouble(), 0.001);  // MuJoCo's default step
         QVERIFY(o.value(QStringLiteral("distance")).toDouble() > 0);
         const Run ode =
             cli({QStringLiteral("simulate"), config("quadruped-optimized.xml"),

@@ -6,6 +6,9 @@ roombots_add_test(test_learning SOURCES test_learning.cpp
   LIBS roombots_sim roombots_test_support LABELS sim)
 roombots_add_test(test_distributed_cpg SOURCES test_distributed_cpg.cpp
   LIBS roombots_sim roombots_test_support LABELS sim)
+# the analytic physics cases in both engines
+roombots_add_test(test_physics_checks SOURCES test_physics_checks.cpp
+  LIBS roombots_sim roombots_test_support roombots_mujoco LABELS sim slow)
 # the MuJoCo engine
 roombots_add_test(test_mujoco_engine SOURCES test_mujoco_engine.cpp
   LIBS roombots_sim roombots_test_support Qt5::Xml LABELS sim)

@@ -386,7 +386,12 @@ private slots:
         QDomDocument doc;
         QVERIFY(doc.setContent(sim::exportRobot(config, sim::ExportFormat::Mjcf)));
         QCOMPARE(doc.elementsByTagName(QStringLiteral("joint")).size(), pm.hingeCount());
-        QCOMPARE(doc.elementsByTagName(QStringLiteral("general")).size(), pm.hingeCount());
+        // every hinge's servo is its dry friction, a velocity constraint within max_torque
+        const QDomNodeList joints = doc.elementsByTagName(QStringLiteral("joint"));
+        for (int i = 0; i < joints.size(); ++i)
+            QCOMPARE(joints.at(i).toElement().attribute(QStringLiteral("frictionloss")).toDouble(),
+                     config.servo.maxTorque);
+        QCOMPARE(doc.elementsByTagName(QStringLiteral("actuator")).size(), 0);
         QCOMPARE(doc.elementsByTagName(QStringLiteral("freejoint")).size(), 1);
         // the default geom, the floor, one per part and a proxy per cube
         QCOMPARE(doc.elementsByTagName(QStringLiteral("geom")).size(),

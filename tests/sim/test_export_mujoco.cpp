@@ -79,7 +79,9 @@ private slots:
 
         // a free root and a hinge per Roombots joint that turns; the robot's mass
         QCOMPARE(m->njnt, pm.hingeCount() + 1);
-        QCOMPARE(m->nu, pm.hingeCount());
+        QCOMPARE(m->nu, 0);  // the servos are the hinges' dry friction (sim/mujoco_engine.cpp)
+        for (int j = 1; j < m->njnt; ++j)
+            QCOMPARE(m->dof_frictionloss[m->jnt_dofadr[j]], r.config->servo.maxTorque);
         QCOMPARE(m->nbody, static_cast<int>(pm.bodies.size()) + 1);
         double mass = 0;
         for (int b = 1; b < m->nbody; ++b)

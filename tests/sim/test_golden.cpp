@@ -57,7 +57,7 @@ private Q_SLOTS:
         // idle joints rigid, 1 ms / 40 (the quadruped files' settings)
         QTest::newRow("quadruped-optimized")
             << QStringLiteral("quadruped-optimized.xml") << 5.0
-            << QByteArray("23ea0078fb336e8b7d91091515326df9c9017f0e83b76807502ed38c21505a99");
+            << QByteArray("eee9160d70df6c0ab6d230daa4b607a8898974646fcaf690017ffc634960290a");
         // idle joints held by servos, 1 ms / 160
         QTest::newRow("hexapod")
             << QStringLiteral("hexapod.xml") << 3.0

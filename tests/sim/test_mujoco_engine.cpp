@@ -105,15 +105,17 @@ private Q_SLOTS:
         QVERIFY2(fastest > c.servo.maxSpeed * 0.3, qPrintable(QString::number(fastest)));
     }
 
-    // idle joints held rigid are no hinges of MuJoCo's model, and no actuators
+    // idle joints held rigid are no hinges of MuJoCo's model, and no servos
     void rigidIdleJointsAreNoHinges() {
         const model::RobotConfig c = inMujoco(testing::loadExample(QStringLiteral("quadruped")));
         QCOMPARE(c.simulation.idleJoints, model::IdleJoints::Rigid);
         const sim::PhysicsModel pm = sim::PhysicsModel::build(c.design, sim::rigidJoints(c));
         QDomDocument doc;
         QVERIFY(doc.setContent(sim::exportMjcf(c)));
-        QCOMPARE(doc.elementsByTagName(QStringLiteral("joint")).size(), pm.hingeCount());
-        QCOMPARE(doc.elementsByTagName(QStringLiteral("general")).size(), pm.hingeCount());
+        const QDomNodeList joints = doc.elementsByTagName(QStringLiteral("joint"));
+        QCOMPARE(joints.size(), pm.hingeCount());
+        for (int i = 0; i < joints.size(); ++i)  // each with its servo
+            QVERIFY(joints.at(i).toElement().hasAttribute(QStringLiteral("frictionloss")));
         QVERIFY(pm.hingeCount() < model::jointCount(c.design));
         sim::Simulation s(c);
         s.step();
@@ -183,9 +185,9 @@ private Q_SLOTS:
         s.engine = model::Engine::Mujoco;
         const std::vector<sim::SolverSetting> d = sim::defaultStudySettings(s);
         QCOMPARE(d.size(), size_t(4));
-        QVERIFY((d[0] == sim::SolverSetting{0.002, 0, model::Engine::Mujoco}));
-        QVERIFY((d[3] == sim::SolverSetting{0.00025, 0, model::Engine::Mujoco}));
-        QCOMPARE(d[0].label(), QStringLiteral("2ms/MuJoCo"));
+        QVERIFY((d[0] == sim::SolverSetting{0.001, 0, model::Engine::Mujoco}));
+        QVERIFY((d[3] == sim::SolverSetting{0.000125, 0, model::Engine::Mujoco}));
+        QCOMPARE(d[0].label(), QStringLiteral("1ms/MuJoCo"));
         QString error;
         const auto parsed = sim::parseSolverSetting(QStringLiteral("0.5/mujoco"), &error);
         QVERIFY2(parsed, qPrintable(error));

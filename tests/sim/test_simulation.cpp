@@ -1,6 +1,7 @@
 // The physics: bodies and joints from a design, resting contacts, servos, determinism.
 #include "core/model/config_xml.h"
 #include "core/util/error.h"
+#include "sim/gait_evaluation.h"
 #include "sim/ode_thread.h"
 #include "sim/ode_world.h"
 #include "sim/part_geometry.h"
@@ -111,15 +112,24 @@ double run(sim::Simulation& s, double seconds) {
 // the distance the gait of the config file walks in 10 s from its start at a time step [s]
 // and QuickStep iterations, its idle joints held by servos or rigid [m]
 double walk10s(const char* file, double step, int iterations,
-               model::IdleJoints idleJoints = model::IdleJoints::Servo) {
+               model::IdleJoints idleJoints = model::IdleJoints::Servo, int starts = 1) {
     model::RobotConfig c = loadConfig(file);
     c.simulation.timeStep = step;
     c.simulation.solverIterations = iterations;
     c.simulation.idleJoints = idleJoints;
-    sim::Simulation s(c);
-    const Eigen::Vector3d start = s.centerOfMass();
-    run(s, 10.0);
-    return (s.centerOfMass() - start).head<2>().norm();
+    if (starts == 1) {
+        sim::Simulation s(c);
+        const Eigen::Vector3d start = s.centerOfMass();
+        run(s, 10.0);
+        return (s.centerOfMass() - start).head<2>().norm();
+    }
+    // the mean over starts turned 360/starts degrees apart, as an evaluation's trials
+    c.simulation.duration = 10;
+    c.simulation.settleTime = 0;
+    c.simulation.settleAuto = false;
+    c.simulation.trials = starts;
+    const sim::GaitResult r = sim::evaluateGait(c);
+    return r.ok ? r.distance : -1;
 }
 
 }  // namespace
@@ -409,7 +419,7 @@ private Q_SLOTS:
     }
 
     void aGaitWalksAsFarAtAQuarterOfTheStep() {
-        // friction is compliant (kFrictionSlip), so it has one solution, whatever the solver and
+        // friction is compliant (friction_creep), so it has one solution, whatever the solver and
         // its step find: an earlier 0.25-Hz gait walked 0.546 m in 10 s at 1 ms / 20 iterations
         // and 0.519 m at 0.25 ms / 40 with rigid friction (5.3%), 0.527 and 0.524 m (0.6%) with
         // it; the trot of configs/quadruped-optimized.xml 0.553 and 0.556 m
@@ -423,9 +433,11 @@ private Q_SLOTS:
     void theFastGaitWalksAsFarAtAQuarterOfTheStep() {
         // a 0.89-Hz gait, its legs and thorax near the servos' speed limit, at a new robot's
         // defaults (1 ms / 40, idle joints held by servos) and at a quarter of the step with 4x
-        // the iterations: 0.794 and 0.794 m
+        // the iterations, the mean of 4 starts (one run of it is chaotic: 0.773 to 0.819 m at
+        // 1 ms / 40 from 8 starts; the means of 8 are 0.796 and 0.816 m)
         const char* file = "data/fast-gait-089hz.xml";
-        const double coarse = walk10s(file, 0.001, 40), fine = walk10s(file, 0.00025, 160);
+        const double coarse = walk10s(file, 0.001, 40, model::IdleJoints::Servo, 4),
+                     fine = walk10s(file, 0.00025, 160, model::IdleJoints::Servo, 4);
         qInfo("10 s: %.4g m at 1 ms / 40, %.4g m at 0.25 ms / 160", coarse, fine);
         QVERIFY(fine > 0.5);
         QVERIFY2(std::abs(coarse / fine - 1) < 0.05, qPrintable(QString::number(coarse / fine)));
