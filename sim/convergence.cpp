@@ -63,6 +63,32 @@ std::optional<SolverSetting> parseSolverSetting(const QString& text, QString* er
                          mujoco ? model::Engine::Mujoco : model::Engine::Ode};
 }
 
+bool enginesAgree(const StartsCheck& one, const StartsCheck& other) {
+    if (one.runs.failures > 0 || other.runs.failures > 0)
+        return false;
+    const double a = one.runs.mean, b = other.runs.mean;
+    const double larger = std::max(a, b);
+    return !(larger > 0) || std::abs(a - b) <= kEnginesAgree * larger;
+}
+
+QString enginesVerdict(const StartsCheck& check, model::Engine engine, const StartsCheck& other) {
+    const model::Engine second =
+        engine == model::Engine::Ode ? model::Engine::Mujoco : model::Engine::Ode;
+    auto label = [](model::Engine e) {
+        return e == model::Engine::Ode ? QStringLiteral("ODE") : QStringLiteral("MuJoCo");
+    };
+    const double a = check.runs.mean, b = other.runs.mean;
+    QString change;
+    if (a > 0 && check.runs.failures == 0 && other.runs.failures == 0)
+        change = QStringLiteral(" (%1%2%)")
+                     .arg(b >= a ? QStringLiteral("+") : QString())
+                     .arg(std::lround(100 * (b - a) / a));
+    return QStringLiteral("the engines %1: %2 %3 m, %4 %5 m%6")
+        .arg(enginesAgree(check, other) ? QStringLiteral("agree") : QStringLiteral("disagree"),
+             label(engine), QString::number(a, 'f', 3), label(second), QString::number(b, 'f', 3),
+             change);
+}
+
 model::RobotConfig otherEngine(const model::RobotConfig& config) {
     model::RobotConfig c = config;
     c.simulation.engine =

@@ -111,6 +111,16 @@ struct StartsCheck {
     QString summary() const;
 };
 
+/// How far apart two engines' distances of a gait may be and the gait still be taken as one both
+/// engines walk: 25% of the larger.
+constexpr double kEnginesAgree = 0.25;
+/// Whether the mean distances of a gait from the same starts in two engines agree: within
+/// kEnginesAgree of the larger, and no run failed in either. A gait whose engines disagree may
+/// exploit one engine's model rather than walk.
+bool enginesAgree(const StartsCheck& one, const StartsCheck& other);
+/// "the engines disagree: ODE 1.595 m, MuJoCo 0.161 m (-90%)": what to print when they do.
+QString enginesVerdict(const StartsCheck& check, model::Engine engine, const StartsCheck& other);
+
 /// config in the other engine (ODE for MuJoCo, MuJoCo for ODE), each engine at its own step.
 model::RobotConfig otherEngine(const model::RobotConfig& config);
 

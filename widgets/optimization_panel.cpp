@@ -2,6 +2,7 @@
 
 #include "core/model/parameters.h"
 #include "core/util/error.h"
+#include "sim/convergence.h"
 #include "sim/gait_evaluation.h"
 #include "sim/optimization_session.h"
 #include "sim/remote_run.h"
@@ -501,12 +502,17 @@ void OptimizationPanel::showResult(const sim::SessionResult& r) {
                                                "best may be a lucky run (Check convergence "
                                                "tells more)")
                                           : QString());
-    if (r.starts && r.otherEngine)
+    if (r.starts && r.otherEngine) {
         check += tr("; in %1 %2")
                      .arg(mujoco ? tr("ODE") : tr("MuJoCo"),
                           r.otherEngine->runs.failures == 0
                               ? tr("%1 m").arg(r.otherEngine->runs.mean, 0, 'f', 3)
                               : r.otherEngine->summary());
+        if (!sim::enginesAgree(*r.starts, *r.otherEngine))
+            check += tr(" \u2014 warning: the engines disagree by more than %1%: the gait may "
+                        "exploit one engine's model rather than walk")
+                         .arg(std::lround(100 * sim::kEnginesAgree));
+    }
     showStartsCheck(check);
     if (!r.error.isEmpty())
         fail(r.error);

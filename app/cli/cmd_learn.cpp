@@ -59,15 +59,16 @@ int runLearn(const QStringList& args) {
         QStringLiteral("FILE"));
     opts.checkEngine = QCommandLineOption(
         QStringLiteral("check-engine"),
-        QStringLiteral("Measure the learned gait from the same starts in the other engine too "
-                       "and print both distances."));
+        QStringLiteral("Measure the learned gait from the same starts in the other engine too, "
+                       "print both distances and flag a gait whose engines disagree by more "
+                       "than 25% (the default; --no-check-engine: not)."));
     opts.json = QCommandLineOption(
         QStringLiteral("json"),
         QStringLiteral("Print one JSON object: open_parameters, neurons, gait, reductions, "
                        "initial_distance and learned_distance (the mean over the starts [m], "
                        "over the duration from rest), evaluations, online (and "
-                       "online_simulated_time [s]), wall_time [s], best_parameters, output "
-                       "(and other_engine with --check-engine)."));
+                       "online_simulated_time [s]), wall_time [s], best_parameters, output, "
+                       "other_engine and engines_agree (unless --no-check-engine)."));
     const QCommandLineOption gait(
         QStringLiteral("gait"),
         QStringLiteral("Inter-leg coupling of the designed CPG: auto (by the number of legs), "
@@ -414,6 +415,9 @@ int runLearn(const QStringList& args) {
                              model::choiceName(sim::otherEngine(config).simulation.engine)},
                             {QStringLiteral("learned_distance"), other->runs.mean},
                             {QStringLiteral("failures"), other->runs.failures}};
+        if (result.starts && result.otherEngine)
+            o[QStringLiteral("engines_agree")] =
+                sim::enginesAgree(*result.starts, *result.otherEngine);
         printJson(o);
         return 0;
     }
@@ -421,9 +425,15 @@ int runLearn(const QStringList& args) {
           << " m from rest (mean of " << starts << " starts), untuned "
           << QString::number(initial, 'f', 3) << " m\n"
           << "  " << result.starts->summary() << "\n";
-    if (const std::optional<sim::StartsCheck>& other = result.otherEngine)
+    if (const std::optional<sim::StartsCheck>& other = result.otherEngine) {
         out() << "  in " << (config.simulation.engine == model::Engine::Ode ? "MuJoCo" : "ODE")
               << ": " << other->summary() << "\n";
+        if (result.starts && !sim::enginesAgree(*result.starts, *other))
+            out() << "  warning: "
+                  << sim::enginesVerdict(*result.starts, config.simulation.engine, *other)
+                  << ": the gait may exploit one engine's model rather than walk; a gait for a "
+                     "real robot should walk in both.\n";
+    }
     out() << "  " << space.size() << " open parameters, " << result.run.evaluations
           << " evaluations, " << QString::number(clock.elapsed() / 1000.0, 'f', 1) << " s\n";
     for (int i = 0; i < space.size() && i < result.run.bestParameters.size(); ++i)

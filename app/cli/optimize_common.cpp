@@ -225,6 +225,8 @@ void printResult(const OptimizeOptions& o, const Problem& problem, const Optimiz
             check[QStringLiteral("max")] = finite(o2->max);
             check[QStringLiteral("failures")] = o2->runs.failures;
             obj[QStringLiteral("other_engine")] = check;
+            if (starts)
+                obj[QStringLiteral("engines_agree")] = sim::enginesAgree(*starts, *o2);
         }
         QJsonArray x;
         for (Eigen::Index i = 0; i < r.bestParameters.size(); ++i)
@@ -255,8 +257,13 @@ void printResult(const OptimizeOptions& o, const Problem& problem, const Optimiz
     if (starts) {
         out() << (result.otherEngine ? engineName(engine) + QStringLiteral(" ") : QString())
               << starts->summary() << "\n";
-        if (result.otherEngine)
+        if (result.otherEngine) {
             out() << engineName(other) << " " << result.otherEngine->summary() << "\n";
+            if (!sim::enginesAgree(*starts, *result.otherEngine))
+                out() << "  warning: " << sim::enginesVerdict(*starts, engine, *result.otherEngine)
+                      << ": the gait may exploit one engine's model rather than walk; a gait for "
+                         "a real robot should walk in both.\n";
+        }
         if (starts->dependsOnStart)
             out() << "  its distance depends on its start: the best may be a lucky run. Compare "
                      "gaits by their mean over starts (trials in <simulation>) and check this "

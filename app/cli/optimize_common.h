@@ -36,9 +36,9 @@ struct OptimizeOptions {
     QString logPath;
     QString checkpointPath;
     QString resumePath;
-    SettingsMap settings;      // --set NAME=VALUE
-    int checkStarts = 8;       // CONFIG.xml: starts the best gait is checked from, 0 for none
-    bool checkEngine = false;  // and the same in the other engine
+    SettingsMap settings;     // --set NAME=VALUE
+    int checkStarts = 8;      // CONFIG.xml: starts the best gait is checked from, 0 for none
+    bool checkEngine = true;  // and the same in the other engine (--no-check-engine: not)
     // what the command line gave (with --resume: the budget extends the run; the algorithm,
     // seed and settings must be the checkpoint's)
     bool budgetGiven = false;
@@ -99,8 +99,12 @@ struct OptimizeParser {
     QCommandLineOption checkEngine{
         QStringLiteral("check-engine"),
         QStringLiteral("With CONFIG.xml: check the best gait from the same starts in the other "
-                       "engine too and print both distances. A gait that walks in both is a "
-                       "better candidate for a real robot than one exploiting an engine.")};
+                       "engine too, print both distances and flag a gait whose engines "
+                       "disagree by more than 25% (the default; a gait that walks in both is a "
+                       "better candidate for a real robot than one exploiting an engine).")};
+    QCommandLineOption noCheckEngine{QStringLiteral("no-check-engine"),
+                                     QStringLiteral("Do not check the best gait in the other "
+                                                    "engine.")};
 
     /// false: no --threads option (the command says where evaluations run in its own way).
     bool withThreads = true;
@@ -108,7 +112,7 @@ struct OptimizeParser {
     /// Adds the options to parser.
     void addTo(QCommandLineParser& parser) const {
         parser.addOptions({algorithm, budget, seed, set, json, log, checkpoint, resume, checkStarts,
-                           engine, checkEngine});
+                           engine, checkEngine, noCheckEngine});
         if (withThreads)
             parser.addOption(threads);
     }
@@ -136,11 +140,16 @@ struct OptimizeParser {
         if (withThreads)
             o->threads = intOption(parser, QStringLiteral("threads"), 0, 1024, &ok);
         o->checkStarts = intOption(parser, QStringLiteral("check-starts"), 0, 360, &ok);
-        o->checkEngine = parser.isSet(checkEngine);
-        if (o->checkEngine && o->checkStarts == 0) {
+        if (parser.isSet(checkEngine) && parser.isSet(noCheckEngine)) {
+            err() << "--check-engine and --no-check-engine contradict each other\n";
+            ok = false;
+        }
+        o->checkEngine = !parser.isSet(noCheckEngine);
+        if (parser.isSet(checkEngine) && o->checkStarts == 0) {
             err() << "--check-engine needs --check-starts above 0\n";
             ok = false;
         }
+        o->checkEngine = o->checkEngine && o->checkStarts > 0;
         o->json = parser.isSet(json);
         o->logPath = parser.value(log);
         o->checkpointPath = parser.value(checkpoint);

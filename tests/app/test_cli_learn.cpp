@@ -173,7 +173,9 @@ private Q_SLOTS:
         const QJsonObject other = w.value(QStringLiteral("other_engine")).toObject();
         QCOMPARE(other.value(QStringLiteral("engine")).toString(), QStringLiteral("mujoco"));
         QVERIFY(other.value(QStringLiteral("learned_distance")).toDouble() > 0);
-        QVERIFY(!r.contains(QStringLiteral("other_engine")));
+        QVERIFY(w.value(QStringLiteral("engines_agree")).isBool());
+        // the check is the default (the resumed run did it too); --no-check-engine skips it
+        QVERIFY(r.contains(QStringLiteral("other_engine")));
 
         // a checkpoint of another learning run (another duration) is refused before any work
         const Run other2 = cli({QStringLiteral("learn"), in, QStringLiteral("--duration"),

@@ -5,6 +5,8 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
+#include <algorithm>
+#include <cmath>
 #include "tests/support/support.h"
 
 #include <QtTest>
@@ -22,11 +24,12 @@ Run cli(const QStringList& args) {
 class TestCliOptimize : public QObject {
     Q_OBJECT
 private Q_SLOTS:
-    // the best gait checked in both engines: each engine's distance, and MuJoCo's differs
+    // the best gait checked in both engines by default: each engine's distance, MuJoCo's
+    // differs, and whether they agree within 25%
     void checkEngine() {
         const QString file = roombots::testing::examplePath(QStringLiteral("single"));
-        const Run r = cli({file, "--budget", "2", "--check-starts", "2", "--check-engine",
-                           "--threads", "2", "--json"});
+        const Run r =
+            cli({file, "--budget", "2", "--check-starts", "2", "--threads", "2", "--json"});
         QCOMPARE(r.exitCode, 0);
         const QJsonObject o = QJsonDocument::fromJson(r.out).object();
         const QJsonObject own = o.value("starts").toObject();
@@ -35,6 +38,17 @@ private Q_SLOTS:
         QCOMPARE(other.value("engine").toString(), QStringLiteral("mujoco"));
         QVERIFY(other.value("mean").toDouble() > 0);
         QVERIFY(other.value("mean").toDouble() != own.value("mean").toDouble());
+        const double a = own.value("mean").toDouble(), b = other.value("mean").toDouble();
+        QCOMPARE(o.value("engines_agree").toBool(), std::abs(a - b) <= 0.25 * std::max(a, b));
+        // --no-check-engine: one engine only
+        const Run one = cli({file, "--budget", "2", "--check-starts", "2", "--no-check-engine",
+                             "--threads", "2", "--json"});
+        QCOMPARE(one.exitCode, 0);
+        const QJsonObject p = QJsonDocument::fromJson(one.out).object();
+        QVERIFY(p.contains("starts") && !p.contains("other_engine") &&
+                !p.contains("engines_agree"));
+        const Run both = cli({file, "--budget", "2", "--check-engine", "--no-check-engine"});
+        QCOMPARE(both.exitCode, 2);
         // the other way round, and as text
         const Run mj = cli({file, "--budget", "2", "--check-starts", "2", "--check-engine",
                             "--engine", "mujoco", "--threads", "2"});
