@@ -6,7 +6,9 @@
 #include "sim/simulation.h"
 
 #include <QElapsedTimer>
+#include <array>
 #include <cmath>
+#include <random>
 
 namespace roombots::sim {
 
@@ -122,8 +124,92 @@ model::RobotConfig turnedStart(const model::RobotConfig& config, double degrees)
     return turned;
 }
 
+namespace {
+
+// the draws of perturbed model k: uniform in [0, 1), from the standard's mt19937_64 (the same
+// sequence on every platform), seeded by the robustness seed and k
+std::array<double, 5> perturbationDraws(const model::RobotConfig& config, int k) {
+    std::seed_seq seq{static_cast<quint32>(config.simulation.robustnessSeed),
+                      static_cast<quint32>(k), 0x52424f42u};
+    std::mt19937_64 random(seq);
+    std::array<double, 5> u{};
+    for (double& x : u)
+        x = static_cast<double>(random() >> 11) * 0x1.0p-53;
+    return u;
+}
+
+struct Perturbation {
+    double friction = 1, stiffness = 1, gain = 1, mass = 1, turn = 0;
+};
+
+Perturbation perturbation(const model::RobotConfig& config, int k) {
+    const std::array<double, 5> u = perturbationDraws(config, k);
+    Perturbation p;
+    p.friction = 0.7 + 0.6 * u[0];
+    p.stiffness = std::pow(3.0, 2 * u[1] - 1);
+    p.gain = 0.8 + 0.4 * u[2];
+    p.mass = 0.9 + 0.2 * u[3];
+    p.turn = 360 * u[4];
+    return p;
+}
+
+}  // namespace
+
+model::RobotConfig perturbedModel(const model::RobotConfig& config, int k) {
+    const Perturbation p = perturbation(config, k);
+    model::RobotConfig c = turnedStart(config, p.turn);
+    c.simulation.robustness = 0;
+    c.simulation.friction *= p.friction;
+    c.simulation.contactStiffness *= p.stiffness;
+    c.servo.kp *= p.gain;
+    c.simulation.massScale *= p.mass;
+    return c;
+}
+
+QString perturbationText(const model::RobotConfig& config, int k) {
+    const Perturbation p = perturbation(config, k);
+    return QStringLiteral("friction x%1, contact stiffness x%2, kp x%3, mass x%4, turned %5 deg")
+        .arg(p.friction, 0, 'f', 2)
+        .arg(p.stiffness, 0, 'f', 2)
+        .arg(p.gain, 0, 'f', 2)
+        .arg(p.mass, 0, 'f', 2)
+        .arg(p.turn, 0, 'f', 0);
+}
+
 GaitResult evaluateGait(const model::RobotConfig& config, double duration,
                         const StepObserver& observer) {
+    if (const int n = config.simulation.robustness; n > 0) {
+        GaitResult total;
+        std::vector<double> distances;
+        double wallTime = 0, distance = 0, speed = 0;
+        for (int k = 0; k < n; ++k) {
+            GaitResult r = evaluateGait(perturbedModel(config, k), duration,
+                                        k == 0 ? observer : StepObserver());
+            wallTime += r.wallTime;
+            if (!r.ok) {
+                r.error = QStringLiteral("perturbed model %1 of %2 (%3): %4")
+                              .arg(k + 1)
+                              .arg(n)
+                              .arg(perturbationText(config, k), r.error);
+                r.wallTime = wallTime;
+                return r;
+            }
+            if (k == 0)
+                total = r;
+            distances.insert(distances.end(), r.trialDistances.begin(), r.trialDistances.end());
+            distance += r.distance;
+            speed += r.speed;
+        }
+        total.trialDistances = distances;
+        total.wallTime = wallTime;
+        total.distance = distance / n;
+        total.speed = speed / n;
+        total.objective = 1.0 / (1.0 + total.distance);
+        total.realTimeFactor =
+            wallTime > 0 ? n * std::max(1, config.simulation.trials) * total.duration / wallTime
+                         : 0.0;
+        return total;
+    }
     const int trials = std::max(1, config.simulation.trials);
     if (trials == 1)
         return runOnce(config, duration, observer);

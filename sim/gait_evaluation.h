@@ -71,10 +71,22 @@ double comeToRest(Simulation& sim, const StepObserver& observer = {});
 /// the ground is isotropic, the same experiment.
 model::RobotConfig turnedStart(const model::RobotConfig& config, double degrees);
 
+/// The k-th perturbed model (k >= 0) of config's robust objective: the physical model's settings
+/// drawn within their uncertainty from its robustness_seed and k, the same on every machine:
+/// friction times U(0.7, 1.3), contact stiffness times 3^U(-1, 1), the servo's gain kp times
+/// U(0.8, 1.2), the modules' mass times U(0.9, 1.1), the start turned by U(0, 360) degrees.
+/// Its robustness is 0 (a perturbed model is evaluated plainly).
+model::RobotConfig perturbedModel(const model::RobotConfig& config, int k);
+/// What perturbedModel(config, k) changed, in words ("friction x1.12, contact stiffness
+/// x0.61, kp x0.93, mass x1.04, turned 212 deg").
+QString perturbationText(const model::RobotConfig& config, int k);
+
 /// Simulates config for duration seconds (<= 0: the config's own duration), as many times as
 /// its simulation settings' trials, each start turned 360/trials degrees further about the
-/// vertical; the distance is the mean. observer sees the first trial. Never throws: problems
-/// become a failed result (naming the trial).
+/// vertical; the distance is the mean. With robustness N > 0, all that on each of its N
+/// perturbed models (perturbedModel()), the distance their mean (trialDistances every run's).
+/// observer sees the first trial. Never throws: problems become a failed result (naming the
+/// trial and the perturbed model).
 GaitResult evaluateGait(const model::RobotConfig& config, double duration = 0,
                         const StepObserver& observer = {});
 

@@ -25,7 +25,8 @@ struct Groups {
 
 }  // namespace
 
-PhysicsModel PhysicsModel::build(const model::RobotDesign& design, const std::vector<bool>& rigid) {
+PhysicsModel PhysicsModel::build(const model::RobotDesign& design, const std::vector<bool>& rigid,
+                                 double massScale) {
     const int modules = design.moduleCount();
     const std::vector<model::PartPoses> poses = model::forwardKinematics(design);
 
@@ -85,6 +86,9 @@ PhysicsModel PhysicsModel::build(const model::RobotDesign& design, const std::ve
                 r * pmass.inertia * r.transpose() +
                 pmass.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
         }
+        // (a uniform density change: the centre of mass stays)
+        body.mass *= massScale;
+        body.inertia *= massScale;
         body.initialPose = Eigen::Isometry3d::Identity();
         body.initialPose.translation() = com;
         for (PartRef& ref : body.parts)

@@ -46,8 +46,9 @@ struct PhysicsModel {
     /// Compiles a design: groups parts into bodies and sets up the joints. A joint j (index
     /// 3 * module + joint) with rigid[j] set is held at its design angle: its two sides are one
     /// body (the joint stays in joints, with body1 == body2). rigid may be empty: none.
-    static PhysicsModel build(const model::RobotDesign& design,
-                              const std::vector<bool>& rigid = {});
+    /// massScale multiplies every part's mass and inertia.
+    static PhysicsModel build(const model::RobotDesign& design, const std::vector<bool>& rigid = {},
+                              double massScale = 1.0);
 
     /// Whether joint j turns (its sides are different bodies).
     bool isHinge(size_t j) const { return joints[j].body1 != joints[j].body2; }

@@ -75,6 +75,16 @@ SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& set
         tr("Runs per evaluation from starts turned 360/trials degrees apart; the distance is "
            "their mean"));
     form_->addRow(tr("Trials per evaluation"), trials_);
+    robustness_ = new QSpinBox(this);
+    robustness_->setRange(0, model::kMaxRobustness);
+    robustness_->setValue(settings.robustness);
+    robustness_->setSpecialValueText(tr("None"));
+    robustness_->setToolTip(
+        tr("The robust objective: every evaluation on this many models perturbed within the "
+           "physical model's uncertainty (friction \u00b130%, contact stiffness \u00d7/\u00f73, "
+           "servo gain \u00b120%, module mass \u00b110%, start heading); the distance is their "
+           "mean"));
+    form_->addRow(tr("Perturbed models per evaluation"), robustness_);
 
     addNumber(tr("Gravity [m/s\u00b2]"), &SimulationSettings::gravity, 1, 0, 100, 3, QString());
     addNumber(tr("Friction"), &SimulationSettings::friction, 1, 0, 100, 3,
@@ -158,6 +168,7 @@ SimulationSettings SimulationSettingsDialog::settings() const {
     s.solverIterations = iterations_->value();
     s.idleJoints = static_cast<model::IdleJoints>(idleJoints_->currentData().toInt());
     s.trials = trials_->value();
+    s.robustness = robustness_->value();
     s.settleAuto = fromRest_->isChecked();
     if (s.settleAuto)
         s.settleTime = 0;

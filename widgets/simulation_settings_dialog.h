@@ -52,6 +52,7 @@ private:
     QSpinBox* iterations_ = nullptr;
     QComboBox* idleJoints_ = nullptr;
     QSpinBox* trials_ = nullptr;
+    QSpinBox* robustness_ = nullptr;
     QComboBox* cpg_ = nullptr;
     QCheckBox* fromRest_ = nullptr;
     QSpinBox* busSeed_ = nullptr;

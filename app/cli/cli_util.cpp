@@ -94,7 +94,28 @@ QCommandLineOption engineOption() {
         QStringLiteral("NAME"));
 }
 
+QCommandLineOption robustOption() {
+    return QCommandLineOption(
+        QStringLiteral("robust"),
+        QStringLiteral("Evaluate every gait on N models perturbed within the physical model's "
+                       "uncertainty (friction +-30%, contact stiffness x/÷3, servo gain +-20%, "
+                       "module mass +-10%, start heading; drawn from the file's "
+                       "robustness_seed), the distance their mean: gaits that do not depend on "
+                       "one simulator's numbers. 0: none. Default: the file's robustness."),
+        QStringLiteral("N"));
+}
+
 bool applyEngineOption(const QCommandLineParser& parser, model::RobotConfig* config) {
+    if (parser.optionNames().contains(QStringLiteral("robust"))) {
+        bool ok = false;
+        const int n = parser.value(QStringLiteral("robust")).toInt(&ok);
+        if (!ok || n < 0 || n > model::kMaxRobustness) {
+            err() << "--robust: expected an integer in [0, " << model::kMaxRobustness << "], got '"
+                  << parser.value(QStringLiteral("robust")) << "'\n";
+            return false;
+        }
+        config->simulation.robustness = n;
+    }
     if (!parser.isSet(QStringLiteral("engine")))
         return true;
     const QString name = parser.value(QStringLiteral("engine"));

@@ -33,6 +33,9 @@ int intOption(const QCommandLineParser& parser, const QString& name, int min, in
 /// --engine ode|mujoco: the physics engine every simulation of the command runs in, instead of
 /// the file's.
 QCommandLineOption engineOption();
+/// --robust N: the robust objective on N perturbed models (<simulation robustness>; 0: none).
+/// applyEngineOption() applies it too, where a command has it.
+QCommandLineOption robustOption();
 /// Applies --engine (when given) to config: the engine, keeping each engine's own time step.
 /// Prints what is wrong and returns false for an unknown engine or a control step the
 /// engine's time step does not divide.

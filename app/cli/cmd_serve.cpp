@@ -70,8 +70,9 @@ int runServe(const QStringList& args) {
         err() << readError << "\n";
         return 1;
     }
-    // with --engine the workers get the file as it runs here: in that engine
-    const QByteArray config = parser.isSet(QStringLiteral("engine"))
+    // with --engine or --robust the workers get the file as it runs here
+    const QByteArray config = parser.isSet(QStringLiteral("engine")) ||
+                                      parser.optionNames().contains(QStringLiteral("robust"))
                                   ? model::writeConfig(*problem->config)
                                   : *configBytes;
 

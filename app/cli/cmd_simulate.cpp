@@ -87,18 +87,18 @@ int runSimulate(const QStringList& args) {
         QStringLiteral("MS/IT"));
     const QCommandLineOption json(
         QStringLiteral("json"),
-        QStringLiteral(
-            "Print one JSON object: distance [m], speed [m/s], objective, "
-            "duration [s], wall_time [s], real_time_factor, time_step [s], "
-            "bodies, joints, contacts_mean, tracking_error_rms [rad], "
-            "idle_deflection_max [rad] (the most a joint no neuron drives turned "
-            "from its design angle, held by its servo), rest_time [s] (with "
-            "settle_time=\"auto\": how long the robot took to come to rest before "
-            "its gait), phase_error_rms [deg] (how far "
-            "the links are from their phase biases over the second half, -1 when not "
-            "measured), cpg, engine, trials, trial_distances [m]; with a distributed CPG also "
-            "bus_delay [s], bus_loss, bus_messages, bus_lost, bus_bytes, "
-            "bus_link_age [s] (the mean age of the states the links read)."));
+        QStringLiteral("Print one JSON object: distance [m], speed [m/s], objective, "
+                       "duration [s], wall_time [s], real_time_factor, time_step [s], "
+                       "bodies, joints, contacts_mean, tracking_error_rms [rad], "
+                       "idle_deflection_max [rad] (the most a joint no neuron drives turned "
+                       "from its design angle, held by its servo), rest_time [s] (with "
+                       "settle_time=\"auto\": how long the robot took to come to rest before "
+                       "its gait), phase_error_rms [deg] (how far "
+                       "the links are from their phase biases over the second half, -1 when not "
+                       "measured), cpg, engine, trials, trial_distances [m], robustness; with a "
+                       "distributed CPG also "
+                       "bus_delay [s], bus_loss, bus_messages, bus_lost, bus_bytes, "
+                       "bus_link_age [s] (the mean age of the states the links read)."));
     const QCommandLineOption cpgMode(
         QStringLiteral("cpg"),
         QStringLiteral("Where the CPG runs: central (one network) or distributed (every module "
@@ -121,8 +121,9 @@ int runSimulate(const QStringList& args) {
                        "distributed)."),
         QStringLiteral("N"));
     const QCommandLineOption engine = engineOption();
-    parser.addOptions({duration, trials, heading, setting, engine, cpgMode, busDelay, busLoss,
-                       busSeed, trace, json});
+    const QCommandLineOption robust = robustOption();
+    parser.addOptions({duration, trials, heading, setting, engine, robust, cpgMode, busDelay,
+                       busLoss, busSeed, trace, json});
     const int exit =
         parseOrExit(parser, args,
                     QStringLiteral("Simulates a configuration in ODE with its CPG and prints the "
@@ -255,6 +256,7 @@ int runSimulate(const QStringList& args) {
             o[QStringLiteral("bus_link_age")] = bus->meanLinkAge;
         }
         o[QStringLiteral("trials")] = static_cast<int>(r.trialDistances.size());
+        o[QStringLiteral("robustness")] = settings.robustness;
         QJsonArray distances;
         for (double d : r.trialDistances)
             distances.append(d);
@@ -265,7 +267,13 @@ int runSimulate(const QStringList& args) {
     out() << file << ": " << QString::number(r.distance, 'f', 3) << " m in " << r.duration << " s ("
           << QString::number(r.speed, 'f', 4) << " m/s), objective "
           << QString::number(r.objective, 'f', 4) << "\n";
-    if (r.trialDistances.size() > 1) {
+    if (settings.robustness > 0) {
+        out() << "  mean over " << settings.robustness << " perturbed models ("
+              << std::max(1, settings.trials) << " trials each):";
+        for (double d : r.trialDistances)
+            out() << " " << QString::number(d, 'f', 3);
+        out() << " m\n";
+    } else if (r.trialDistances.size() > 1) {
         out() << "  mean of " << r.trialDistances.size() << " trials turned "
               << 360.0 / static_cast<double>(r.trialDistances.size()) << " degrees apart:";
         for (double d : r.trialDistances)

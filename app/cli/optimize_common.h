@@ -96,6 +96,7 @@ struct OptimizeParser {
         QStringLiteral("K"), QStringLiteral("8")};
 
     QCommandLineOption engine = engineOption();
+    QCommandLineOption robust = robustOption();
     QCommandLineOption checkEngine{
         QStringLiteral("check-engine"),
         QStringLiteral("With CONFIG.xml: check the best gait from the same starts in the other "
@@ -112,7 +113,7 @@ struct OptimizeParser {
     /// Adds the options to parser.
     void addTo(QCommandLineParser& parser) const {
         parser.addOptions({algorithm, budget, seed, set, json, log, checkpoint, resume, checkStarts,
-                           engine, checkEngine, noCheckEngine});
+                           engine, robust, checkEngine, noCheckEngine});
         if (withThreads)
             parser.addOption(threads);
     }

@@ -86,6 +86,9 @@ QStringList choiceNames() {
     return names;
 }
 
+/// The most perturbed models of a robust evaluation (SimulationSettings::robustness).
+inline constexpr int kMaxRobustness = 64;
+
 /// The default friction creep [m/(s N)] (SimulationSettings::frictionCreep).
 inline constexpr double kFrictionCreep = 1e-4;
 
@@ -118,6 +121,15 @@ struct SimulationSettings {
     /// compliance (file: friction_creep). Rigid Coulomb friction on the several contacts of a
     /// part is indeterminate; compliant, it has one solution (docs/simulation.md).
     double frictionCreep = kFrictionCreep;
+    /// Every module's mass (and its parts' inertia) as a multiple of the Roombots module's
+    /// 1.4 kg (file: mass_scale).
+    double massScale = 1.0;
+    /// The robust objective (file: robustness, robustness_seed): with robustness N > 0 every
+    /// evaluation runs on N models perturbed within the uncertainty of the physical model
+    /// (sim::perturbedModel(): friction, contact stiffness, servo gain, module mass, start
+    /// heading), drawn from robustnessSeed, and its distance is their mean.
+    int robustness = 0;
+    int robustnessSeed = 1;
     /// Runs per gait evaluation, from starts turned 360/trials degrees apart about the
     /// vertical; the evaluation's distance is their mean. Many gaits are chaotic (a tiny change
     /// of the start changes the distance of one run a lot); the mean is what converges.
@@ -139,8 +151,9 @@ struct SimulationSettings {
                a.solver == b.solver && a.solverIterations == b.solverIterations &&
                a.idleJoints == b.idleJoints && a.contactStiffness == b.contactStiffness &&
                a.contactDamping == b.contactDamping && a.frictionCreep == b.frictionCreep &&
-               a.trials == b.trials && a.cpg == b.cpg && a.busDelay == b.busDelay &&
-               a.busLoss == b.busLoss && a.busSeed == b.busSeed;
+               a.massScale == b.massScale && a.robustness == b.robustness &&
+               a.robustnessSeed == b.robustnessSeed && a.trials == b.trials && a.cpg == b.cpg &&
+               a.busDelay == b.busDelay && a.busLoss == b.busLoss && a.busSeed == b.busSeed;
     }
 };
 

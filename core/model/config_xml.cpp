@@ -700,10 +700,12 @@ struct Reader {
 void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     checkChildren(ctx, n, {});
     Attributes a(ctx, n,
-                 {"duration", "time_step", "control_step", "settle_time", "gravity", "friction",
-                  "solver", "solver_iterations", "idle_joints", "contact_stiffness",
-                  "contact_damping", "friction_creep", "trials", "cpg", "bus_delay", "bus_loss",
-                  "bus_seed", "engine", "mujoco_time_step"});
+                 {"duration",    "time_step",         "control_step",    "settle_time",
+                  "gravity",     "friction",          "solver",          "solver_iterations",
+                  "idle_joints", "contact_stiffness", "contact_damping", "friction_creep",
+                  "mass_scale",  "robustness",        "robustness_seed", "trials",
+                  "cpg",         "bus_delay",         "bus_loss",        "bus_seed",
+                  "engine",      "mujoco_time_step"});
     s.engine = a.choice("engine", s.engine);
     s.mujocoTimeStep = a.number("mujoco_time_step", s.mujocoTimeStep, 1e-5, 0.1);
     s.duration = a.number("duration", s.duration, 1e-3, 1e5);
@@ -725,6 +727,10 @@ void readSimulation(Context& ctx, const Node& n, SimulationSettings& s) {
     s.contactStiffness = a.number("contact_stiffness", s.contactStiffness, 1, 1e9);
     s.contactDamping = a.number("contact_damping", s.contactDamping, 0, 1e7);
     s.frictionCreep = a.number("friction_creep", s.frictionCreep, 0, 1);
+    s.massScale = a.number("mass_scale", s.massScale, 0.01, 100);
+    s.robustness = static_cast<int>(a.integer("robustness", s.robustness, 0, kMaxRobustness));
+    s.robustnessSeed =
+        static_cast<int>(a.integer("robustness_seed", s.robustnessSeed, 0, 2147483647));
     s.trials = static_cast<int>(a.integer("trials", s.trials, 1, 1000));
     s.cpg = a.choice("cpg", s.cpg);
     s.busDelay = a.number("bus_delay", s.busDelay, 0, 10);
@@ -1066,6 +1072,12 @@ QByteArray writeConfig(const RobotConfig& config) {
     w.writeAttribute(QStringLiteral("contact_damping"), num(s.contactDamping));
     if (s.frictionCreep != kFrictionCreep)
         w.writeAttribute(QStringLiteral("friction_creep"), num(s.frictionCreep));
+    if (s.massScale != 1.0)
+        w.writeAttribute(QStringLiteral("mass_scale"), num(s.massScale));
+    if (s.robustness != 0 || s.robustnessSeed != 1) {
+        w.writeAttribute(QStringLiteral("robustness"), QString::number(s.robustness));
+        w.writeAttribute(QStringLiteral("robustness_seed"), QString::number(s.robustnessSeed));
+    }
     w.writeAttribute(QStringLiteral("trials"), QString::number(s.trials));
     if (s.cpg != CpgMode::Central) {
         w.writeAttribute(QStringLiteral("cpg"), choiceName(s.cpg));

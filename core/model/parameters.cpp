@@ -160,6 +160,17 @@ optim::SettingsMap objectiveBinding(const RobotConfig& config) {
     b[QStringLiteral("contact_stiffness")] = formatSetting(sim.contactStiffness);
     b[QStringLiteral("contact_damping")] = formatSetting(sim.contactDamping);
     b[QStringLiteral("trials")] = QString::number(sim.trials);
+    // (named where they are not the defaults: checkpoints of files without them still resume)
+    if (sim.frictionCreep != kFrictionCreep)
+        b[QStringLiteral("friction_creep")] = formatSetting(sim.frictionCreep);
+    if (sim.massScale != 1.0)
+        b[QStringLiteral("mass_scale")] = formatSetting(sim.massScale);
+    if (sim.robustness != 0) {
+        b[QStringLiteral("robustness")] = QString::number(sim.robustness);
+        b[QStringLiteral("robustness_seed")] = QString::number(sim.robustnessSeed);
+    }
+    if (servo.brakeTorque != kServoBrakeTorque)
+        b[QStringLiteral("servo_brake_torque")] = formatSetting(servo.brakeTorque);
     if (sim.cpg != CpgMode::Central) {
         b[QStringLiteral("cpg")] = choiceName(sim.cpg);
         b[QStringLiteral("bus_delay")] = formatSetting(sim.busDelay);

@@ -38,7 +38,7 @@ QByteArray mjcfText(const model::RobotConfig& config,
     const model::RobotDesign& design = config.design;
     const model::ServoSettings& servo = config.servo;
     const model::SimulationSettings& sim = config.simulation;
-    const PhysicsModel pm = PhysicsModel::build(design, rigidJoints(config));
+    const PhysicsModel pm = PhysicsModel::build(design, rigidJoints(config), sim.massScale);
     const BodyTree tree = bodyTree(pm);
     // a contact's solref and solimp: the mapped ones, or the file's spring and damper (direct
     // form) before the mapping

@@ -19,7 +19,7 @@ QString vec(const Eigen::Vector3d& v) {
 
 QByteArray exportUrdf(const model::RobotConfig& config) {
     const model::RobotDesign& design = config.design;
-    const PhysicsModel pm = PhysicsModel::build(design);
+    const PhysicsModel pm = PhysicsModel::build(design, {}, config.simulation.massScale);
     const BodyTree tree = bodyTree(pm);
     // a URDF joint turns its child about an axis through the child link's origin: so a link's
     // frame sits on its joint's axis (at the anchor), the root's at its centre of mass

@@ -46,7 +46,7 @@ private:
 
 QByteArray exportWebots(const model::RobotConfig& config) {
     const model::RobotDesign& design = config.design;
-    const PhysicsModel pm = PhysicsModel::build(design);
+    const PhysicsModel pm = PhysicsModel::build(design, {}, config.simulation.massScale);
     const BodyTree tree = bodyTree(pm);
     const Eigen::Vector3d rootCom =
         pm.bodies[static_cast<size_t>(tree.root)].initialPose.translation();

@@ -63,6 +63,34 @@ private Q_SLOTS:
                  qPrintable(none.err));
     }
 
+    // --robust N: every evaluation on N perturbed models, the same best on 1 or 2 threads, and a
+    // checkpoint of a robust run resumes only as one
+    void robustObjective() {
+        const QString file = roombots::testing::examplePath(QStringLiteral("single"));
+        QTemporaryDir dir;
+        const QString checkpoint = dir.filePath(QStringLiteral("robust.ckpt"));
+        const QStringList common{file,     "--budget",       "4", "--robust", "2", "--algorithm",
+                                 "random", "--check-starts", "0", "--json"};
+        const Run one = cli(common + QStringList{"--threads", "1", "--checkpoint", checkpoint});
+        QVERIFY2(one.exitCode == 0, qPrintable(one.err));
+        const Run two = cli(common + QStringList{"--threads", "2"});
+        QVERIFY2(two.exitCode == 0, qPrintable(two.err));
+        const QJsonObject a = QJsonDocument::fromJson(one.out).object(),
+                          b = QJsonDocument::fromJson(two.out).object();
+        QCOMPARE(a.value("best_objective").toDouble(), b.value("best_objective").toDouble());
+        // not the plain objective
+        const Run plain = cli(QStringList{file, "--budget", "4", "--algorithm", "random",
+                                          "--check-starts", "0", "--json", "--threads", "2"});
+        QVERIFY(QJsonDocument::fromJson(plain.out).object().value("best_objective").toDouble() !=
+                a.value("best_objective").toDouble());
+        const Run resumed = cli(QStringList{file, "--resume", checkpoint, "--budget", "6"});
+        QVERIFY(resumed.exitCode != 0);
+        QVERIFY2(resumed.err.contains(QStringLiteral("robustness")), qPrintable(resumed.err));
+        const Run bad = cli({file, "--robust", "-1"});
+        QVERIFY(bad.exitCode != 0);
+        QVERIFY2(bad.err.contains(QStringLiteral("--robust")), qPrintable(bad.err));
+    }
+
     void jsonResult() {
         const Run r = cli({"--function", "sphere", "--dimension", "5", "--budget", "3000",
                            "--algorithm", "cmaes", "--seed", "4", "--json"});

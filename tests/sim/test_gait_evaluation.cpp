@@ -107,6 +107,51 @@ private Q_SLOTS:
         QVERIFY2(failed.error.contains(QStringLiteral("trial 1 of 2")), qPrintable(failed.error));
     }
 
+    void aRobustEvaluationIsTheMeanOverSeededPerturbedModels() {
+        model::RobotConfig c = loadConfig("quadruped-optimized.xml");
+        c.simulation.trials = 2;
+        c.simulation.robustness = 3;
+        c.simulation.robustnessSeed = 7;
+        const sim::GaitResult r = sim::evaluateGait(c, 2.0);
+        QVERIFY2(r.ok, qPrintable(r.error));
+        QCOMPARE(static_cast<int>(r.trialDistances.size()), 6);  // 3 models x 2 trials
+        double sum = 0;
+        for (int k = 0; k < 3; ++k) {
+            const model::RobotConfig p = sim::perturbedModel(c, k);
+            // each perturbation within its documented range, the model evaluated plainly
+            QCOMPARE(p.simulation.robustness, 0);
+            QVERIFY(p.simulation.friction >= 0.7 * c.simulation.friction &&
+                    p.simulation.friction <= 1.3 * c.simulation.friction);
+            QVERIFY(p.simulation.contactStiffness >= c.simulation.contactStiffness / 3 &&
+                    p.simulation.contactStiffness <= c.simulation.contactStiffness * 3);
+            QVERIFY(p.servo.kp >= 0.8 * c.servo.kp && p.servo.kp <= 1.2 * c.servo.kp);
+            QVERIFY(p.simulation.massScale >= 0.9 && p.simulation.massScale <= 1.1);
+            const sim::GaitResult one = sim::evaluateGait(p, 2.0);
+            QVERIFY(one.ok);
+            sum += one.distance;
+        }
+        QVERIFY(std::abs(r.distance - sum / 3) < 1e-12);
+        // the same seed, the same models and distance; another seed, others
+        QCOMPARE(sim::evaluateGait(c, 2.0).distance, r.distance);
+        QCOMPARE(sim::perturbationText(c, 1), sim::perturbationText(c, 1));
+        model::RobotConfig other = c;
+        other.simulation.robustnessSeed = 8;
+        QVERIFY(sim::perturbationText(other, 0) != sim::perturbationText(c, 0));
+        QVERIFY(sim::evaluateGait(other, 2.0).distance != r.distance);
+        // the perturbed mass is the model's: a heavier robot weighs more in both engines
+        model::RobotConfig heavy = c;
+        heavy.simulation.massScale = 1.1;
+        QVERIFY(std::abs(
+                    sim::PhysicsModel::build(heavy.design, sim::rigidJoints(heavy), 1.1).totalMass -
+                    1.1 * heavy.design.moduleCount() * model::kModuleMass) < 1e-9);
+        // the file keeps the setting
+        const model::ConfigReadResult back =
+            model::parseConfig(model::writeConfig(c), QStringLiteral("robust.xml"));
+        QVERIFY2(back.config, qPrintable(back.errorText()));
+        QCOMPARE(back.config->simulation.robustness, 3);
+        QCOMPARE(back.config->simulation.robustnessSeed, 7);
+    }
+
     void convergenceStudyRunsTurnedStartsPerSetting() {
         // each setting's distances are the runs from starts turned 360/K degrees apart with
         // that time step and solver, whatever the file's trials; the same on 1 or 3 threads
