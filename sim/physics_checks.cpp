@@ -24,7 +24,8 @@ struct Bench {
 
     Bench(model::RobotConfig c, model::Engine engine) : config(std::move(c)) {
         config.simulation.engine = engine;
-        model = PhysicsModel::build(config.design, rigidJoints(config), config.simulation.massScale);
+        model =
+            PhysicsModel::build(config.design, rigidJoints(config), config.simulation.massScale);
         world = createWorld(model, config);
         servos.resize(model.joints.size());
         for (size_t j = 0; j < servos.size(); ++j)

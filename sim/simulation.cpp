@@ -48,7 +48,8 @@ std::unique_ptr<cpg::DistributedNetwork> distributedCpg(const model::RobotConfig
 }
 
 Simulation::Simulation(const model::RobotConfig& config)
-    : config_(config), model_(PhysicsModel::build(config.design, rigidJoints(config), config.simulation.massScale)) {
+    : config_(config),
+      model_(PhysicsModel::build(config.design, rigidJoints(config), config.simulation.massScale)) {
     const model::SimulationSettings& s = config_.simulation;
     timeStep_ = model::engineTimeStep(s);
     physicsSteps_ = std::max(1, static_cast<int>(std::lround(s.controlStep / timeStep_)));
