@@ -265,18 +265,18 @@ std::optional<PreflightProblem> preflight(const model::RobotConfig& config, doub
             sim.step();
             if (!sim.instability())
                 continue;
-            PreflightProblem p{*sim.instability(), QString()};
+            PreflightProblem p{*sim.instability(), QString(), true};
             const int body = sim.unstableBody();
             const auto& bodies = sim.physicsModel().bodies;
             if (body >= 0 && body < static_cast<int>(bodies.size()) &&
                 !bodies[static_cast<size_t>(body)].parts.empty()) {
                 const int module = bodies[static_cast<size_t>(body)].parts.front().module;
-                p.module = config.design.modules()[static_cast<size_t>(module)].id;
+                p.subject = config.design.modules()[static_cast<size_t>(module)].id;
             }
             return p;
         }
     } catch (const Error& e) {
-        return PreflightProblem{e.message(), e.subject()};
+        return PreflightProblem{e.message(), e.subject(), false};
     }
     return std::nullopt;
 }

@@ -90,16 +90,20 @@ QString perturbationText(const model::RobotConfig& config, int k);
 GaitResult evaluateGait(const model::RobotConfig& config, double duration = 0,
                         const StepObserver& observer = {});
 
-/// A problem the simulation meets at once: what, and the id of the module where it shows
-/// (empty when no module is to blame).
+/// A problem the simulation meets at once.
 struct PreflightProblem {
-    QString message;
-    QString module;
+    QString message;  ///< what (naming the neuron when it is about one)
+    QString subject;  ///< the id of the module or neuron where it shows, empty when none
+    /// The physics went wrong (what parts that start inside each other or the ground do), as
+    /// opposed to the simulation refusing the design (e.g. a neuron too stiff for the control
+    /// step).
+    bool physical = false;
 };
 
 /// Runs config's simulation for its first `seconds` (the same world and CPG as an
-/// evaluation) and returns the first instability: a design that starts interpenetrating or
-/// explodes (what every evaluation would fail at). Nothing when it runs. Never throws.
+/// evaluation) and returns the first problem: a design the simulation refuses, or one that
+/// starts interpenetrating or explodes (what every evaluation would fail at). Nothing when it
+/// runs. Never throws.
 std::optional<PreflightProblem> preflight(const model::RobotConfig& config, double seconds = 0.1);
 
 /// Objective 1 / (1 + D) of a configuration's open parameters. Thread-safe: every call builds

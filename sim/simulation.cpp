@@ -56,6 +56,8 @@ Simulation::Simulation(const model::RobotConfig& config)
 
     // the CPG, and which neuron drives which joint
     network_ = std::make_unique<cpg::Network>(config_.design.network());
+    // a neuron too stiff for the control step is refused now, naming it, not at the first step
+    network_->substeps(controlStep());
     if (s.cpg == model::CpgMode::Distributed)
         bus_ = distributedCpg(config_);
     neuronOfJoint_.assign(model_.joints.size(), -1);
@@ -123,6 +125,7 @@ void Simulation::replaceCpg(const cpg::NetworkSpec& spec) {
     if (bus_)
         throw Error(QStringLiteral("the CPG of a distributed simulation cannot be replaced"));
     auto next = std::make_unique<cpg::Network>(spec);
+    next->substeps(controlStep());
     if (next->neuronCount() != network_->neuronCount())
         throw Error(QStringLiteral("the new CPG has %1 neurons, the running one %2")
                         .arg(next->neuronCount())

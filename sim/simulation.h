@@ -32,7 +32,8 @@ std::unique_ptr<cpg::DistributedNetwork> distributedCpg(const model::RobotConfig
 class Simulation {
 public:
     /// Builds the world for config in its engine; throws roombots::Error when the CPG is
-    /// invalid or the engine cannot build the world.
+    /// invalid or too stiff for the control step (naming the neuron, as the subject too), or
+    /// the engine cannot build the world.
     explicit Simulation(const model::RobotConfig& config);
     ~Simulation();
     Simulation(const Simulation&) = delete;
@@ -46,7 +47,8 @@ public:
     /// Goes on with the CPG of spec (new parameters for the same neurons, e.g. the next
     /// candidate of online learning): every neuron keeps its state, so the amplitude and
     /// offset filters (eq. 1.2-1.3) move the outputs smoothly to the new values. Throws
-    /// roombots::Error for an invalid spec, other neurons, or a distributed CPG.
+    /// roombots::Error for an invalid spec or one too stiff for the control step, other
+    /// neurons, or a distributed CPG.
     void replaceCpg(const cpg::NetworkSpec& spec);
 
     /// Simulated time [s].

@@ -20,7 +20,8 @@ int runValidate(const QStringList& args) {
         QStringLiteral("Checks configuration files: structure, values, ranges, "
                        "references, geometry, the optimizer's settings, and that "
                        "the design survives its first 0.1 s of simulation (the same "
-                       "check every run would fail at). Problems are printed on standard "
+                       "check every run would fail at), with a CPG its control step can "
+                       "integrate. Problems are printed on standard "
                        "error as file:line:column: message. Exit status 0 when "
                        "every file is valid, 1 otherwise."));
     if (exit >= 0)
@@ -36,15 +37,18 @@ int runValidate(const QStringList& args) {
         const model::ConfigReadResult r = model::readConfigFile(file);
         if (r.config) {
             // the check every simulation would fail at once: parts inside each other or in the
-            // ground, an explosion in the first tenth of a second
+            // ground, an explosion in the first tenth of a second, a CPG too stiff for the
+            // control step
             if (const auto problem = sim::preflight(*r.config)) {
                 allValid = false;
-                err() << r.at(problem->module,
-                              QStringLiteral("the design fails at once in simulation: %1 (parts "
-                                             "that start inside each other or the ground?)")
-                                  .arg(problem->message))
-                             .toString()
-                      << "\n";
+                // a refused CPG says what to change itself, at its neuron
+                const QString message =
+                    problem->physical ? QStringLiteral(
+                                            "the design fails at once in simulation: %1 (parts "
+                                            "that start inside each other or the ground?)")
+                                            .arg(problem->message)
+                                      : problem->message;
+                err() << r.at(problem->subject, message).toString() << "\n";
                 continue;
             }
             // what MuJoCo cannot represent: contacts stiffer than its explicit step integrates

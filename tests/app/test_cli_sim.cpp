@@ -4,6 +4,9 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
+#include <cmath>
+#include <utility>
+#include <vector>
 #include "tests/support/support.h"
 
 #include <QtTest>
@@ -34,6 +37,38 @@ QString shortCopy(const QTemporaryDir& dir, const char* name, const char* durati
     out.write(text);
     return path;
 }
+
+// a copy of an example named `as`, each `from` replaced by its `to`; empty when one of them
+// is not in the file (so that a changed example fails the test rather than passing it)
+QString editedCopy(const QTemporaryDir& dir, const char* name, const QString& as,
+                   const std::vector<std::pair<QByteArray, QByteArray>>& edits) {
+    QFile in(config(name));
+    if (!in.open(QIODevice::ReadOnly))
+        return QString();
+    QByteArray text = in.readAll();
+    for (const auto& [from, to] : edits) {
+        if (!text.contains(from))
+            return QString();
+        text.replace(from, to);
+    }
+    const QString path = dir.filePath(as);
+    QFile out(path);
+    if (!out.open(QIODevice::WriteOnly))
+        return QString();
+    out.write(text);
+    return path;
+}
+
+// "path:LINE:" of the line of the file at path that holds `text` first
+QString placeOf(const QString& path, const QByteArray& text) {
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly))
+        return QString();
+    const QByteArray all = f.readAll();
+    return QStringLiteral("%1:%2:").arg(path).arg(all.left(all.indexOf(text)).count('\n') + 1);
+}
+
+const QByteArray kNeuronJ1 = "<neuron id=\"m0.j1\" joint=\"1\" sign=\"1\" servo_offset=\"0\">";
 
 }  // namespace
 
@@ -327,6 +362,62 @@ private Q_SLOTS:
                                   QStringLiteral("--duration"), QStringLiteral("-1")});
         QCOMPARE(duration.exitCode, 2);
         QVERIFY(duration.err.contains(QStringLiteral("--duration")));
+    }
+
+    // a phase neuron the CPG step cannot integrate even in 1000 RK4 sub-steps is refused by
+    // validate at its line, with the largest value that works; that value is valid and walks
+    void aNeuronTooStiffForTheCpgStepIsRefusedAtItsLine_data() {
+        QTest::addColumn<QByteArray>("from");
+        QTest::addColumn<QByteArray>("to");  // with %1 for the value
+        QTest::addColumn<QString>("says");
+        QTest::addColumn<QString>("largest");
+        QTest::newRow("a_r") << kNeuronJ1 << kNeuronJ1 + "<param name=\"a_r\" value=\"%1\"/>"
+                             << "neuron 'm0.j1': a_r 1e+06 is too stiff for the CPG step of 0.01 s"
+                             << "100000";
+        // the link from m0.j0 into m0.j1: 1e5/s / (2 x 45 deg)
+        const QByteArray link =
+            "<link from=\"m0.j0\">\n            <param name=\"phase_bias\" "
+            "value=\"90\"/>\n            <param name=\"weight\" value=";
+        QTest::newRow("weight") << link + "\"1\"/>" << link + "\"%1\"/>"
+                                << "neuron 'm0.j1': weight 1e+06 of the link from 'm0.j0' is too "
+                                   "stiff for the CPG step of 0.01 s"
+                                << "63660";
+    }
+    void aNeuronTooStiffForTheCpgStepIsRefusedAtItsLine() {
+        QFETCH(QByteArray, from);
+        QFETCH(QByteArray, to);
+        QFETCH(QString, says);
+        QFETCH(QString, largest);
+        QTemporaryDir dir;
+        auto edited = [&](const char* value) {
+            return editedCopy(dir, "single.xml", QStringLiteral("stiff-%1.xml").arg(value),
+                              {{from, QString::fromLatin1(to).arg(value).toLatin1()}});
+        };
+        const QString stiff = edited("1e6");
+        QVERIFY(!stiff.isEmpty());
+        const Run v = cli({QStringLiteral("validate"), stiff});
+        QCOMPARE(v.exitCode, 1);
+        const QString place = placeOf(stiff, kNeuronJ1);
+        QVERIFY2(v.err.startsWith(place), qPrintable(v.err + place));
+        QVERIFY2(v.err.contains(QStringLiteral(": ") + says), qPrintable(v.err));
+        QVERIFY2(v.err.trimmed().endsWith(QStringLiteral("; at most ") + largest),
+                 qPrintable(v.err));
+        const Run s = cli(
+            {QStringLiteral("simulate"), stiff, QStringLiteral("--duration"), QStringLiteral("1")});
+        QCOMPARE(s.exitCode, 1);
+        QVERIFY2(s.err.contains(says), qPrintable(s.err));
+        QVERIFY(s.out.isEmpty());
+        // the largest value said: valid, and it rolls
+        const QString ok = edited(largest.toLatin1().constData());
+        QVERIFY(!ok.isEmpty());
+        const Run valid = cli({QStringLiteral("validate"), ok});
+        QVERIFY2(valid.exitCode == 0, qPrintable(valid.err));
+        const Run walk = cli({QStringLiteral("simulate"), ok, QStringLiteral("--duration"),
+                              QStringLiteral("1"), QStringLiteral("--json")});
+        QVERIFY2(walk.exitCode == 0, qPrintable(walk.err));
+        const double d =
+            QJsonDocument::fromJson(walk.out).object().value(QStringLiteral("distance")).toDouble();
+        QVERIFY2(std::isfinite(d) && d > 0, qPrintable(walk.outText()));
     }
 
     void optimizeConfig() {

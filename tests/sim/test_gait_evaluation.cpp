@@ -372,6 +372,40 @@ private Q_SLOTS:
         QVERIFY2(r.error.contains(QStringLiteral("flew off")), qPrintable(r.error));
         QCOMPARE(r.distance, 0.0);
     }
+
+    // a neuron too stiff for the control step even in 1000 RK4 sub-steps is refused before
+    // the simulation runs, naming it and the largest value that works, which runs
+    void aNeuronTooStiffForTheControlStepIsRefusedBeforeItRuns() {
+        for (const bool distributed : {false, true}) {
+            model::RobotConfig c = loadConfig("single.xml");
+            if (distributed)
+                c.simulation.cpg = model::CpgMode::Distributed;
+            cpg::NetworkSpec net = c.design.network();
+            net.neurons[1].params[QStringLiteral("a_r")].value = 1e6;
+            QVERIFY(c.design.setNetwork(net).ok());
+            try {
+                sim::Simulation s(c);
+                QFAIL("built");
+            } catch (const Error& e) {
+                QCOMPARE(e.subject(), QStringLiteral("m0.j1"));
+                QVERIFY2(e.message().startsWith(QStringLiteral(
+                             "neuron 'm0.j1': a_r 1e+06 is too stiff for the CPG step of 0.01 s")),
+                         qPrintable(e.message()));
+                QVERIFY2(e.message().endsWith(QStringLiteral("at most 100000")),
+                         qPrintable(e.message()));
+            }
+            const sim::GaitResult refused = sim::evaluateGait(c, 1.0);
+            QVERIFY(!refused.ok);
+            const auto problem = sim::preflight(c);
+            QVERIFY(problem && problem->subject == QLatin1String("m0.j1") && !problem->physical);
+            // at most 100000: 1000 sub-steps, and a gait
+            net.neurons[1].params[QStringLiteral("a_r")].value = 100000;
+            QVERIFY(c.design.setNetwork(net).ok());
+            const sim::GaitResult r = sim::evaluateGait(c, 1.0);
+            QVERIFY2(r.ok, qPrintable(r.error));
+            QVERIFY(std::isfinite(r.distance) && r.distance > 0);
+        }
+    }
 };
 
 QTEST_GUILESS_MAIN(TestGaitEvaluation)

@@ -1,7 +1,8 @@
 // DistributedNetwork: the report's quadruped CPG split over its seven modules, exchanging
 // serialized States over the module tree. With no delay and no loss it is the whole network
 // (Coupling::StartOfStep) bit for bit; a delay shifts a link's lock by omega times the age of
-// what it reads; loss is seeded, counted and survivable; bad buses are refused.
+// what it reads; loss is seeded, counted and survivable; bad buses are refused, and so are
+// neurons too stiff for the step.
 #include "core/cpg/distributed_network.h"
 #include "core/cpg/phase_oscillator.h"
 #include "core/util/error.h"
@@ -224,6 +225,22 @@ private Q_SLOTS:
         // two nodes not connected: they never hear of each other
         DistributedNetwork apart(spec, {0, 1}, 2, {}, 0.01, BusSettings{});
         QCOMPARE(apart.hops(0, 1), -1);
+    }
+
+    // a neuron too stiff for the control step even in 1000 RK4 sub-steps is refused when the
+    // bus is built, naming it
+    void aNeuronTooStiffForTheStepIsRefusedNamingIt() {
+        NetworkSpec stiff = quadrupedSpec(false);
+        stiff.neurons[4].params[QStringLiteral("a_r")].value = 1e6;
+        try {
+            DistributedNetwork net(stiff, nodesOf(stiff), kModules.size(), kTree, 0.01,
+                                   BusSettings{});
+            QFAIL("built");
+        } catch (const Error& e) {
+            QCOMPARE(e.subject(), QStringLiteral("hip_front.j0"));
+            QVERIFY2(e.message().contains(QStringLiteral("a_r 1e+06 is too stiff")),
+                     qPrintable(e.message()));
+        }
     }
 };
 
