@@ -85,7 +85,8 @@ GaitResult runOnce(const model::RobotConfig& config, double duration,
     }
     r.wallTime = static_cast<double>(clock.nsecsElapsed()) * 1e-9;
     r.realTimeFactor = r.wallTime > 0 ? r.duration / r.wallTime : 0.0;
-    r.trialDistances = {r.distance};
+    if (r.ok)
+        r.trialDistances = {r.distance};
     return r;
 }
 
@@ -265,7 +266,11 @@ std::optional<PreflightProblem> preflight(const model::RobotConfig& config, doub
             sim.step();
             if (!sim.instability())
                 continue;
-            PreflightProblem p{*sim.instability(), QString(), true};
+            PreflightProblem p{*sim.instability(), sim.unstableNeuron(), true};
+            if (!p.subject.isEmpty()) {
+                p.physical = false;  // the CPG failed, at its neuron
+                return p;
+            }
             const int body = sim.unstableBody();
             const auto& bodies = sim.physicsModel().bodies;
             if (body >= 0 && body < static_cast<int>(bodies.size()) &&

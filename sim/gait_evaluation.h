@@ -43,7 +43,7 @@ struct GaitResult {
     /// run: the RMS of its effective links' phase errors (cpg/phase_locking.h) [deg]; -1 when
     /// not measured (not the phase model, or no effective link).
     double phaseErrorRms = -1;
-    std::vector<double> trialDistances;  ///< the distance of each trial [m] (those run)
+    std::vector<double> trialDistances;  ///< the distance of each trial [m] (those that ran)
 };
 
 /// Called after every control step (for traces and live views).
@@ -96,14 +96,14 @@ struct PreflightProblem {
     QString subject;  ///< the id of the module or neuron where it shows, empty when none
     /// The physics went wrong (what parts that start inside each other or the ground do), as
     /// opposed to the simulation refusing the design (e.g. a neuron too stiff for the control
-    /// step).
+    /// step) or its CPG failing (a state that is no longer a number).
     bool physical = false;
 };
 
 /// Runs config's simulation for its first `seconds` (the same world and CPG as an
-/// evaluation) and returns the first problem: a design the simulation refuses, or one that
-/// starts interpenetrating or explodes (what every evaluation would fail at). Nothing when it
-/// runs. Never throws.
+/// evaluation) and returns the first problem: a design the simulation refuses, a CPG that
+/// fails, or one that starts interpenetrating or explodes (what every evaluation would fail
+/// at). Nothing when it runs. Never throws.
 std::optional<PreflightProblem> preflight(const model::RobotConfig& config, double seconds = 0.1);
 
 /// Objective 1 / (1 + D) of a configuration's open parameters. Thread-safe: every call builds

@@ -99,7 +99,7 @@ std::unique_ptr<PhysicsWorld> createWorld(const PhysicsModel& model,
     return createOdeWorld(model, config);
 }
 
-void Simulation::stepCpg(double dt) {
+bool Simulation::stepCpg(double dt) {
     for (size_t j = 0; j < servos_.size(); ++j)
         if (neuronOfJoint_[j] >= 0) {
             if (bus_)
@@ -107,14 +107,24 @@ void Simulation::stepCpg(double dt) {
             else
                 network_->setMeasuredServoAngle(neuronOfJoint_[j], servos_[j].angle);
         }
-    if (bus_)
-        bus_->step();
-    else
-        network_->step(dt);
+    try {
+        // (throws naming the neuron whose state or servo target is no longer a number)
+        if (bus_)
+            bus_->step();
+        else
+            network_->step(dt);
+    } catch (const Error& e) {
+        // the servos keep their last targets; the simulation ends here
+        instability_ =
+            QStringLiteral("the CPG failed at t = %1 s: %2").arg(time_ + dt).arg(e.message());
+        unstableNeuron_ = e.subject();
+        return false;
+    }
     const cpg::Network& cpg = network();
     for (size_t j = 0; j < servos_.size(); ++j)
         if (neuronOfJoint_[j] >= 0)
             servos_[j].target = cpg.servoTarget(neuronOfJoint_[j]);
+    return true;
 }
 
 void Simulation::step() {
@@ -149,7 +159,8 @@ void Simulation::advance(bool cpg) {
     // the CPG, fed with the measured angles, sets the servo targets
     const double dt = controlStep();
     if (cpg) {
-        stepCpg(dt);
+        if (!stepCpg(dt))
+            return;
     } else {
         // held: the servos at the CPG's targets of now (the posture its gait starts from)
         const cpg::Network& net = network();

@@ -39,7 +39,9 @@ public:
     Simulation(const Simulation&) = delete;
     Simulation& operator=(const Simulation&) = delete;
 
-    /// Advances one control step: CPG, servo targets, then the physics steps it holds.
+    /// Advances one control step: CPG, servo targets, then the physics steps it holds. A CPG
+    /// whose state or servo target is no longer a finite number ends the simulation there
+    /// (instability(), naming the neuron and the time; unstableNeuron()).
     void step();
     /// Advances one control step with the CPG paused: the servos keep their targets (the
     /// CPG's starting ones at first), the physics runs. Used to let a robot come to rest.
@@ -86,10 +88,13 @@ public:
     double meanContactCount() const;
 
     /// Why the simulation is no longer physical (NaN, exploding speeds, parts flying off or
-    /// falling through the ground), or nothing while it is fine. Checked after every step.
+    /// falling through the ground, a CPG state or servo target that is not a number), or
+    /// nothing while it is fine. Checked after every step.
     const std::optional<QString>& instability() const { return instability_; }
     /// The body found unstable (an index of physicsModel().bodies), -1 when none or unknown.
     int unstableBody() const { return unstableBody_; }
+    /// The id of the neuron whose CPG step failed, empty when none did.
+    const QString& unstableNeuron() const { return unstableNeuron_; }
 
     /// Largest linear speed of any body [m/s].
     double maxBodySpeed() const;
@@ -101,7 +106,7 @@ public:
 
 private:
     void advance(bool cpg);
-    void stepCpg(double dt);
+    bool stepCpg(double dt);
     void checkStability();
 
     model::RobotConfig config_;
@@ -121,6 +126,7 @@ private:
     long long physicsStepCount_ = 0;
     std::optional<QString> instability_;
     int unstableBody_ = -1;
+    QString unstableNeuron_;
 };
 
 }  // namespace roombots::sim

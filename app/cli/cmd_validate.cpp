@@ -38,10 +38,10 @@ int runValidate(const QStringList& args) {
         if (r.config) {
             // the check every simulation would fail at once: parts inside each other or in the
             // ground, an explosion in the first tenth of a second, a CPG too stiff for the
-            // control step
+            // control step or one that stops being a number
             if (const auto problem = sim::preflight(*r.config)) {
                 allValid = false;
-                // a refused CPG says what to change itself, at its neuron
+                // a refused or failing CPG says what to change itself, at its neuron
                 const QString message =
                     problem->physical ? QStringLiteral(
                                             "the design fails at once in simulation: %1 (parts "

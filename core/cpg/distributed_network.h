@@ -57,7 +57,9 @@ public:
                        const BusSettings& bus);
     ~DistributedNetwork();
 
-    /// One control step: the bus, then every node's neurons.
+    /// One control step: the bus, then every node's neurons. Throws Error naming the neuron
+    /// (as the subject too) when a neuron's state or servo target is no longer a finite
+    /// number (Network::step()); such a state never goes onto the bus.
     void step();
 
     /// Feeds the measured servo angle of neuron i to its node (Network::setMeasuredServoAngle).

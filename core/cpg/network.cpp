@@ -309,6 +309,29 @@ void Network::step(double dt) {
     for (int k = 0; k < n; ++k)
         rk4(dt / n);
     time_ += dt;
+    checkFinite();
+}
+
+void Network::checkFinite() const {
+    for (const int i : local_) {
+        const double* s = state_.data() + size_t(i) * size_t(stride_);
+        for (int k = 0; k < stride_; ++k)
+            if (!std::isfinite(s[k])) {
+                const QString& id = neurons_[size_t(i)].id;
+                throw Error(QStringLiteral("%1its state is no longer a finite number (%2 = %3)")
+                                .arg(neuronPrefix(id), model_->stateNames().value(k))
+                                .arg(s[k]),
+                            id);
+            }
+        const double target = servoTarget(i);
+        if (!std::isfinite(target)) {
+            const QString& id = neurons_[size_t(i)].id;
+            throw Error(QStringLiteral("%1its servo target is no longer a finite number (%2)")
+                            .arg(neuronPrefix(id))
+                            .arg(target),
+                        id);
+        }
+    }
 }
 
 void Network::rk4(double dt) {

@@ -88,8 +88,10 @@ public:
     double time() const { return time_; }
     /// Advances the local neurons by `dt` seconds: RK4 in as many equal sub-steps as the
     /// stiffest local neuron needs (Model::maxStep(); one for the usual parameters at the
-    /// usual control steps). Throws Error if dt <= 0, or naming the neuron (as the subject)
-    /// when it would need more than kMaxSubsteps.
+    /// usual control steps). Throws Error if dt <= 0; naming the neuron (as the subject) when
+    /// it would need more than kMaxSubsteps, before stepping; and naming the neuron when a
+    /// local neuron's state or servo target is no longer a finite number after the step (the
+    /// state is then kept as it is, for a look).
     void step(double dt);
     /// The RK4 sub-steps step(dt) takes (NetworkSettings::substeps when set). Throws Error
     /// naming the neuron when one would need more than kMaxSubsteps, with the setting to
@@ -179,6 +181,7 @@ private:
     void checkIndex(int i, const char* what) const;
     StepInput stepInput(int i, std::vector<const double*>& parents) const;
     QString stiffnessMessage(int i, double dt, double substeps) const;
+    void checkFinite() const;
     void checkParamValues(int i, const std::vector<double>& values) const;
     void checkLinkValues(const Link& link) const;
     void updateGaitTransition();

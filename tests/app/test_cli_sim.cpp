@@ -420,6 +420,53 @@ private Q_SLOTS:
         QVERIFY2(std::isfinite(d) && d > 0, qPrintable(walk.outText()));
     }
 
+    // a CPG that blows up (here a Hopf neuron whose servo feedback is far too fast for the
+    // step: 5/s over a 1-deg amplitude with its servo 90 deg off) ends the simulation with the
+    // neuron and the time, no distance and exit status 1, central or distributed; validate
+    // reports it at the neuron's line
+    void aCpgThatIsNoLongerANumberEndsTheSimulation() {
+        QTemporaryDir dir;
+        const QByteArray bias = "<param name=\"phase_bias\" value=\"90\"/>\n            ";
+        const QByteArray amplitude =
+            "<param name=\"amplitude\" value=\"45\" open=\"true\" min=\"0\" max=\"90\" "
+            "share=\"amplitude\"/>";
+        const QByteArray frequency =
+            "<param name=\"frequency\" value=\"0.5\" open=\"true\" min=\"0.1\" max=\"1\" "
+            "share=\"frequency\"/>";
+        const QByteArray j1 = "<neuron id=\"m0.j1\" joint=\"1\" sign=\"1\" servo_offset=\"90\">";
+        const QString file =
+            editedCopy(dir, "single.xml", QStringLiteral("runaway.xml"),
+                       {{"<cpg model=\"phase\">",
+                         "<cpg model=\"hopf\"><param name=\"feedback_gain\" value=\"5\"/>"},
+                        {"<param name=\"a_r\" value=\"20\"/>", ""},
+                        {"<param name=\"a_x\" value=\"20\"/>", ""},
+                        {amplitude, "<param name=\"amplitude\" value=\"1\"/>"},
+                        {frequency, ""},
+                        {"<param name=\"offset\" value=\"0\"/>", ""},
+                        {bias, ""},
+                        {"<param name=\"weight\" value=\"1\"/>", "<param name=\"k\" value=\"1\"/>"},
+                        {kNeuronJ1, j1}});
+        QVERIFY(!file.isEmpty());
+        const QString says = QStringLiteral(
+            "the CPG failed at t = 0.03 s: neuron 'm0.j1': its state is no longer a finite number");
+        for (const char* cpg : {"central", "distributed"}) {
+            for (const bool json : {false, true}) {
+                QStringList args = {QStringLiteral("simulate"),   file,
+                                    QStringLiteral("--duration"), QStringLiteral("1"),
+                                    QStringLiteral("--cpg"),      QLatin1String(cpg)};
+                if (json)
+                    args << QStringLiteral("--json");
+                const Run r = cli(args);
+                QCOMPARE(r.exitCode, 1);
+                QVERIFY2(r.err.startsWith(file + QStringLiteral(": ") + says), qPrintable(r.err));
+                QVERIFY2(r.out.isEmpty(), r.out.constData());  // no distance
+            }
+        }
+        const Run v = cli({QStringLiteral("validate"), file});
+        QCOMPARE(v.exitCode, 1);
+        QVERIFY2(v.err.startsWith(placeOf(file, j1)) && v.err.contains(says), qPrintable(v.err));
+    }
+
     void optimizeConfig() {
         QTemporaryDir dir;
         const QString file = shortCopy(dir, "single.xml", "2");

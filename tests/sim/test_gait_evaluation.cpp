@@ -17,6 +17,39 @@ model::RobotConfig loadConfig(const char* name) {
     return testing::loadExample(QLatin1String(name));
 }
 
+// the single module rolling, with the CPG of `model`: "phase" as in the file but for m0.j2's
+// amplitude of 1e308 deg, which overflows its filter's RK4 sums at the first step (the file
+// reader allows 1e9 at most, a design in code anything finite); "hopf" with feedback 5/s, 1-deg
+// amplitudes and m0.j1's servo 90 deg off its target, whose feedback rotation is far too fast
+// for the 10-ms step (the Hopf guard counts K, not K (theta_m - Theta) / A) and blows up
+model::RobotConfig runawayCpg(const QString& model, bool distributed) {
+    model::RobotConfig c = loadConfig("single.xml");
+    cpg::NetworkSpec net = c.design.network();
+    if (model == QLatin1String("hopf")) {
+        net.model = model;
+        net.globals.clear();
+        net.globals[QStringLiteral("feedback_gain")].value = 5;
+        for (cpg::NeuronSpec& n : net.neurons) {
+            n.params.clear();
+            n.params[QStringLiteral("amplitude")].value = 1;
+            for (cpg::LinkSpec& l : n.links) {
+                l.params.clear();
+                l.params[QStringLiteral("k")].value = 1;
+            }
+        }
+        net.neurons[1].servoOffset = 90;
+    } else {
+        net.neurons[2].params[QStringLiteral("amplitude")] = cpg::ParamSpec{1e308, false, 0, 0, {}};
+    }
+    if (!c.design.setNetwork(net).ok())
+        qFatal("the runaway CPG is not a valid design");
+    c.simulation.settleTime = 0;
+    c.simulation.settleAuto = false;
+    if (distributed)
+        c.simulation.cpg = model::CpgMode::Distributed;
+    return c;
+}
+
 }  // namespace
 
 class TestGaitEvaluation : public QObject {
@@ -373,6 +406,52 @@ private Q_SLOTS:
         QCOMPARE(r.distance, 0.0);
     }
 
+    // a CPG whose state is no longer a number ends the run at once, naming the neuron and the
+    // simulated time: a failure without a distance (it used to drive the servos with NaN
+    // targets and report one), for both models, central or distributed
+    void aCpgThatIsNoLongerANumberEndsTheRunNamingTheNeuronAndTime_data() {
+        QTest::addColumn<QString>("model");
+        QTest::addColumn<bool>("distributed");
+        QTest::addColumn<QString>("says");
+        const QString phase = QStringLiteral(
+            "the CPG failed at t = 0.01 s: neuron 'm0.j2': its state is no longer a finite number");
+        const QString hopf = QStringLiteral(
+            "the CPG failed at t = 0.03 s: neuron 'm0.j1': its state is no longer a finite number");
+        QTest::newRow("phase") << "phase" << false << phase;
+        QTest::newRow("phase, distributed") << "phase" << true << phase;
+        QTest::newRow("hopf") << "hopf" << false << hopf;
+        QTest::newRow("hopf, distributed") << "hopf" << true << hopf;
+    }
+    void aCpgThatIsNoLongerANumberEndsTheRunNamingTheNeuronAndTime() {
+        QFETCH(QString, model);
+        QFETCH(bool, distributed);
+        QFETCH(QString, says);
+        const model::RobotConfig c = runawayCpg(model, distributed);
+        const sim::GaitResult r = sim::evaluateGait(c, 1.0);
+        QVERIFY(!r.ok);
+        QVERIFY2(r.error.startsWith(says), qPrintable(r.error));
+        QCOMPARE(r.distance, 0.0);
+        QVERIFY(r.trialDistances.empty());
+        // the simulation stopped there, its servos at their last finite targets
+        sim::Simulation s(c);
+        QCOMPARE(s.distributedNetwork() != nullptr, distributed);
+        for (int k = 0; k < 100 && !s.instability(); ++k)
+            s.step();
+        QVERIFY(s.instability());
+        QCOMPARE(*s.instability(), r.error);
+        QCOMPARE(s.unstableNeuron(), says.section(QLatin1Char('\''), 1, 1));
+        // (the failed step did not advance the time)
+        QVERIFY(says.contains(QStringLiteral("t = %1 s").arg(s.time() + s.controlStep())));
+        for (const sim::ServoState& servo : s.servos())
+            QVERIFY(std::isfinite(servo.target));
+        // what validate runs: at the neuron, not blamed on the physics
+        const auto problem = sim::preflight(c);
+        QVERIFY(problem);
+        QCOMPARE(problem->message, r.error);
+        QCOMPARE(problem->subject, s.unstableNeuron());
+        QVERIFY(!problem->physical);
+    }
+
     // a neuron too stiff for the control step even in 1000 RK4 sub-steps is refused before
     // the simulation runs, naming it and the largest value that works, which runs
     void aNeuronTooStiffForTheControlStepIsRefusedBeforeItRuns() {
@@ -396,6 +475,7 @@ private Q_SLOTS:
             }
             const sim::GaitResult refused = sim::evaluateGait(c, 1.0);
             QVERIFY(!refused.ok);
+            QVERIFY(refused.trialDistances.empty());
             const auto problem = sim::preflight(c);
             QVERIFY(problem && problem->subject == QLatin1String("m0.j1") && !problem->physical);
             // at most 100000: 1000 sub-steps, and a gait

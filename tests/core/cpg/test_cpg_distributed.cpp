@@ -2,7 +2,7 @@
 // serialized States over the module tree. With no delay and no loss it is the whole network
 // (Coupling::StartOfStep) bit for bit; a delay shifts a link's lock by omega times the age of
 // what it reads; loss is seeded, counted and survivable; bad buses are refused, and so are
-// neurons too stiff for the step.
+// neurons too stiff for the step; a neuron that stops being a number is named, not sent.
 #include "core/cpg/distributed_network.h"
 #include "core/cpg/phase_oscillator.h"
 #include "core/util/error.h"
@@ -241,6 +241,32 @@ private Q_SLOTS:
             QVERIFY2(e.message().contains(QStringLiteral("a_r 1e+06 is too stiff")),
                      qPrintable(e.message()));
         }
+    }
+
+    // a neuron whose state is no longer a number stops the step, naming it, before its state
+    // goes on the bus
+    void aStateThatIsNoLongerANumberIsNamedNotSent() {
+        // an amplitude of 1e308 deg overflows the filter's RK4 sums at the first step (in a
+        // neuron that is nobody's parent: a parent's would make its children too stiff)
+        NetworkSpec runaway = quadrupedSpec(false);
+        runaway.neurons[5].params[QStringLiteral("amplitude")].value = 1e308;
+        DistributedNetwork net(runaway, nodesOf(runaway), kModules.size(), kTree, 0.01,
+                               BusSettings{});
+        try {
+            net.step();
+            QFAIL("stepped");
+        } catch (const Error& e) {
+            QCOMPARE(e.subject(), QStringLiteral("hip_hind.j0"));
+            QVERIFY2(e.message().startsWith(
+                         QStringLiteral("neuron 'hip_hind.j0': its state is no longer a finite")),
+                     qPrintable(e.message()));
+        }
+        // what the others heard of it is still its (finite) start
+        for (int n = 0; n < net.nodeCount(); ++n)
+            for (double v : net.node(n).state(5).values)
+                QVERIFY(n == kModules.indexOf(QStringLiteral("hip_hind")) || std::isfinite(v));
+        for (double v : net.view().state(5).values)
+            QVERIFY(std::isfinite(v));
     }
 };
 

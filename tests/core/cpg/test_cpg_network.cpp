@@ -1,5 +1,6 @@
 // Network: building from a spec (units, globals and overrides, servo mapping), rejection of bad
-// specs with messages naming the neuron and parameter, the model registry, run-time changes.
+// specs with messages naming the neuron and parameter, the model registry, run-time changes,
+// a state or servo target that stops being a number.
 #include "core/cpg/network.h"
 
 #include "core/cpg/model_registry.h"
@@ -373,6 +374,50 @@ private Q_SLOTS:
             b.step(0.01);
         }
         QCOMPARE(a.states(), b.states());
+    }
+
+    // a state that overflows is no longer a number: the step that made it throws, naming the
+    // neuron (as the subject too) and the value, and leaves the state as it is
+    void aStateThatIsNoLongerANumberThrowsNamingTheNeuron() {
+        Network net(baseSpec());
+        net.step(0.01);
+        State s = net.state(1);
+        s.values[P::kR] = 1e308;
+        s.values[P::kDr] = 1e308;
+        net.setState(s);
+        try {
+            net.step(0.01);
+            QFAIL("stepped");
+        } catch (const Error& e) {
+            QCOMPARE(e.subject(), QStringLiteral("leg_lf.j2"));
+            QVERIFY2(e.message().startsWith(QStringLiteral(
+                         "neuron 'leg_lf.j2': its state is no longer a finite number (")),
+                     qPrintable(e.message()));
+        }
+        QVERIFY(!std::isfinite(net.state(1).values[P::kR]));
+        QVERIFY(std::isfinite(net.state(0).values[P::kR]));  // the other neuron stepped too
+    }
+
+    // a finite state whose servo target overflows (sign times output) is caught as well
+    void aServoTargetThatIsNoLongerANumberThrowsNamingTheNeuron() {
+        NetworkSpec spec = baseSpec();
+        spec.neurons[0].sign = 1e300;
+        Network net(spec);
+        net.step(0.01);  // r still small: sign * output is finite
+        State s = net.state(0);
+        s.values[P::kR] = 1e10;
+        net.setState(s);
+        try {
+            net.step(0.01);
+            QFAIL("stepped");
+        } catch (const Error& e) {
+            QCOMPARE(e.subject(), QStringLiteral("leg_lf.j0"));
+            QVERIFY2(e.message().startsWith(QStringLiteral(
+                         "neuron 'leg_lf.j0': its servo target is no longer a finite number")),
+                     qPrintable(e.message()));
+        }
+        for (double v : net.state(0).values)
+            QVERIFY(std::isfinite(v));
     }
 };
 
