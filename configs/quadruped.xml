@@ -9,7 +9,7 @@
      half a period later), so they trot whatever amplitudes the optimizer sets. It is simulated
      at 1 ms / 40 iterations with its 8 idle joints (no neuron drives them) rigid, 1.8 times
      faster than with servo-held idle joints; there the chapter-3 gaits walk within 2.6% of
-     0.25 ms / 160 (README, Simulation). -->
+     0.25 ms / 160 (docs/simulation.md, "Model and settings"). -->
 <roombot_config version="1" name="quadruped">
   <module_tree>
     <cpg model="phase">

@@ -80,12 +80,6 @@ MujocoWorld::MujocoWorld(const PhysicsModel& model, const model::RobotConfig& co
     mj_forward(m_, d_);
 }
 
-// The servos as ODE's hinge motors are: velocity constraints with a torque limit, solved with
-// the contacts. Each hinge carries MuJoCo's dry friction (frictionloss = the torque limit), a
-// constraint row that holds the dof's acceleration at a reference within the force bound; the
-// reference is MuJoCo's own (zero velocity) until mj_step1 has computed it, then this sets it
-// to the acceleration that brings the joint to the servo's velocity command u within the step:
-// (u - v) / h. mj_step2's stages then solve every constraint with it.
 // The reference of servo row i for the acceleration a wanted of its dof. A soft constraint of
 // impedance d reaches (1 - d) a0 + d aref, a0 the dof's acceleration without constraints
 // (qacc_smooth, known once mj_fwdAcceleration ran): so aref = (a - (1 - d) a0) / d.
@@ -94,6 +88,12 @@ double MujocoWorld::reference(int i, double a) const {
     return (a - (1 - d) * d_->qacc_smooth[d_->efc_id[i]]) / d;
 }
 
+// The servos as ODE's hinge motors are: velocity constraints with a torque limit, solved with
+// the contacts. Each hinge carries MuJoCo's dry friction (frictionloss = the torque limit), a
+// constraint row that holds the dof's acceleration at a reference within the force bound; the
+// reference is MuJoCo's own (zero velocity) until mj_step1 has computed it, then this sets it
+// to the acceleration that brings the joint to the servo's velocity command u within the step,
+// (u - v) / h, and the constraint solver meets it with the contacts.
 void MujocoWorld::setServoReferences(std::vector<ServoState>& servos) {
     const double h = m_->opt.timestep;
     for (int i = d_->ne; i < d_->ne + d_->nf; ++i) {

@@ -250,8 +250,9 @@ int main(int argc, char** argv) {
                 duration / bare, bareContacts);
     std::printf("%-44s %10.3f %14.0f %10.1f\n", "simulation at 1 ms / 40, idle joints servo", slow,
                 duration / slow, slowContacts);
-    std::printf("%-44s %10.3f %14.0f %10.1f\n", "MuJoCo at its default step (2 ms)", mj,
-                duration / mj, mjContacts);
+    const QString mjLabel =
+        QStringLiteral("MuJoCo at its default step (%1 ms)").arg(model::kMujocoTimeStep * 1e3);
+    std::printf("%-44s %10.3f %14.0f %10.1f\n", qPrintable(mjLabel), mj, duration / mj, mjContacts);
     std::printf("speed-up of the file's settings over those defaults: %.2f\n", slow / ours);
     std::printf("speed-up of MuJoCo over ODE at the file's settings: %.2f\n", ours / mj);
     std::printf("overhead ratio: %.2f\n\n", ours / bare);
