@@ -1,5 +1,7 @@
 roombots_add_test(test_part_geometry SOURCES test_part_geometry.cpp LIBS roombots_sim LABELS sim)
-roombots_add_test(test_simulation SOURCES test_simulation.cpp LIBS roombots_sim LABELS sim slow)
+# (under the sanitizers its step studies take minutes)
+roombots_add_test(test_simulation SOURCES test_simulation.cpp LIBS roombots_sim LABELS sim slow
+  TIMEOUT 900)
 roombots_add_test(test_warm_start SOURCES test_warm_start.cpp LIBS roombots_sim LABELS sim)
 roombots_add_test(test_gait_evaluation SOURCES test_gait_evaluation.cpp LIBS roombots_sim LABELS sim)
 roombots_add_test(test_learning SOURCES test_learning.cpp
