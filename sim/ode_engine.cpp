@@ -96,7 +96,7 @@ private:
         HingeWarmStart::Held warmStart;
         quint32 seed = 0;
     };
-    Snapshot snapshot() const;
+    void snapshot(Snapshot& into) const;  // (into's buffers reused step after step)
     void restore(const Snapshot& s);
     // forces, contacts and one physics step with the hinges' motors as set
     void advance();
@@ -110,12 +110,14 @@ private:
     dJointGroupID contacts_ = nullptr;
     dGeomID ground_ = nullptr;
     std::vector<dBodyID> bodies_;
-    std::vector<Eigen::Vector3d> forces_;        // applied every step (setForce), per body
-    std::vector<dJointID> hinges_;               // per joint; null where it is rigid
-    std::vector<double> rawAngles_;              // last hinge angles from ODE, for unwrapping
-    std::unique_ptr<HingeWarmStart> warmStart_;  // QuickStep only: the exact solver needs none
-    std::vector<dGeomID> parts_;                 // part geometries (collide with the ground)
-    std::vector<Proxy> proxies_;                 // cube spheres (collide with each other)
+    std::vector<Eigen::Vector3d> forces_;             // applied every step (setForce), per body
+    Snapshot before_;                                 // the state of the step being taken
+    std::vector<std::pair<size_t, double>> overrun_;  // its joints beyond the speed limit
+    std::vector<dJointID> hinges_;                    // per joint; null where it is rigid
+    std::vector<double> rawAngles_;                   // last hinge angles from ODE, for unwrapping
+    std::unique_ptr<HingeWarmStart> warmStart_;       // QuickStep only: the exact solver needs none
+    std::vector<dGeomID> parts_;                      // part geometries (collide with the ground)
+    std::vector<Proxy> proxies_;                      // cube spheres (collide with each other)
     std::vector<std::pair<size_t, size_t>> proxyPairs_;  // the pairs that may collide
     double friction_ = 1.0;
     double frictionCreep_ = model::kFrictionCreep;  // [m/(s N)]
@@ -303,21 +305,21 @@ void OdeWorld::step(std::vector<ServoState>& servos) {
         // at the limit by its gearbox (servoOverrun): the step is taken again from the same
         // state with those motors at the limit and the braking torque, as MuJoCo's solver is
         // asked again (mujoco_engine.cpp)
-        std::optional<Snapshot> before;
-        if (servo_.brakeTorque > servo_.maxTorque)
-            before = snapshot();
+        const bool holds = servo_.brakeTorque > servo_.maxTorque;
+        if (holds)
+            snapshot(before_);
         advance();
-        if (before) {
-            std::vector<std::pair<size_t, double>> overrun;
+        if (holds) {
+            overrun_.clear();
             for (size_t j = 0; j < servos.size(); ++j)
                 if (hinges_[j]) {
                     const double rate = dJointGetHingeAngleRate(hinges_[j]);
                     if (servoOverrun(servo_, rate))
-                        overrun.emplace_back(j, std::copysign(servo_.maxSpeed, rate));
+                        overrun_.emplace_back(j, std::copysign(servo_.maxSpeed, rate));
                 }
-            if (!overrun.empty()) {
-                restore(*before);
-                for (const auto& [j, limit] : overrun) {
+            if (!overrun_.empty()) {
+                restore(before_);
+                for (const auto& [j, limit] : overrun_) {
                     dJointSetHingeParam(hinges_[j], dParamFMax, servo_.brakeTorque);
                     dJointSetHingeParam(hinges_[j], dParamVel, limit);
                 }
@@ -338,8 +340,8 @@ void OdeWorld::step(std::vector<ServoState>& servos) {
     }
 }
 
-OdeWorld::Snapshot OdeWorld::snapshot() const {
-    Snapshot s;
+void OdeWorld::snapshot(Snapshot& s) const {
+    s.bodies.clear();
     for (dBodyID b : bodies_) {
         const dReal* p = dBodyGetPosition(b);
         const dReal* q = dBodyGetQuaternion(b);
@@ -349,9 +351,8 @@ OdeWorld::Snapshot OdeWorld::snapshot() const {
             {{p[0], p[1], p[2], q[0], q[1], q[2], q[3], v[0], v[1], v[2], w[0], w[1], w[2]}});
     }
     if (warmStart_)
-        s.warmStart = warmStart_->held();
+        warmStart_->held(s.warmStart);
     s.seed = odeRandomSeed;
-    return s;
 }
 
 void OdeWorld::restore(const Snapshot& s) {

@@ -51,13 +51,13 @@ void HingeWarmStart::update() {
     }
 }
 
-HingeWarmStart::Held HingeWarmStart::held() const {
-    Held h;
+void HingeWarmStart::held(Held& h) const {
+    h.force.clear();
+    h.torque.clear();
     for (const Hinge& hinge : hinges_) {
         h.force.push_back(hinge.force);
         h.torque.push_back(hinge.torque);
     }
-    return h;
 }
 
 void HingeWarmStart::restore(const Held& held) {

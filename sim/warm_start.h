@@ -40,7 +40,7 @@ public:
     struct Held {
         std::vector<Eigen::Vector3d> force, torque;
     };
-    Held held() const;
+    void held(Held& into) const;  // (into's buffers reused)
     void restore(const Held& held);
 
     /// The force hinge i holds on its first body, in the world [N], and its torque about the
