@@ -5,8 +5,12 @@
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
+#include <QGuiApplication>
 #include <QLabel>
 #include <QPushButton>
+#include <QScreen>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSpinBox>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -20,8 +24,16 @@ SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& set
     : QDialog(parent), original_(settings) {
     setWindowTitle(tr("Simulation Settings"));
     auto* layout = new QVBoxLayout(this);
-    form_ = new QFormLayout;
-    layout->addLayout(form_);
+    // the fields scroll where the screen is shorter than they are (a 1024x700 screen); the hint
+    // and the buttons stay in view
+    auto* fields = new QWidget;
+    form_ = new QFormLayout(fields);
+    auto* scroll = new QScrollArea(this);
+    scroll->setWidget(fields);
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    layout->addWidget(scroll, 1);
 
     addNumber(tr("Duration [s]"), &SimulationSettings::duration, 1, 0.001, 1e5, 3,
               tr("Simulated time of one evaluation"));
@@ -116,6 +128,11 @@ SimulationSettingsDialog::SimulationSettingsDialog(const SimulationSettings& set
     busSeed_->setValue(settings.busSeed);
     busSeed_->setToolTip(tr("Seed of the losses: the same seed, the same run"));
     form_->addRow(tr("Bus seed"), busSeed_);
+    const QScreen* screen = parent ? parent->screen() : QGuiApplication::primaryScreen();
+    const int room = screen ? screen->availableGeometry().height() - 240 : 480;
+    scroll->setMinimumWidth(fields->sizeHint().width() +
+                            scroll->verticalScrollBar()->sizeHint().width());
+    scroll->setMinimumHeight(std::max(200, std::min(fields->sizeHint().height(), room)));
 
     auto* hint = new QLabel(tr("A gait's distance depends on the time step and the solver: "
                                "after changing them, use Check convergence in the Simulation "
